@@ -9,6 +9,11 @@ hardware:
   params:
     wind_mean: [1.0, 0.5, 0.0]
     wind_gust_sigma: 1.0
+control:
+  plugin: time_optimal
+  params:
+    latency: 0.1     # s: state estimate age at the command (odometry + EKF), predicted away
+    smoothing: 0.1   # s: against the estimate's noise at the target (no chatter while holding)
 mission:
   name: control_test
   max_time: 260

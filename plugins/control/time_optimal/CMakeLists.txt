@@ -1,5 +1,5 @@
 # Time-optimal jerk-limited MPC (paper 3.H): core library, control plugin, tests, benchmark.
-find_package(Boost 1.70 REQUIRED)  # header-only: TOMS 748 root bracketing
+find_package(Boost 1.70 REQUIRED)  # header-only: TOMS 748 root bracketing (the easing family)
 add_library(kestrel_time_optimal_core STATIC
   jerk_profile.cpp axis_solver.cpp synchronised.cpp yaw_profile.cpp mpc.cpp)
 target_include_directories(kestrel_time_optimal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,16 +5,22 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include <boost/math/tools/toms748_solve.hpp>
 
 namespace kestrel::time_optimal {
 namespace {
 
-/// A velocity change: jerk j1 for t1, hold for t2, jerk j3 for t3.
+/// A velocity change: jerk j1 for t1, hold for t2, jerk j3 for t3, and the
+/// derivatives of the phase times with respect to the end velocity (the
+/// Newton iterations below need them; they cost a few multiplications).
 struct Change {
   double t1 = 0, t2 = 0, t3 = 0, j1 = 0, j3 = 0;
+  double dt1 = 0, dt2 = 0, dt3 = 0;  ///< d t_i / d v_end; infinite where the peak is zero
   double duration() const { return t1 + t2 + t3; }
+  double d_duration() const { return dt1 + dt2 + dt3; }
 };
 
 /// One direction of velocity change, with the reciprocals the hot path
@@ -36,17 +42,28 @@ struct Shapes {
 /// The accelerating shape: jerk +J1 from a_s up to a peak (at most A), jerk
 /// -J2 back to zero, so that the velocity rises from v_s to v_e. All inputs
 /// are in the direction of the change and v_e is at least the stopping
-/// velocity, so the peak is >= max(a_s, 0).
-Change rising_change(double v_s, double a_s, double v_e, const Shape& k) {
+/// velocity, so the peak is >= max(a_s, 0). `sign` (+-1) maps the derivatives
+/// back to the caller's velocity direction.
+// Inlined: returned through memory, its result stalled store forwarding in the hot loop.
+[[gnu::always_inline]] inline Change rising_change(double v_s, double a_s, double v_e, const Shape& k, double sign) {
   Change c;
   const double peak_sq = (v_e - v_s + 0.5 * a_s * a_s * k.iJ1) * k.iK;
   if (peak_sq > k.A * k.A) {
     c.t1 = std::max(0.0, (k.A - a_s) * k.iJ1);
     c.t2 = std::max(0.0, (v_e - v_s - 0.5 * (k.A * k.A - a_s * a_s) * k.iJ1 - 0.5 * k.A * k.A * k.iJ2) * k.iA);
+    c.dt2 = c.t2 > 0.0 ? sign * k.iA : 0.0;
   } else {
     // Roundoff can put the peak a hair below a_s; it never is.
-    const double peak = std::max(std::sqrt(std::max(0.0, peak_sq)), a_s);
+    const double root = std::sqrt(std::max(0.0, peak_sq));
+    const double peak = std::max(root, a_s);
     c.t1 = std::max(0.0, (peak - a_s) * k.iJ1);
+    if (root > a_s) {
+      // d peak / d v_e = iK / (2 peak): infinite at a zero peak (the
+      // square-root singularity the root finders step around).
+      const double dpeak = sign * 0.5 * k.iK / root;
+      c.dt1 = dpeak * k.iJ1;
+      c.dt3 = dpeak * k.iJ2;
+    }
   }
   // The last phase ends on exactly zero acceleration, whatever roundoff did
   // before: a cruise that follows would integrate any residue quadratically.
@@ -56,8 +73,8 @@ Change rising_change(double v_s, double a_s, double v_e, const Shape& k) {
   return c;
 }
 
-Change velocity_change(double v_s, double a_s, double v_e, const Shapes& k, double v_stop) {
-  return v_e >= v_stop ? rising_change(v_s, a_s, v_e, k.rise) : rising_change(-v_s, -a_s, -v_e, k.fall);
+[[gnu::always_inline]] inline Change velocity_change(double v_s, double a_s, double v_e, const Shapes& k, double v_stop) {
+  return v_e >= v_stop ? rising_change(v_s, a_s, v_e, k.rise, 1.0) : rising_change(-v_s, -a_s, -v_e, k.fall, -1.0);
 }
 Change velocity_change(double v_s, double a_s, double v_e, const AxisLimits& lim, double v_stop) {
   return velocity_change(v_s, a_s, v_e, Shapes(lim), v_stop);
@@ -69,10 +86,24 @@ AxisState apply(AxisState s, const Change& c) {
   return integrate(s, c.j3, c.t3);
 }
 
-void append(JerkProfile& out, const Change& c) {
-  out.append(c.t1, c.j1);
+/// apply(), and the derivative of the end position with respect to the end
+/// velocity through the phase times: lengthening phase i by dt moves its end
+/// state by (v_i, a_i, j_i) dt, which the later phases carry to the end as
+/// v_i R + a_i R^2 / 2 + j_i R^3 / 6 differentiated, i.e. dp = (v_i + a_i R + j_i R^2 / 2) dt.
+[[gnu::always_inline]] inline AxisState apply(AxisState s, const Change& c, double& dp_dv) {
+  const AxisState s1 = integrate(s, c.j1, c.t1);
+  const AxisState s2 = integrate(s1, 0.0, c.t2);
+  const AxisState s3 = integrate(s2, c.j3, c.t3);
+  const double R1 = c.t2 + c.t3, R2 = c.t3;
+  dp_dv = (s1.v + s1.a * R1 + 0.5 * c.j1 * R1 * R1) * c.dt1 + (s2.v + s2.a * R2) * c.dt2 + s3.v * c.dt3;
+  return s3;
+}
+
+/// Appends the change's phases; sign = -1 mirrors them (p -> -p).
+void append(JerkProfile& out, const Change& c, double sign = 1.0) {
+  out.append(c.t1, sign * c.j1);
   out.append(c.t2, 0.0);
-  out.append(c.t3, c.j3, true);
+  out.append(c.t3, sign * c.j3, true);
 }
 
 /// The main profile of an in-limits start whose final approach comes from
@@ -91,18 +122,32 @@ class ApproachFromBelow {
 
   double peak(double w) const { return v_stop_ + w * std::abs(w); }
 
+  /// One member of the family, with the derivatives with respect to w of
+  /// its approach velocity, distance and duration (for Newton's method).
   struct Eval {
     double vp, dist, duration;
+    double d_vp = 0.0, d_dist = 0.0, d_duration = 0.0;
     Change up, down;
   };
-  Eval eval(double w) const {
+  [[gnu::always_inline]] Eval eval(double w) const {
     Eval e;
+    // (The clamp only catches roundoff at w_hi: the slope is the unclamped one.)
     e.vp = std::clamp(peak(w), lim_.v_min, lim_.v_max);
+    e.d_vp = 2.0 * std::abs(w);
     e.up = velocity_change(s_.v, s_.a, e.vp, k_, v_stop_);
-    const AxisState m = apply(s_, e.up);
+    double dp_up = 0.0, dp_down = 0.0;
+    const AxisState m = apply(s_, e.up, dp_up);
     e.down = velocity_change(e.vp, 0.0, 0.0, k_, e.vp);
-    e.dist = apply({m.p, e.vp, 0.0}, e.down).p;
+    // The down change starts at vp: its phase times move opposite to an end
+    // velocity's (they depend on v_end - v_start), and its start velocity
+    // itself carries over its whole duration.
+    e.down.dt1 = -e.down.dt1;
+    e.down.dt2 = -e.down.dt2;
+    e.down.dt3 = -e.down.dt3;
+    e.dist = apply({m.p, e.vp, 0.0}, e.down, dp_down).p;
     e.duration = e.up.duration() + e.down.duration();
+    e.d_dist = e.d_vp * (dp_up + e.down.duration() + dp_down);
+    e.d_duration = e.d_vp * (e.up.d_duration() + e.down.d_duration());
     return e;
   }
 
@@ -145,27 +190,33 @@ class ApproachFromBelow {
       cruise = (dist - e.dist) / e.vp;
       return true;
     }
-    return root([&](double w) { return eval(w).dist - dist; }, w_lo_, w_hi_, e, [&](double w) { return eval(w); },
-                e.dist - dist);
+    return newton_root(
+        [&](double w, Eval& x) {
+          x = eval(w);
+          return std::pair{x.dist - dist, x.d_dist};
+        },
+        w_lo_, w_hi_, e, e.dist - dist, e.d_dist);
   }
 
   /// Exactly `T`: the lowest approach velocity whose profile, padded with a
   /// cruise at that velocity, covers `dist` in T. w_opt is the time-optimal one.
   bool time_fixed(double dist, double T, double w_opt, Eval& e, double& cruise) const {
-    auto g = [&](double w) {
-      const Eval x = eval(w);
-      return x.dist + x.vp * (T - x.duration) - dist;
+    auto g = [&](double w, Eval& x) {
+      x = eval(w);
+      return std::pair{x.dist + x.vp * (T - x.duration) - dist,
+                       x.d_dist + x.d_vp * (T - x.duration) - x.vp * x.d_duration};
     };
     double lo = w_rest_, hi = w_opt;
     // Two branches meet at w = 0 when the start moves towards the target:
     // slowing down first (w < 0) or not (w >= 0). Pick the one holding the root.
     if (lo < 0.0 && hi > 0.0) {
-      if (g(0.0) > 0.0)
+      Eval x;
+      if (g(0.0, x).first > 0.0)
         hi = 0.0;
       else
         lo = 0.0;
     }
-    if (!root(g, lo, hi, e, [&](double w) { return eval(w); })) return false;
+    if (!newton_root(g, lo, hi, e)) return false;
     cruise = T - e.duration;
     if (cruise < -1e-12 * std::max(1.0, T)) return false;  // a blocked duration
     cruise = std::max(0.0, cruise);
@@ -179,7 +230,86 @@ class ApproachFromBelow {
   double w_hi() const { return w_hi_; }
 
  private:
-  /// Bracketed root of f on [lo, hi]; `make` turns the root into its profile.
+  /// Start for Newton: the root of the cubic through both ends' values and
+  /// slopes (the distance is close to cubic in w, so this is usually right to
+  /// a few digits); the secant where a slope is unusable.
+  static double hermite_root(double lo, double hi, double f_lo, double f_hi, double d_lo, double d_hi) {
+    const double h = hi - lo;
+    double t = f_lo / (f_lo - f_hi);  // secant, in [0, 1]
+    if (std::isfinite(d_lo) && std::isfinite(d_hi)) {
+      // p(t) = c0 + c1 t + c2 t^2 + c3 t^3 on t in [0, 1]
+      const double c0 = f_lo, c1 = h * d_lo;
+      const double c2 = 3.0 * (f_hi - f_lo) - h * (2.0 * d_lo + d_hi);
+      const double c3 = 2.0 * (f_lo - f_hi) + h * (d_lo + d_hi);
+      double a = 0.0, b = 1.0;  // p changes sign on [a, b]
+      const bool rising = f_hi > 0.0;
+      for (int i = 0; i < 4; ++i) {  // a start, not the answer: a few digits do
+        const double p = c0 + t * (c1 + t * (c2 + t * c3)), dp = c1 + t * (2.0 * c2 + 3.0 * t * c3);
+        ((p > 0.0) == rising ? b : a) = t;
+        double tn = t - p / dp;
+        if (!(tn > a && tn < b)) tn = 0.5 * (a + b);
+        t = tn;
+      }
+    }
+    const double x = lo + t * h;
+    return x > lo && x < hi ? x : 0.5 * (lo + hi);
+  }
+
+  /// Bracketed root of f on [lo, hi] by Newton's method, safeguarded by
+  /// bisection (rtsafe): f(w, e) fills e and returns {value, derivative}.
+  /// The distance is a smooth piecewise polynomial of w between the few
+  /// points where a velocity change starts or stops touching its
+  /// acceleration limit, so Newton converges in a handful of steps where a
+  /// derivative-free bracketing method needs three times as many.
+  /// `e` gets the member whose residual is smallest.
+  template <class F>
+  bool newton_root(F f, double lo, double hi, Eval& e, double f_hi_known = NAN, double d_hi_known = NAN) const {
+    // Two buffers, swapped instead of copied: the best member so far and the next.
+    Eval buf[2];
+    const auto [f_lo, d_lo] = f(lo, buf[0]);
+    double f_hi = f_hi_known, d_hi = d_hi_known;
+    if (std::isnan(f_hi)) {
+      std::tie(f_hi, d_hi) = f(hi, buf[1]);
+    } else {
+      buf[1] = e;
+    }
+    const double tol_f = 1e-15 * dist_scale_;
+    int best_i = std::abs(f_lo) <= std::abs(f_hi) ? 0 : 1;
+    double best = std::min(std::abs(f_lo), std::abs(f_hi));
+    // The ends are exact solutions of related problems (stop, time-optimal):
+    // a root sitting on an end shows up as roundoff of either sign.
+    if (best > tol_f && (f_lo > 0.0) == (f_hi > 0.0)) return false;
+    const double scale = std::max({std::abs(lo), std::abs(hi), 1e-300});
+    const bool rising = f_hi > 0.0;
+    double x = hermite_root(lo, hi, f_lo, f_hi, d_lo, d_hi);
+    double f_prev = INFINITY;
+    // A residual of 1e-13 of the distance is far inside the check's 1e-9.
+    for (int it = 0; it < 100 && best > 100.0 * tol_f; ++it) {
+      const auto [fx, dfx] = f(x, buf[1 - best_i]);
+      if (std::abs(fx) < best) {
+        best = std::abs(fx);
+        best_i = 1 - best_i;
+      }
+      ((fx > 0.0) == rising ? hi : lo) = x;
+      // Done when the bracket is a few ulps wide or Newton has converged to
+      // roundoff (which can stop the residual short of the tolerance).
+      const double ulps = 8e-16 * std::max(std::abs(lo), std::abs(hi)) + 1e-16 * scale;
+      const double dx = fx / dfx;
+      const bool newton_ok = std::isfinite(dx) && std::isfinite(dfx) && dfx != 0.0;  // 0 * inf at w = 0 is NaN
+      if (hi - lo <= ulps || (newton_ok && std::abs(dx) <= ulps && std::abs(fx) == best)) break;
+      double xn = x - dx;
+      // Bisect when Newton leaves the bracket, meets an infinite or zero
+      // slope, or stalls (the residual did not halve).
+      if (!newton_ok || !(xn > lo && xn < hi) || std::abs(fx) > 0.5 * std::abs(f_prev)) xn = 0.5 * (lo + hi);
+      f_prev = fx;
+      x = xn;
+    }
+    e = buf[best_i];
+    return true;
+  }
+
+  /// Bracketed root of f on [lo, hi] without derivatives (TOMS 748), for the
+  /// rare easing family; `make` turns the root into its profile.
   template <class F, class M>
   bool root(F f, double lo, double hi, Eval& e, M make, double f_hi_known = NAN) const {
     double f_lo = f(lo), f_hi = std::isnan(f_hi_known) ? f(hi) : f_hi_known;
@@ -222,14 +352,13 @@ void check_inputs(const AxisState& s, double target, const AxisLimits& lim) {
 }
 
 /// Brings an acceleration outside its limits back inside as fast as possible.
-JerkProfile brake_acceleration(const AxisState& start, const AxisLimits& lim) {
-  JerkProfile b(start);
+/// Appends to `b`, which starts at the start state.
+void brake_acceleration(JerkProfile& b, const AxisState& start, const AxisLimits& lim) {
   if (start.a > lim.a_max) {
     b.append((start.a - lim.a_max) / -lim.j_min, lim.j_min);
   } else if (start.a < lim.a_min) {
     b.append((lim.a_min - start.a) / lim.j_max, lim.j_max);
   }
-  return b;
 }
 
 /// Brings a velocity outside its limits (or one the acceleration will carry
@@ -254,9 +383,15 @@ enum class Mode { kOptimal, kFixed };
 
 AxisSolution solve(const AxisState& start, double target, const AxisLimits& lim, Mode mode, double T_total,
                    const AxisSolution* optimum) {
-  check_inputs(start, target, lim);
+  // A time-fixed solve handed the optimum of the same problem was checked by it.
+  const bool reuse = mode == Mode::kFixed && optimum && optimum->ok();
+  if (!reuse) check_inputs(start, target, lim);
   AxisSolution sol;
-  JerkProfile b = brake_acceleration(start, lim);
+  // The profile is built in place, brake first (copying profiles around was
+  // a fifth of the benchmark).
+  sol.profile = JerkProfile(start);
+  JerkProfile& b = sol.profile;
+  brake_acceleration(b, start, lim);
   AxisState s = b.end();
   s.a = std::clamp(s.a, lim.a_min, lim.a_max);
   // A velocity beyond a limit needs its own brake only when the target does
@@ -291,9 +426,9 @@ AxisSolution solve(const AxisState& start, double target, const AxisLimits& lim,
   double cruise = 0.0;
   bool easing = false;
   const double T = T_total - sol.brake_duration;
-  const bool reuse = mode == Mode::kFixed && optimum && optimum->ok() && T > optimum->main_duration;
-  double T_opt = reuse ? optimum->main_duration : 0.0, w_opt = reuse ? optimum->approach_w : 0.0;
-  if (!reuse) {
+  const bool reuse_optimum = reuse && T > optimum->main_duration;
+  double T_opt = reuse_optimum ? optimum->main_duration : 0.0, w_opt = reuse_optimum ? optimum->approach_w : 0.0;
+  if (!reuse_optimum) {
     if (!approach.time_optimal(d, e, cruise, easing)) return sol;  // cannot happen: kCheckFailed
     T_opt = e.duration + cruise;
     // From an easing optimum, slowing down means a lower approach velocity.
@@ -313,28 +448,20 @@ AxisSolution solve(const AxisState& start, double target, const AxisLimits& lim,
       }
     }
   }
-  JerkProfile main({0.0, s.v, s.a});
-  append(main, e.up);
-  JerkProfile tail({0.0, 0.0, 0.0});
-  append(tail, e.down);
-  if (mirror) {
-    main = main.mirrored();
-    tail = tail.mirrored();
-  }
-  sol.profile = JerkProfile(start);
-  sol.profile.append(b);
-  sol.profile.append(main);
+  const double sign = mirror ? -1.0 : 1.0;
+  append(sol.profile, e.up, sign);
   if (cruise > 0.0 && mode == Mode::kOptimal) {
     // A long cruise multiplies the last ulps of the cruise velocity: time it
     // from the state actually reached, so the error goes into the cruise time.
     const AxisState c = sol.profile.end();
-    JerkProfile from_cruise({0.0, c.v, 0.0});
-    from_cruise.append(tail);
-    const double exact = (target - c.p - from_cruise.end().p) / c.v;
+    Change tail = e.down;
+    tail.j1 *= sign;
+    tail.j3 *= sign;
+    const double exact = (target - c.p - apply({0.0, c.v, 0.0}, tail).p) / c.v;
     if (std::isfinite(exact) && exact > 0.0) cruise = exact;
   }
   sol.profile.append(cruise, 0.0);
-  sol.profile.append(tail);
+  append(sol.profile, e.down, sign);
   sol.peak_velocity = mirror ? -e.vp : e.vp;
   if (brake_in_main) sol.brake_duration += e.up.duration();
   sol.status = sol.profile.check(target, lim, sol.brake_duration) ? SolveStatus::kOk : SolveStatus::kCheckFailed;

@@ -13,10 +13,14 @@
 // final approach comes from is decided in closed form by the stopping
 // distance. With asymmetric jerk limits that equation is a degree-6
 // polynomial in the phase times, which has no closed-form roots, so it is
-// solved as ruckig solves its high-order cases: a bracketed root (TOMS 748)
-// of the exact piecewise-polynomial distance, on a parameter w with
+// solved as ruckig solves its high-order cases: a bracketed root of the
+// exact piecewise-polynomial distance, on a parameter w with
 // vp = v_stop + w|w| that removes the square-root singularity at the
-// stopping velocity. Every result is integrated and checked (JerkProfile::check).
+// stopping velocity. The root is found by Newton's method on the exact
+// derivative (from the phase times' derivatives), started at the cubic
+// through the bracket's ends and safeguarded by bisection: about 7
+// evaluations per root with the ends, where the derivative-free TOMS 748
+// needed about 11 (it is kept for the rare easing family). Every result is integrated and checked (JerkProfile::check).
 #include "jerk_profile.hpp"
 
 namespace kestrel::time_optimal {

@@ -2,12 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace kestrel::time_optimal {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 
 void AxisLimits::validate(const std::string& what) const {
+  // Every solve validates its limits: the common all-good case costs six compares.
+  // (Written so that NaN fails: every comparison with it is false.)
+  if (v_min < 0.0 && v_max > 0.0 && a_min < 0.0 && a_max > 0.0 && j_min < 0.0 && j_max > 0.0 && v_min > -kInf &&
+      v_max < kInf && a_min > -kInf && a_max < kInf && j_min > -kInf && j_max < kInf)
+    return;
   auto need = [&](double x, bool positive, const char* name) {
     if (!std::isfinite(x) || (positive ? !(x > 0.0) : !(x < 0.0)))
       throw std::invalid_argument(what + ": " + name + " must be finite and " + (positive ? "> 0" : "< 0") +
@@ -21,14 +30,11 @@ void AxisLimits::validate(const std::string& what) const {
   need(j_max, true, "j_max");
 }
 
-void JerkProfile::append(double duration, double jerk, bool to_zero_accel) {
-  if (!(duration >= 0.0) || !std::isfinite(duration) || !std::isfinite(jerk))
-    throw std::logic_error("JerkProfile: invalid phase (duration " + std::to_string(duration) + ", jerk " +
-                           std::to_string(jerk) + ")");
-  if (duration == 0.0) return;  // zero-length phases carry no information
-  if (n_ == kMaxPhases) throw std::logic_error("JerkProfile: more than kMaxPhases phases");
-  phases_[n_++] = {duration, jerk, to_zero_accel};
-  duration_ += duration;
+void JerkProfile::throw_invalid_phase(double duration, double jerk) const {
+  const bool valid = duration >= 0.0 && duration < kInf && std::abs(jerk) < kInf;
+  if (valid && n_ == kMaxPhases) throw std::logic_error("JerkProfile: more than kMaxPhases phases");
+  throw std::logic_error("JerkProfile: invalid phase (duration " + std::to_string(duration) + ", jerk " +
+                         std::to_string(jerk) + ")");
 }
 
 void JerkProfile::append(const JerkProfile& other) {

@@ -5,6 +5,8 @@
 // does with Profile::check: a closed form that was solved in the wrong case or
 // lost precision is caught here, not in flight.
 #include <array>
+#include <cmath>
+#include <limits>
 
 #include "axis_limits.hpp"
 
@@ -16,17 +18,22 @@ struct AxisState {
 };
 
 /// Exact state after `t` seconds of constant jerk `j` from `s`.
+/// (j * (1/6), not j / 6: a division is the slowest step of the solvers' inner loop.)
 inline AxisState integrate(const AxisState& s, double j, double t) {
-  return {s.p + t * (s.v + t * (0.5 * s.a + t * j / 6.0)), s.v + t * (s.a + 0.5 * t * j), s.a + t * j};
+  constexpr double kSixth = 1.0 / 6.0;
+  return {s.p + t * (s.v + t * (0.5 * s.a + t * j * kSixth)), s.v + t * (s.a + 0.5 * t * j), s.a + t * j};
 }
 
+/// No default member initialisers: the profile's phase storage is left
+/// uninitialised past size() (zeroing it on every solve was a measurable
+/// part of the benchmark).
 struct JerkPhase {
-  double duration = 0.0;  ///< s, >= 0
-  double jerk = 0.0;      ///< m/s^3
+  double duration;  ///< s, >= 0
+  double jerk;      ///< m/s^3
   /// The solver ended this phase on zero acceleration: the last ulp of
   /// roundoff is dropped, since a cruise that follows would integrate it
   /// quadratically (1e-19 m/s^2 over a 1e9 s cruise is 0.1 m).
-  bool to_zero_accel = false;
+  bool to_zero_accel;
 };
 
 class JerkProfile {
@@ -36,9 +43,25 @@ class JerkProfile {
 
   JerkProfile() = default;
   explicit JerkProfile(const AxisState& start) : start_(start) {}
+  // Copies move only the phases in use (a profile is copied several times per solve).
+  JerkProfile(const JerkProfile& o) { *this = o; }
+  JerkProfile& operator=(const JerkProfile& o) {
+    start_ = o.start_;
+    n_ = o.n_;
+    duration_ = o.duration_;
+    for (int i = 0; i < n_; ++i) phases_[i] = o.phases_[i];
+    return *this;
+  }
 
   /// Appends a phase; phases shorter than zero are a solver bug and throw.
-  void append(double duration, double jerk, bool to_zero_accel = false);
+  /// (Inline: the solvers append a dozen phases per solve.)
+  void append(double duration, double jerk, bool to_zero_accel = false) {
+    if (!(duration >= 0.0) || !(duration < kInf) || !(std::abs(jerk) < kInf)) throw_invalid_phase(duration, jerk);
+    if (duration == 0.0) return;  // zero-length phases carry no information
+    if (n_ == kMaxPhases) throw_invalid_phase(duration, jerk);
+    phases_[n_++] = {duration, jerk, to_zero_accel};
+    duration_ += duration;
+  }
   /// Appends every phase of `other` (whose start must be this profile's end).
   void append(const JerkProfile& other);
 
@@ -62,8 +85,11 @@ class JerkProfile {
   bool check(double target_p, const AxisLimits& lim, double free_until, double tol = 1e-9) const;
 
  private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  [[noreturn]] void throw_invalid_phase(double duration, double jerk) const;
+
   AxisState start_;
-  std::array<JerkPhase, kMaxPhases> phases_{};
+  std::array<JerkPhase, kMaxPhases> phases_;  // [0, n_) in use
   int n_ = 0;
   double duration_ = 0.0;
 };

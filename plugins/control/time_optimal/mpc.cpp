@@ -1,5 +1,6 @@
 #include "mpc.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,11 @@ void MpcConfig::validate() const {
     throw std::invalid_argument("control_period must be finite and > 0, got " + std::to_string(control_period));
   if (!(attitude_lag >= 0.0) || !std::isfinite(attitude_lag) || !(climb_lag >= 0.0) || !std::isfinite(climb_lag))
     throw std::invalid_argument("attitude_lag and climb_lag must be finite and >= 0");
+  if (!(latency >= 0.0) || !(latency <= kMaxLatencyPeriods * control_period))
+    throw std::invalid_argument("latency must be in [0, " + std::to_string(kMaxLatencyPeriods) +
+                                " control periods], got " + std::to_string(latency));
+  if (!(smoothing >= 0.0) || !std::isfinite(smoothing))
+    throw std::invalid_argument("smoothing must be finite and >= 0, got " + std::to_string(smoothing));
   if (!(hold_tolerance >= 0.0) || !std::isfinite(hold_tolerance))
     throw std::invalid_argument("hold_tolerance must be finite and >= 0, got " + std::to_string(hold_tolerance));
   if (!(gravity > 0.0) || !std::isfinite(gravity))
@@ -25,6 +31,66 @@ TimeOptimalMpc::TimeOptimalMpc(const MpcConfig& config) : config_(config) { conf
 void TimeOptimalMpc::reset() {
   last_accel_.setZero();
   last_yaw_rate_ = 0.0;
+  sent_count_ = sent_head_ = 0;
+  smoothed_.setZero();
+}
+
+void TimeOptimalMpc::remember(const Eigen::Vector3d& accel_cmd, double climb_rate) {
+  sent_[sent_head_] = {accel_cmd.x(), accel_cmd.y(), climb_rate};
+  sent_head_ = (sent_head_ + 1) % kMaxHistory;
+  sent_count_ = std::min(sent_count_ + 1, kMaxHistory);
+}
+
+namespace {
+/// dt seconds of an axis whose acceleration follows the held command u with
+/// a first-order lag tau (exact: a = u + (a0 - u) e^(-t/tau), integrated twice).
+void lagged_acceleration_step(AxisState& s, double u, double tau, double dt) {
+  if (tau <= 0.0) {
+    s = integrate({s.p, s.v, u}, 0.0, dt);
+    return;
+  }
+  const double decay = std::exp(-dt / tau), d = s.a - u;
+  s.p += s.v * dt + 0.5 * u * dt * dt + d * tau * (dt - tau * (1.0 - decay));
+  s.v += u * dt + d * tau * (1.0 - decay);
+  s.a = u + d * decay;
+}
+
+/// The same for an axis whose velocity follows the held climb-rate command c.
+void lagged_velocity_step(AxisState& s, double c, double tau, double dt) {
+  if (tau <= 0.0) {
+    s.p += c * dt;
+    s.v = c;
+    return;
+  }
+  const double decay = std::exp(-dt / tau);
+  s.p += c * dt + (s.v - c) * tau * (1.0 - decay);
+  s.v = c + (s.v - c) * decay;
+}
+}  // namespace
+
+void TimeOptimalMpc::predict(std::array<AxisState, 3>& s) const {
+  const double dt = config_.control_period;
+  int steps = static_cast<int>(std::lround(config_.latency / dt));
+  steps = std::min(steps, sent_count_);  // after a reset only what was sent since
+  for (int k = steps; k > 0; --k) {  // oldest command first
+    const Sent& c = sent_[(sent_head_ - k + kMaxHistory) % kMaxHistory];
+    lagged_acceleration_step(s[0], c.ax, config_.attitude_lag, dt);
+    lagged_acceleration_step(s[1], c.ay, config_.attitude_lag, dt);
+    lagged_velocity_step(s[2], c.climb, config_.climb_lag, dt);
+  }
+  // Half the lag (attitude and smoothing) is predicted too: over it the vehicle still obeys
+  // the last command, whatever this step sends. The other half is led
+  // (see step). Leading by the whole lag overshoots the short moves that
+  // hold a waypoint; predicting the whole lag ignores that the new command
+  // starts acting at once: either limit-cycles at the target (the closed-loop test).
+  if (sent_count_ > 0) {
+    const Sent& c = sent_[(sent_head_ - 1 + kMaxHistory) % kMaxHistory];
+    const int n = static_cast<int>(std::lround(0.5 * effective_lag() / dt));
+    for (int k = 0; k < n; ++k) {
+      lagged_acceleration_step(s[0], c.ax, config_.attitude_lag, dt);
+      lagged_acceleration_step(s[1], c.ay, config_.attitude_lag, dt);
+    }
+  }
 }
 
 MpcOutput TimeOptimalMpc::hover() {
@@ -52,6 +118,7 @@ MpcOutput TimeOptimalMpc::step(const MpcInput& in) {
     start[i] = {in.position[i], in.velocity[i], a0[i]};
     target[i] = in.goal[i];
   }
+  predict(start);
   MpcOutput out;
   Eigen::Vector3d planned_accel;
   try {
@@ -72,15 +139,16 @@ MpcOutput TimeOptimalMpc::step(const MpcInput& in) {
     Eigen::Vector3d v_next;
     for (int i = 0; i < 3; ++i) {
       const JerkProfile& prof = sol.axes[i].profile;
-      // A first-order lag delays the command by about its time constant, so
-      // the command is the trajectory that much further on: a phase lead
-      // that keeps the commands as smooth as the trajectory (an exact lag
-      // inverse, u = a + tau j, would step with every jerk switch and chatter
-      // at the target). The lead is capped at a quarter of the trajectory, where a
-      // short symmetric move peaks: further on it would see the move's
-      // braking half and stall short of the waypoint.
+      // A first-order lag delays the command by about its time constant:
+      // half of it was predicted (predict()), and the command is the
+      // trajectory the other half further on, a phase lead that keeps the
+      // commands as smooth as the trajectory (an exact lag inverse,
+      // u = a + tau j, would step with every jerk switch and chatter at the
+      // target). The climb lead is capped at a quarter of the trajectory,
+      // where a short symmetric move peaks: further on it would see the
+      // move's braking half and stall short of the waypoint.
       const double T = prof.duration();
-      const double lead = i < 2 ? std::min(config_.attitude_lag, 0.25 * T) : std::min(config_.climb_lag, 0.25 * T);
+      const double lead = i < 2 ? 0.5 * effective_lag() : std::min(config_.climb_lag, 0.25 * T);
       out.accel_cmd[i] = prof.at(dt + (i < 2 ? lead : 0.0)).a;
       v_next[i] = prof.at(dt + (i < 2 ? 0.0 : lead)).v;
       planned_accel[i] = prof.at(dt).a;
@@ -94,6 +162,11 @@ MpcOutput TimeOptimalMpc::step(const MpcInput& in) {
         planned_accel[i] = 0.0;
       }
     }
+    if (config_.smoothing > 0.0 && sent_count_ > 0) {
+      const double k = 1.0 - std::exp(-dt / config_.smoothing);
+      out.accel_cmd.head<2>() = smoothed_ + k * (out.accel_cmd.head<2>() - smoothed_);
+    }
+    smoothed_ = out.accel_cmd.head<2>();
     out.unsynchronised = sol.unsynchronised;
     unsynchronised_count_ += sol.unsynchronised;
     const double g = config_.gravity;
@@ -109,6 +182,7 @@ MpcOutput TimeOptimalMpc::step(const MpcInput& in) {
   }
   last_accel_ = planned_accel;
   last_yaw_rate_ = out.yaw_rate;
+  remember(out.accel_cmd, out.climb_rate);
   return out;
 }
 

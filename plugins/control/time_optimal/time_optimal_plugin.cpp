@@ -37,6 +37,10 @@ ParamSchema time_optimal_schema() {
       .add_double("attitude_lag", d.attitude_lag, "s", 0.0, 1.0,
                   "low-level attitude time constant the command leads by (0: paper's plain first step)")
       .add_double("climb_lag", d.climb_lag, "s", 0.0, 1.0, "low-level climb-rate time constant the command leads by")
+      .add_double("latency", d.latency, "s", 0.0, 1.0,
+                  "age of the state estimate when its command acts: predicted forward with the commands sent since")
+      .add_double("smoothing", d.smoothing, "s", 0.0, 1.0,
+                  "time constant of the horizontal command's first-order smoothing (against estimate noise)")
       .add_double("hold_tolerance", d.hold_tolerance, "m", 0.0, 0.05,
                   "axis this close to the waypoint (and slower than this per s) is held, against micro-chatter")
       .add_double("gravity", d.gravity, "m/s^2", 9.7, 9.9, "g in theta = atan2(a_x, g), phi = atan2(a_y, g)")
@@ -59,6 +63,8 @@ class TimeOptimalPlugin final : public Controller {
     c.control_period = p.get_double("control_period");
     c.attitude_lag = p.get_double("attitude_lag");
     c.climb_lag = p.get_double("climb_lag");
+    c.latency = p.get_double("latency");
+    c.smoothing = p.get_double("smoothing");
     c.hold_tolerance = p.get_double("hold_tolerance");
     c.gravity = p.get_double("gravity");
     c.acceleration_from_command = p.get_string("acceleration_source") == "command";

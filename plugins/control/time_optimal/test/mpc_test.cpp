@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
+#include <random>
 #include <limits>
 
 #include "mpc.hpp"
@@ -100,8 +102,15 @@ struct LoopResult {
   double yaw_error = 0.0;       ///< rad, at the end
 };
 
-LoopResult fly(const MpcConfig& c, const Eigen::Vector3d& goal, double goal_yaw, double tau, double seconds) {
+/// `latency`: the controller sees the state that many seconds late (the
+/// pipeline's odometry and estimation delay).
+LoopResult fly(const MpcConfig& c, const Eigen::Vector3d& goal, double goal_yaw, double tau, double seconds,
+               double latency = 0.0) {
   TimeOptimalMpc mpc{c};
+  struct Seen {
+    Eigen::Vector3d p, v, a;
+  };
+  std::deque<Seen> seen;
   const double g = c.gravity, dt = c.control_period, h = dt / 20;
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
   double pitch = 0, roll = 0, vz = 0, yaw = 0;
@@ -110,10 +119,12 @@ LoopResult fly(const MpcConfig& c, const Eigen::Vector3d& goal, double goal_yaw,
   const Eigen::Vector3d dir = goal.normalized();
   double last_pitch = 0.0;
   for (double t = 0; t < seconds; t += dt) {
+    seen.push_back({p, v, a});
+    while (seen.size() > static_cast<size_t>(std::lround(latency / dt)) + 1) seen.pop_front();
     MpcInput in;
-    in.position = p;
-    in.velocity = v;
-    in.acceleration = a;
+    in.position = seen.front().p;
+    in.velocity = seen.front().v;
+    in.acceleration = seen.front().a;
     in.yaw = yaw;
     in.goal = goal;
     in.goal_yaw = goal_yaw;
@@ -158,13 +169,14 @@ LoopResult fly(const MpcConfig& c, const Eigen::Vector3d& goal, double goal_yaw,
 
 TEST(Mpc, LeadLooksAheadAlongTheTrajectory) {
   // With a lag to lead, the first command from rest is the acceleration the
-  // trajectory has one lag later: larger than the plain first step.
+  // trajectory has half a lag later: larger than the plain first step.
   MpcConfig plain;
   plain.attitude_lag = 0.0;
   const double a0 = TimeOptimalMpc{plain}.step(at_rest({3, 0, 0})).accel_cmd.x();
   const double a1 = TimeOptimalMpc{MpcConfig{}}.step(at_rest({3, 0, 0})).accel_cmd.x();
   EXPECT_NEAR(a0, plain.horizontal.j_max * plain.control_period, 1e-12);
-  EXPECT_NEAR(a1, plain.horizontal.j_max * (plain.control_period + MpcConfig{}.attitude_lag), 1e-12);
+  // From rest nothing was sent yet, so nothing is predicted: the lead is half the lag.
+  EXPECT_NEAR(a1, plain.horizontal.j_max * (plain.control_period + 0.5 * MpcConfig{}.attitude_lag), 1e-12);
 }
 
 TEST(MpcClosedLoop, TripleIntegratorReachesTheGoalWithoutOvershoot) {
@@ -189,10 +201,76 @@ TEST(MpcClosedLoop, LaggedAttitudeReachesTheGoalWithoutOvershoot) {
               r.overshoot, r.settle_time, r.sign_changes_near, r.max_speed);
   EXPECT_LT(r.final_error, 0.005);
   EXPECT_LT(r.overshoot, 0.02);
-  // Measured 56 sporadic flips of at most 0.5 deg over 19 s at the goal
-  // (950 steps): bounded, not continuous chatter; a regression shows here.
-  EXPECT_LE(r.sign_changes_near, 100);
+  // Measured 3 flips over 19 s at the goal (950 steps); leading by the whole
+  // lag instead of predicting half of it gave 56, continuous small chatter.
+  EXPECT_LE(r.sign_changes_near, 10);
   EXPECT_LT(r.settle_time, 8.0);
+}
+
+TEST(MpcClosedLoop, LatencyIsPredictedAwayWithoutChatterOrOvershoot) {
+  // The state arrives 0.2 s late (the pipeline's odometry and estimation):
+  // fed the stale state, the time-optimal feedback overshoots and cycles;
+  // predicted forward over the latency with the commands sent since, the
+  // flight is the one without latency.
+  MpcConfig c;
+  c.latency = 0.2;
+  const LoopResult r = fly(c, {4.0, 3.0, -1.0}, -2.0, 0.2, 25.0, 0.2);
+  std::printf("latency 0.2 s, predicted: error %.2g m, overshoot %.2g m, settle %.2f s, flips %d\n", r.final_error,
+              r.overshoot, r.settle_time, r.sign_changes_near);
+  EXPECT_LT(r.final_error, 0.005);
+  EXPECT_LT(r.overshoot, 0.02);
+  // Measured 16 sporadic flips in 950 steps at the goal (the prediction is
+  // exact only to the plant's sub-steps); chatter would be hundreds.
+  EXPECT_LE(r.sign_changes_near, 30);
+  EXPECT_LT(r.settle_time, 8.0);
+
+  MpcConfig blind;  // the same latency, not predicted
+  const LoopResult b = fly(blind, {4.0, 3.0, -1.0}, -2.0, 0.2, 25.0, 0.2);
+  std::printf("latency 0.2 s, not predicted: error %.2g m, overshoot %.2g m, flips %d\n", b.final_error, b.overshoot,
+              b.sign_changes_near);
+  EXPECT_GT(b.overshoot + b.final_error, 10.0 * (r.overshoot + r.final_error));
+}
+
+TEST(MpcClosedLoop, SmoothingRemovesChatterFromANoisyEstimate) {
+  // Estimate noise (1 cm, 2 cm/s) through the unbounded gain at the target
+  // makes the tilt jump by about a degree per period; smoothed (and the
+  // smoothing's lag led), the jumps shrink several times, without overshoot.
+  auto jumps = [](double smoothing) {
+    MpcConfig c;
+    c.smoothing = smoothing;
+    TimeOptimalMpc mpc{c};
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> N(0.0, 1.0);
+    const double dt = c.control_period, tau = 0.2, g = c.gravity;
+    Eigen::Vector2d p(0, 0), v(0, 0), tilt(0, 0);
+    const Eigen::Vector2d goal(2.0, 1.0);
+    double jump = 0.0, last = 0.0, overshoot = 0.0;
+    int n = 0;
+    for (double t = 0.0; t < 20.0; t += dt) {
+      MpcInput in;
+      in.position = Eigen::Vector3d(p.x() + 0.01 * N(rng), p.y() + 0.01 * N(rng), 0.0);
+      in.velocity = Eigen::Vector3d(v.x() + 0.02 * N(rng), v.y() + 0.02 * N(rng), 0.0);
+      in.acceleration = Eigen::Vector3d(g * std::tan(tilt.x()), g * std::tan(tilt.y()), 0.0);
+      in.goal = Eigen::Vector3d(goal.x(), goal.y(), 0.0);
+      const MpcOutput o = mpc.step(in);
+      if (t > 8.0) {  // holding
+        jump += std::abs(o.pitch - last);
+        ++n;
+      }
+      last = o.pitch;
+      tilt += (Eigen::Vector2d(o.pitch, o.roll) - tilt) * (1.0 - std::exp(-dt / tau));
+      const Eigen::Vector2d a(g * std::tan(tilt.x()), g * std::tan(tilt.y()));
+      p += v * dt + 0.5 * a * dt * dt;
+      v += a * dt;
+      overshoot = std::max(overshoot, (p - goal).dot(goal.normalized()));
+    }
+    std::printf("smoothing %.2f s: mean tilt jump %.4f rad, overshoot %.3f m\n", smoothing, jump / n, overshoot);
+    EXPECT_LT(overshoot, 0.1);
+    return jump / n;
+  };
+  const double raw = jumps(0.0), smooth = jumps(0.1);
+  EXPECT_LT(smooth, 0.4 * raw);
+  EXPECT_LT(smooth, 0.005);  // 0.3 deg per period
 }
 
 }  // namespace
