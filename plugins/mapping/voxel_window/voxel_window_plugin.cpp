@@ -22,7 +22,8 @@ kestrel::ParamSchema voxel_window_schema() {
   const VoxelWindowConfig d;
   return kestrel::ParamSchema()
       .add_double("resolution", d.resolution, "m", 0.01, 10.0, "voxel edge length (paper: 0.25)")
-      .add_int("window_scans", d.window_scans, "", 1, 255, "scans whose measurements count, N (paper: 30)")
+      .add_int("window_scans", d.window_scans, "", 1, kestrel::mapping::kMaxWindowScans,
+               "scans whose measurements count, N (paper: 30)")
       .add_double("max_range", d.max_range, "m", 0.1, 1000.0, "beams are ray-traced up to this range; longer ones leave no hit")
       .add_vector("map_extent", {d.extent.x(), d.extent.y(), d.extent.z()}, "m", 3, 0.04, 4096.0,
                   "size of the egocentric local map (x, y, z), rounded up to 2^k voxels")

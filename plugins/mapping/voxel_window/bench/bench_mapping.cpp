@@ -4,7 +4,8 @@
 // after a simulated 10-minute flight. Single-threaded throughout.
 //
 //   bench_mapping --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
-//   extra flag: --flight_seconds=600 (0 skips the flight)
+//   extra flags: --flight_seconds=600 (0 skips the flight),
+//                --flight_octomap=0 (the flight without the OctoMap comparison, twice as fast)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -216,7 +217,7 @@ BENCHMARK(BM_KdTreeBuild100k)->Unit(benchmark::kMillisecond);
 // A 10-minute flight at 1 m/s through a chain of halls: the local map's
 // memory must stay bounded. OctoMap gets every 10th scan (1 Hz), which covers
 // the same ground: its memory grows with the area seen, not the scan count.
-void simulated_flight(double seconds) {
+void simulated_flight(double seconds, bool with_octomap) {
   const int scans = static_cast<int>(seconds * 10.0);
   synth::LidarModel lidar;
   VoxelWindowMap vw{VoxelWindowConfig()};
@@ -245,25 +246,32 @@ void simulated_flight(double seconds) {
     const auto pts = synth::scan(w, lidar, synth::pose_at(o, 0.002 * i), i + 1);
     vw.insert(o, pts);
     vw_peak = std::max(vw_peak, vw.memory_bytes());
-    if (i % 10 == 0) om.insert(o, pts);
-    if (i % 1000 == 0 || i == scans - 1)
-      std::printf("  t=%6.1f s  voxel_window %7.1f MiB (occupied %zu)   octomap %7.1f MiB (%zu leaves)\n", 0.1 * i,
-                  vw.memory_bytes() / 1048576.0, vw.occupied_count(), om.memory_bytes() / 1048576.0,
-                  om.leaf_count());
+    if (with_octomap && i % 10 == 0) om.insert(o, pts);
+    if (i % 1000 == 0 || i == scans - 1) {
+      std::printf("  t=%6.1f s  voxel_window %7.1f MiB (occupied %zu)", 0.1 * i, vw.memory_bytes() / 1048576.0,
+                  vw.occupied_count());
+      if (with_octomap) std::printf("   octomap %7.1f MiB (%zu leaves)", om.memory_bytes() / 1048576.0, om.leaf_count());
+      std::printf("\n");
+    }
   }
   std::printf("voxel_window local map after %.0f s: %.1f MiB (peak %.1f MiB)\n", seconds,
               vw.memory_bytes() / 1048576.0, vw_peak / 1048576.0);
-  std::printf("octomap tree after %.0f s: %.1f MiB\n", seconds, om.memory_bytes() / 1048576.0);
+  if (with_octomap) std::printf("octomap tree after %.0f s: %.1f MiB\n", seconds, om.memory_bytes() / 1048576.0);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   double flight_seconds = 600.0;
+  bool flight_octomap = true;
   std::vector<char*> args;
+  // Progress lines of the (long) flight show up as they happen, also in a log file.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   for (int i = 0; i < argc; ++i) {
     if (std::strncmp(argv[i], "--flight_seconds=", 17) == 0)
       flight_seconds = std::atof(argv[i] + 17);
+    else if (std::strncmp(argv[i], "--flight_octomap=", 17) == 0)
+      flight_octomap = std::atoi(argv[i] + 17) != 0;
     else
       args.push_back(argv[i]);
   }
@@ -272,6 +280,6 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  if (flight_seconds > 0) simulated_flight(flight_seconds);
+  if (flight_seconds > 0) simulated_flight(flight_seconds, flight_octomap);
   return 0;
 }

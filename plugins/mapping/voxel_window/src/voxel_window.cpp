@@ -1,5 +1,7 @@
 #include "kestrel/mapping/voxel_window.hpp"
 
+#include "ray_tracer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,8 +49,8 @@ Eigen::Vector3i grid_bits(const VoxelWindowConfig& c) {
 void VoxelWindowConfig::validate() const {
   auto fail = [](const std::string& msg) { throw std::invalid_argument("voxel_window config: " + msg); };
   if (!(resolution >= 0.01 && resolution <= 10.0)) fail("resolution must be in [0.01, 10] m, got " + std::to_string(resolution));
-  if (window_scans < 1 || window_scans > 255)
-    fail("window_scans must be in [1, 255], got " + std::to_string(window_scans));
+  if (window_scans < 1 || window_scans > kMaxWindowScans)
+    fail("window_scans must be in [1, " + std::to_string(kMaxWindowScans) + "], got " + std::to_string(window_scans));
   if (!(max_range > 0.0 && std::isfinite(max_range))) fail("max_range must be positive, got " + std::to_string(max_range));
   if (!extent.allFinite() || (extent.array() < resolution).any())
     fail("extent must be at least one voxel per axis, got " + fmt(extent));
@@ -66,7 +68,15 @@ void VoxelWindowConfig::validate() const {
 }
 
 VoxelWindowMap::VoxelWindowMap(const VoxelWindowConfig& config)
-    : cfg_(config), inv_res_(1.0 / config.resolution), grid_(grid_bits(config)), cells_(grid_.cell_count()) {}
+    : cfg_(config),
+      inv_res_(1.0 / config.resolution),
+      grid_(grid_bits(config)),
+      history_(config.window_scans, config.min_hits, config.occupied_ratio),
+      hist_(grid_.cell_count()),
+      stamps_(grid_.cell_count()),
+      expiry_(static_cast<size_t>(config.window_scans)) {
+  clear_all();
+}
 
 VoxelKey VoxelWindowMap::key_of(const Vec3& p) const {
   return VoxelKey(static_cast<int>(std::floor(p.x() * inv_res_)), static_cast<int>(std::floor(p.y() * inv_res_)),
@@ -91,24 +101,24 @@ void VoxelWindowMap::insert(const Vec3& origin, const std::vector<Vec3f>& points
   stats_ = InsertStats();
   stats_.points = points.size();
   follow(key_of(origin));
+  ++now_;
+  in_window_ = std::min(in_window_ + 1, static_cast<size_t>(cfg_.window_scans));
+  expire_oldest();
+  refresh_stale_stamps();
+  bin_points(origin, points);
+  trace_rays(origin);
+}
 
-  Contribution evicted;
-  if (window_.size() >= static_cast<size_t>(cfg_.window_scans)) evict_oldest(&evicted);
-
-  Contribution added = std::move(spare_);
-  added.hits.clear();
-  added.misses.clear();
-  bin_points(origin, points, &added);
-  trace_rays(origin, &added);
-  // Marks only dedup within one scan.
-  for (uint32_t s : added.hits) cells_[s] &= ~kMarkMask;
-  for (uint32_t s : added.misses) cells_[s] &= ~kMarkMask;
-  update_occupied(added, evicted);
-
-  stats_.retained = added.hits.size();
-  stats_.free_voxels = added.misses.size();
-  window_.push_back(std::move(added));
-  spare_ = std::move(evicted);
+void VoxelWindowMap::clear_all() {
+  std::fill(hist_.begin(), hist_.end(), VoxelHistory());
+  // Stamp everything N scans old: expired, as refresh_stale_stamps() keeps it.
+  std::fill(stamps_.begin(), stamps_.end(), static_cast<uint8_t>(now_ - history_.window()));
+  for (std::vector<uint32_t>& e : expiry_) e.clear();
+  std::fill(std::begin(last_touch_), std::end(last_touch_), 0u);
+  occupied_.clear();
+  listed_.clear();
+  observed_ = 0;
+  in_window_ = 0;
 }
 
 void VoxelWindowMap::follow(const VoxelKey& vehicle) {
@@ -147,49 +157,110 @@ void VoxelWindowMap::shift_to(const VoxelKey& new_lo) {
   }
   grid_.set_lo(new_lo);
   if (everything) {
-    std::fill(cells_.begin(), cells_.end(), Cell(0));
-    window_.clear();
-    occupied_.clear();
-    observed_ = 0;
+    clear_all();
     return;
   }
-  auto leaving = [&](uint32_t s) {
-    return leave[0][grid_.slot_x(s)] | leave[1][grid_.slot_y(s)] | leave[2][grid_.slot_z(s)];
-  };
-  for (uint32_t s = 0; s < cells_.size(); ++s) {
-    if (!leaving(s)) continue;
-    if (cells_[s] & kCountMask) --observed_;
-    cells_[s] = 0;
-  }
-  // Contributions to voxels that left must not be subtracted from the new
-  // voxels that reuse their slots.
-  auto drop = [&](std::vector<uint32_t>& v) { v.erase(std::remove_if(v.begin(), v.end(), leaving), v.end()); };
-  for (Contribution& c : window_) {
-    drop(c.hits);
-    drop(c.misses);
-  }
-  drop(occupied_);
-}
-
-void VoxelWindowMap::evict_oldest(Contribution* evicted) {
-  *evicted = std::move(window_.front());
-  window_.pop_front();
-  for (uint32_t s : evicted->hits) {
-    Cell& c = cells_[s];
-    c -= kHitOne;
-    if (!(c & kCountMask)) --observed_;
-  }
-  for (uint32_t s : evicted->misses) {
-    Cell& c = cells_[s];
-    c -= kMissOne;
-    if (!(c & kCountMask)) --observed_;
+  const uint8_t expired = static_cast<uint8_t>(now_ - history_.window());
+  for (uint32_t s = 0; s < hist_.size(); ++s) {
+    if (!(leave[0][grid_.slot_x(s)] | leave[1][grid_.slot_y(s)] | leave[2][grid_.slot_z(s)])) continue;
+    const VoxelHistory h = current(s);
+    if (WindowHistory::observations(h) > 0) {
+      --observed_;
+      --last_touch_[stamps_[s]];
+    }
+    if (WindowHistory::listed(h)) unlist(s);
+    // The slot now holds a voxel nobody has seen. Expiry entries left for it
+    // only cause a harmless re-decision.
+    hist_[s] = VoxelHistory();
+    stamps_[s] = expired;
   }
 }
 
-void VoxelWindowMap::bin_points(const Vec3& origin, const std::vector<Vec3f>& points, Contribution* added) {
+void VoxelWindowMap::expire_oldest() {
+  const unsigned n = history_.window();
+  // Voxels last touched N scans ago have just lost their last measurement.
+  uint32_t& gone = last_touch_[static_cast<uint8_t>(now_ - n)];
+  observed_ -= gone;
+  gone = 0;
+  // A voxel's decision changes without a new measurement only when one of its
+  // measurements expires; only voxels holding hits can then be occupied.
+  std::vector<uint32_t>& due = expiry_[now_ % n];
+  for (uint32_t s : due) decide(s, current(s));
+  due.clear();
+}
+
+void VoxelWindowMap::refresh_stale_stamps() {
+  // Every slot is visited once per 128 scans: an expired stamp (age >= N) is
+  // set back to age N before it could wrap round to look recent (age 256).
+  constexpr size_t kSweepScans = 128;
+  static_assert(kMaxWindowScans + kSweepScans < 256, "an expired stamp must be refreshed before it wraps");
+  const size_t chunk = hist_.size() / kSweepScans + 1;
+  const unsigned n = history_.window();
+  const uint8_t expired = static_cast<uint8_t>(now_ - n);
+  const size_t end = std::min(hist_.size(), sweep_next_ + chunk);
+  for (size_t s = sweep_next_; s < end; ++s)
+    if (WindowHistory::age(stamps_[s], now_) >= n) stamps_[s] = expired;
+  sweep_next_ = end == hist_.size() ? 0 : end;
+}
+
+void VoxelWindowMap::touch(uint32_t s, bool hit) {
+  VoxelHistory h = current(s);
+  const bool first_hit = hit && h.hits == 0;
+  if (WindowHistory::observations(h) > 0)
+    --last_touch_[stamps_[s]];
+  else
+    ++observed_;
+  ++last_touch_[static_cast<uint8_t>(now_)];
+  const unsigned n = history_.window();
+  if (first_hit) {
+    // The voxel's older misses were not scheduled (it held no hit then), yet
+    // each one's expiry can now make it occupied.
+    for (uint32_t m = h.seen & ~WindowHistory::kListed; m; m &= m - 1) {
+      const unsigned age = static_cast<unsigned>(__builtin_ctz(m));
+      expiry_[(now_ - age) % n].push_back(s);
+    }
+  }
+  h.seen |= 1u;
+  h.hits |= hit ? 1u : 0u;
+  hist_[s] = h;
+  stamps_[s] = static_cast<uint8_t>(now_);
+  if (h.hits != 0) expiry_[now_ % n].push_back(s);
+  if (h.hits != 0 || WindowHistory::listed(h)) decide(s, h);
+}
+
+void VoxelWindowMap::decide(uint32_t s, VoxelHistory h) {
+  const bool occupied = history_.occupied(h);
+  if (occupied && !WindowHistory::listed(h))
+    list(s);
+  else if (!occupied && WindowHistory::listed(h))
+    unlist(s);
+}
+
+void VoxelWindowMap::list(uint32_t s) {
+  hist_[s].seen |= WindowHistory::kListed;
+  listed_.emplace(s, static_cast<uint32_t>(occupied_.size()));
+  occupied_.push_back(s);
+}
+
+void VoxelWindowMap::unlist(uint32_t s) {
+  hist_[s].seen &= ~WindowHistory::kListed;
+  const auto it = listed_.find(s);
+  const uint32_t i = it->second;
+  listed_.erase(it);
+  // Swap-remove: the list's order carries no meaning.
+  const uint32_t last = occupied_.back();
+  occupied_.pop_back();
+  if (last != s) {
+    occupied_[i] = last;
+    listed_[last] = i;
+  }
+}
+
+void VoxelWindowMap::bin_points(const Vec3& origin, const std::vector<Vec3f>& points) {
   hit_keys_.clear();
   far_keys_.clear();
   const double r2max = cfg_.max_range * cfg_.max_range;
+  const uint8_t now8 = static_cast<uint8_t>(now_);
   for (const Vec3f& pf : points) {
     const Vec3 p = pf.cast<double>();
     const Vec3 d = p - origin;
@@ -205,144 +276,107 @@ void VoxelWindowMap::bin_points(const Vec3& origin, const std::vector<Vec3f>& po
       continue;
     }
     const uint32_t s = grid_.slot(k);
-    Cell& c = cells_[s];
-    if (c & kMarkMask) continue;  // this voxel already retained by an earlier point
-    if (!(c & kCountMask)) ++observed_;
-    c += kHitMark + kHitOne;
-    added->hits.push_back(s);
+    if (stamps_[s] == now8) continue;  // this voxel already retained by an earlier point
+    touch(s, true);
     hit_keys_.push_back(k);
   }
   // One ray per distinct target voxel, also for targets beyond the local map.
   std::sort(far_keys_.begin(), far_keys_.end());
   far_keys_.erase(std::unique(far_keys_.begin(), far_keys_.end()), far_keys_.end());
+  stats_.retained = hit_keys_.size();
 }
 
-namespace {
-
-// What the ray tracer's inner loop reads, passed by value: its members become
-// locals the compiler keeps in registers (captured references would be
-// reloaded after every store into the grid).
-struct RayGrid {
-  int lx, ly, lz;     // box lower corner, global voxel index
-  unsigned nx, ny, nz;  // box size, voxels
-  int mx, my, mz;     // ring masks
-  const uint32_t* tabx;
-  const uint32_t* taby;
-  const uint32_t* tabz;
-  uint32_t* cells;
-};
-
-// One ray of the paper's free-space update: the 3D DDA of dda.hpp, written
-// out. Walks from voxel `o` (the sensor's; `from` inside it, voxel units)
-// towards the centre of voxel `k`, excluding `k`, until the ray leaves the
-// box; every voxel not yet marked in this scan gets a miss and the free mark,
-// and its slot is appended at `out`. Returns the new end of `out`.
-inline uint32_t* trace_ray(RayGrid g, const Vec3& from, const VoxelKey& o, const VoxelKey& k, uint32_t* out,
-                           size_t* visits, size_t* fresh, uint32_t free_mark_and_miss, uint32_t mark_mask,
-                           uint32_t count_mask) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  int rem[3], step[3];
-  double t[3], dt[3];
-  int steps = 0;
-  for (int a = 0; a < 3; ++a) {
-    const int diff = k[a] - o[a];
-    rem[a] = std::abs(diff);
-    steps += rem[a];
-    step[a] = diff > 0 ? 1 : -1;
-    const double ad = std::max(std::abs(k[a] + 0.5 - from[a]), 1e-12);
-    t[a] = diff == 0 ? kInf : (diff > 0 ? (o[a] + 1.0 - from[a]) : (from[a] - o[a])) / ad;
-    dt[a] = 1.0 / ad;
-  }
-  int x = o.x(), y = o.y(), z = o.z();
-  double tx = t[0], ty = t[1], tz = t[2];
-  int rx = rem[0], ry = rem[1], rz = rem[2];
-  size_t n = 0, f = 0;
-  for (int i = 0; i < steps; ++i) {
-    if (i > 0) {
-      // Branch-free axis choice, as in dda_traverse.
-      const bool bx = tx <= ty && tx <= tz;
-      const bool by = !bx && ty <= tz;
-      const bool bz = !bx && !by;
-      x += bx ? step[0] : 0;
-      y += by ? step[1] : 0;
-      z += bz ? step[2] : 0;
-      rx -= bx;
-      ry -= by;
-      rz -= bz;
-      tx = bx ? (rx ? tx + dt[0] : kInf) : tx;
-      ty = by ? (ry ? ty + dt[1] : kInf) : ty;
-      tz = bz ? (rz ? tz + dt[2] : kInf) : tz;
-    }
-    // The box is convex: once a ray leaves it, it never comes back.
-    if ((static_cast<unsigned>(x - g.lx) >= g.nx) | (static_cast<unsigned>(y - g.ly) >= g.ny) |
-        (static_cast<unsigned>(z - g.lz) >= g.nz))
-      break;
-    ++n;
-    const uint32_t s = g.tabx[x & g.mx] | g.taby[y & g.my] | g.tabz[z & g.mz];
-    const uint32_t c = g.cells[s];
-    if (c & mark_mask) continue;  // retained in this scan, or already counted free
-    f += !(c & count_mask);
-    g.cells[s] = c + free_mark_and_miss;
-    *out++ = s;
-  }
-  *visits += n;
-  *fresh += f;
-  return out;
-}
-
-}  // namespace
-
-void VoxelWindowMap::trace_rays(const Vec3& origin, Contribution* added) {
+void VoxelWindowMap::trace_rays(const Vec3& origin) {
   const Vec3 from = origin * inv_res_;
   const VoxelKey o = key_of(origin);
-  const RayGrid g{grid_.lo().x(), grid_.lo().y(), grid_.lo().z(),
-                  static_cast<unsigned>(grid_.size().x()), static_cast<unsigned>(grid_.size().y()),
-                  static_cast<unsigned>(grid_.size().z()), grid_.mask().x(), grid_.mask().y(), grid_.mask().z(),
-                  grid_.table(0), grid_.table(1), grid_.table(2), cells_.data()};
-  std::vector<uint32_t>& misses = added->misses;
-  // Output through a raw cursor; the vector only grows between rays.
-  misses.resize(std::max<size_t>(misses.capacity(), 65536));
-  uint32_t* out = misses.data();
-  size_t traversed = 0, newly_observed = 0;
+  const RayGrid g{grid_.lo().x(),
+                  grid_.lo().y(),
+                  grid_.lo().z(),
+                  static_cast<unsigned>(grid_.size().x()),
+                  static_cast<unsigned>(grid_.size().y()),
+                  static_cast<unsigned>(grid_.size().z()),
+                  grid_.mask().x(),
+                  grid_.mask().y(),
+                  grid_.mask().z(),
+                  __builtin_ctz(static_cast<unsigned>(grid_.size().x())) - LocalGrid::kBrickBits,
+                  __builtin_ctz(static_cast<unsigned>(grid_.size().y())) - LocalGrid::kBrickBits,
+                  grid_.table(0),
+                  grid_.table(1),
+                  grid_.table(2),
+                  stamps_.data(),
+                  static_cast<uint8_t>(now_)};
+  const bool vector = avx512_available();
+  constexpr int kLanes = 8;
+  RaySetup batch[kLanes];
+  int batched = 0;
+  size_t batch_longest = 0;  // voxels the batch can append at most
+  if (fresh_slots_.size() < 4096) {
+    fresh_slots_.resize(4096);
+    fresh_stamps_.resize(4096);
+  }
+  FreshOut out{fresh_slots_.data(), fresh_stamps_.data()};
+  size_t visits = 0;
+  // Output through raw cursors; the buffers grow between rays or batches.
+  auto reserve = [&](size_t more) {
+    const size_t used = static_cast<size_t>(out.slot - fresh_slots_.data());
+    if (fresh_slots_.size() - used >= more) return;
+    fresh_slots_.resize(fresh_slots_.size() + std::max(fresh_slots_.size() / 2, more));
+    fresh_stamps_.resize(fresh_slots_.size());
+    out = FreshOut{fresh_slots_.data() + used, fresh_stamps_.data() + used};
+  };
+  auto flush = [&] {
+    reserve(batch_longest);
+    out = trace_rays_avx512(g, o, batch, batched, out, &visits);
+    batched = 0;
+    batch_longest = 0;
+  };
   auto trace = [&](const VoxelKey& k) {
-    const size_t longest = static_cast<size_t>((k - o).cwiseAbs().sum()) + 1;
-    if (static_cast<size_t>(misses.data() + misses.size() - out) < longest) {
-      const size_t used = out - misses.data();
-      // Grow by a quarter: the window keeps 31 of these buffers at their
-      // peak size, so doubling would nearly double the map's memory.
-      misses.resize(misses.size() + std::max(misses.size() / 4, longest));
-      out = misses.data() + used;
+    const RaySetup ray = setup_ray(from, o, k);
+    if (!vector) {
+      reserve(static_cast<size_t>(ray.steps) + 1);
+      out = trace_ray(g, o, ray, out, &visits);
+      return;
     }
-    out = trace_ray(g, from, o, k, out, &traversed, &newly_observed, kFreeMark + kMissOne, kMarkMask, kCountMask);
+    batch[batched++] = ray;
+    batch_longest += static_cast<size_t>(ray.steps) + 1;
+    if (batched == kLanes) flush();
   };
   for (const VoxelKey& k : hit_keys_) trace(k);
   for (uint64_t u : far_keys_) trace(unpack(u));
-  misses.resize(out - misses.data());
-  observed_ += newly_observed;
+  if (batched > 0) flush();
+  const size_t fresh = static_cast<size_t>(out.slot - fresh_slots_.data());
+  count_misses(fresh);
   stats_.rays = hit_keys_.size() + far_keys_.size();
-  stats_.traversed = traversed;
+  stats_.traversed = visits;
+  stats_.free_voxels = fresh;
 }
 
-void VoxelWindowMap::update_occupied(const Contribution& added, const Contribution& evicted) {
-  // A voxel can stop being occupied through any new miss or any expired hit:
-  // re-check the whole (small) occupied list.
-  size_t w = 0;
-  for (uint32_t s : occupied_) {
-    if (is_occupied(cells_[s]))
-      occupied_[w++] = s;
+void VoxelWindowMap::count_misses(size_t fresh) {
+  // touch(s, false) for each voxel the rays counted free, with the stamp it
+  // had before (the rays have already stamped it).
+  const unsigned n = history_.window();
+  const uint32_t mask = history_.mask();
+  const uint8_t now8 = static_cast<uint8_t>(now_);
+  std::vector<uint32_t>& due = expiry_[now_ % n];
+  VoxelHistory* const hist = hist_.data();
+  size_t newly_seen = 0;
+  for (size_t i = 0; i < fresh; ++i) {
+    const uint32_t s = fresh_slots_[i];
+    const uint8_t before = fresh_stamps_[i];
+    VoxelHistory h = WindowHistory::aged(hist[s], WindowHistory::age(before, now8), n, mask);
+    if (h.seen != 0)  // observed before (the listed flag implies that)
+      --last_touch_[before];
     else
-      cells_[s] &= ~kListed;
+      ++newly_seen;
+    h.seen |= 1u;
+    hist[s] = h;
+    // A miss can unlist a voxel that holds hits, and the expiry of its
+    // measurements can change it again; voxels without hits stay free.
+    if (h.hits != 0) due.push_back(s);
+    if (h.hits != 0 || WindowHistory::listed(h)) decide(s, h);
   }
-  occupied_.resize(w);
-  // It can become occupied only through a new hit or an expired miss.
-  auto consider = [&](uint32_t s) {
-    if (!(cells_[s] & kListed) && is_occupied(cells_[s])) {
-      cells_[s] |= kListed;
-      occupied_.push_back(s);
-    }
-  };
-  for (uint32_t s : added.hits) consider(s);
-  for (uint32_t s : evicted.misses) consider(s);
+  observed_ += newly_seen;
+  last_touch_[now8] += static_cast<uint32_t>(fresh);
 }
 
 std::vector<Vec3f> VoxelWindowMap::occupied_centres() const {
@@ -354,17 +388,18 @@ std::vector<Vec3f> VoxelWindowMap::occupied_centres() const {
 
 Occupancy VoxelWindowMap::state(const VoxelKey& key) const {
   if (!placed_ || !grid_.contains(key)) return Occupancy::Unknown;
-  const Cell c = cells_[grid_.slot(key)];
-  if (!(c & kCountMask)) return Occupancy::Unknown;
-  return is_occupied(c) ? Occupancy::Occupied : Occupancy::Free;
+  const VoxelHistory h = current(grid_.slot(key));
+  if (WindowHistory::observations(h) == 0) return Occupancy::Unknown;
+  return history_.occupied(h) ? Occupancy::Occupied : Occupancy::Free;
 }
 
 std::vector<std::pair<VoxelKey, Occupancy>> VoxelWindowMap::observed_voxels() const {
   std::vector<std::pair<VoxelKey, Occupancy>> out;
   out.reserve(observed_);
-  for (uint32_t s = 0; s < cells_.size(); ++s) {
-    const Cell c = cells_[s];
-    if (c & kCountMask) out.emplace_back(grid_.key(s), is_occupied(c) ? Occupancy::Occupied : Occupancy::Free);
+  for (uint32_t s = 0; s < hist_.size(); ++s) {
+    const VoxelHistory h = current(s);
+    if (WindowHistory::observations(h) > 0)
+      out.emplace_back(grid_.key(s), history_.occupied(h) ? Occupancy::Occupied : Occupancy::Free);
   }
   return out;
 }
@@ -372,9 +407,9 @@ std::vector<std::pair<VoxelKey, Occupancy>> VoxelWindowMap::observed_voxels() co
 void VoxelWindowMap::counts(const VoxelKey& key, int* hits, int* misses) const {
   *hits = *misses = 0;
   if (!placed_ || !grid_.contains(key)) return;
-  const Cell c = cells_[grid_.slot(key)];
-  *hits = hits_of(c);
-  *misses = misses_of(c);
+  const VoxelHistory h = current(grid_.slot(key));
+  *hits = WindowHistory::hits(h);
+  *misses = WindowHistory::observations(h) - *hits;
 }
 
 Box VoxelWindowMap::region() const {
@@ -385,10 +420,13 @@ Box VoxelWindowMap::region() const {
 }
 
 size_t VoxelWindowMap::memory_bytes() const {
-  auto bytes = [](const Contribution& c) { return (c.hits.capacity() + c.misses.capacity()) * sizeof(uint32_t); };
-  size_t total = cells_.capacity() * sizeof(Cell) + occupied_.capacity() * sizeof(uint32_t) + bytes(spare_);
-  for (const Contribution& c : window_) total += bytes(c);
-  total += hit_keys_.capacity() * sizeof(VoxelKey) + far_keys_.capacity() * sizeof(uint64_t);
+  size_t total = hist_.bytes() + stamps_.bytes() +
+                 occupied_.capacity() * sizeof(uint32_t) + fresh_slots_.capacity() * sizeof(uint32_t) +
+                 fresh_stamps_.capacity() +
+                 hit_keys_.capacity() * sizeof(VoxelKey) + far_keys_.capacity() * sizeof(uint64_t);
+  for (const std::vector<uint32_t>& e : expiry_) total += e.capacity() * sizeof(uint32_t);
+  // The hash map's nodes (key, value, next pointer, cached hash) and bucket array.
+  total += listed_.size() * (2 * sizeof(uint32_t) + 2 * sizeof(void*)) + listed_.bucket_count() * sizeof(void*);
   return total;
 }
 

@@ -142,6 +142,28 @@ TEST(VoxelWindow, ExpiredScansAreSubtractedExactly) {
   EXPECT_TRUE(all_counts(full) == all_counts(fresh));
 }
 
+TEST(VoxelWindow, StampsDoNotWrapIntoTheCurrentScan) {
+  // Stamps keep the low 8 bits of the scan index: a voxel last touched 256
+  // scans ago must still count as new in this scan, and as expired before.
+  VoxelWindowMap map{VoxelWindowConfig()};
+  const Vec3 o(0.1, 0.1, 1.1);
+  const std::vector<Vec3f> crate = {Vec3f(5.1f, 0.1f, 1.1f)};
+  const std::vector<Vec3f> elsewhere = {Vec3f(-3.1f, 0.1f, 1.1f)};
+  map.insert(o, crate);
+  for (int i = 0; i < 255; ++i) map.insert(o, elsewhere);
+  EXPECT_EQ(map.state_at(Vec3(5.1, 0.1, 1.1)), Occupancy::Unknown);
+  map.insert(o, crate);  // scan 257: the same low byte as scan 1
+  int h, m;
+  map.counts(map.key_of(Vec3(5.1, 0.1, 1.1)), &h, &m);
+  EXPECT_EQ(h, 1);
+  EXPECT_EQ(m, 0);
+  map.counts(map.key_of(Vec3(3.1, 0.1, 1.1)), &h, &m);
+  EXPECT_EQ(h, 0);
+  EXPECT_EQ(m, 1);
+  EXPECT_EQ(map.state_at(Vec3(5.1, 0.1, 1.1)), Occupancy::Occupied);
+  EXPECT_EQ(map.occupied_count(), 2u);  // the crate and the point elsewhere
+}
+
 TEST(VoxelWindow, CountsNeverExceedTheWindow) {
   VoxelWindowConfig cfg;
   cfg.window_scans = 5;
@@ -292,6 +314,7 @@ TEST(VoxelWindow, BadConfigNamesTheField) {
   bad([](VoxelWindowConfig& c) { c.resolution = 0.0; }, "resolution");
   bad([](VoxelWindowConfig& c) { c.window_scans = 0; }, "window_scans");
   bad([](VoxelWindowConfig& c) { c.window_scans = 300; }, "window_scans");
+  bad([](VoxelWindowConfig& c) { c.window_scans = kMaxWindowScans + 1; }, "window_scans");
   bad([](VoxelWindowConfig& c) { c.max_range = -1.0; }, "max_range");
   bad([](VoxelWindowConfig& c) { c.extent = Vec3(5000, 5000, 5000); }, "extent");
   bad([](VoxelWindowConfig& c) { c.extent = Vec3(0.1, 64, 16); }, "extent");

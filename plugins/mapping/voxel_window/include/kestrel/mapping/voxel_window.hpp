@@ -3,17 +3,24 @@
 // voxels, a 3D DDA ray is traced from the sensor origin to every retained
 // voxel, each voxel passed that is not itself retained counts once towards
 // free and every retained voxel once towards occupied. Only the last N = 30
-// scans count: each scan's contribution is kept and subtracted again when it
-// falls out of the window, so drift and moving objects leave no stale voxels.
-// The map is egocentric: a fixed-size ring-buffer box that follows the vehicle.
+// scans count, so drift and moving objects leave no stale voxels.
+//
+// The window is kept per voxel as a bit history (window_history.hpp): one
+// bit per scan for "hit" and one for "observed", aged lazily when the voxel
+// is next touched. Dropping the oldest scan therefore costs nothing per
+// voxel, and memory is fixed (9 bytes a voxel) instead of growing with the
+// scans' voxel lists. The map is egocentric: a fixed-size ring-buffer box
+// that follows the vehicle.
 //
 // Plain class, free of the plugin machinery; not thread-safe (one writer).
 #include <cstdint>
-#include <deque>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "kestrel/mapping/huge_array.hpp"
 #include "kestrel/mapping/local_grid.hpp"
+#include "kestrel/mapping/window_history.hpp"
 #include "kestrel/types.hpp"
 
 namespace kestrel {
@@ -22,7 +29,7 @@ namespace mapping {
 /// Parameters of the windowed voxel map. validate() is the one place they are checked.
 struct VoxelWindowConfig {
   double resolution = 0.25;  ///< voxel edge, m (paper: 25 cm)
-  int window_scans = 30;     ///< scans whose measurements count (paper: N = 30)
+  int window_scans = 30;     ///< scans whose measurements count (paper: N = 30), at most kMaxWindowScans
   double max_range = 50.0;   ///< beams longer than this are traced only up to it and leave no hit, m
   /// Local map size, m, per axis; rounded up to a power-of-two number of voxels.
   Vec3 extent = Vec3(64.0, 64.0, 16.0);
@@ -78,56 +85,59 @@ class VoxelWindowMap {
   /// Voxels observed by at least one scan of the window.
   size_t observed_count() const { return observed_; }
   size_t free_count() const { return observed_ - occupied_.size(); }
-  size_t window_size() const { return window_.size(); }
+  /// Scans in the window (at most window_scans).
+  size_t window_size() const { return in_window_; }
   /// The local map's box in the map frame, m.
   Box region() const;
-  /// Bytes held by the grid, the window's contributions and the occupied list.
+  /// Bytes held by the grid's histories and stamps, the expiry schedule and the occupied list.
   size_t memory_bytes() const;
   const InsertStats& last_stats() const { return stats_; }
   const VoxelWindowConfig& config() const { return cfg_; }
 
  private:
-  // One voxel's window counts, packed into one 32-bit word: hits (bits 0-7),
-  // misses (8-15), the per-scan dedup mark (16-23) and whether the voxel is in
-  // occupied_ (bit 24). Each scan adds at most one hit or one miss, so both
-  // stay <= window_scans <= 255. A word rather than a struct of bytes: byte
-  // stores may alias anything, which would make the compiler reload every
-  // local of the ray-tracing loop after each store.
-  using Cell = uint32_t;
-  static constexpr Cell kHitOne = 1u, kMissOne = 1u << 8, kHitMark = 1u << 16, kFreeMark = 2u << 16,
-                        kMarkMask = 0xffu << 16, kListed = 1u << 24, kCountMask = 0xffffu;
-  static int hits_of(Cell c) { return static_cast<int>(c & 0xffu); }
-  static int misses_of(Cell c) { return static_cast<int>((c >> 8) & 0xffu); }
-  // What one scan added: the slots it counted as hit and as free.
-  struct Contribution {
-    std::vector<uint32_t> hits;
-    std::vector<uint32_t> misses;
-  };
-
   void validate_scan(const Vec3& origin, const std::vector<Vec3f>& points) const;
   void follow(const VoxelKey& vehicle);
   void shift_to(const VoxelKey& new_lo);
-  void evict_oldest(Contribution* evicted);
-  void bin_points(const Vec3& origin, const std::vector<Vec3f>& points, Contribution* c);
-  void trace_rays(const Vec3& origin, Contribution* c);
-  void update_occupied(const Contribution& added, const Contribution& evicted);
-  bool is_occupied(Cell c) const {
-    const int h = hits_of(c);
-    return h >= cfg_.min_hits && h >= cfg_.occupied_ratio * (h + misses_of(c));
-  }
+  void clear_all();
+  void expire_oldest();
+  void refresh_stale_stamps();
+  void bin_points(const Vec3& origin, const std::vector<Vec3f>& points);
+  void trace_rays(const Vec3& origin);
+  void count_misses(size_t fresh);
+  /// History of slot s aged to the current scan.
+  VoxelHistory current(uint32_t s) const { return history_.aged(hist_[s], history_.age(stamps_[s], now_)); }
+  /// Counts the current scan's measurement (hit or miss) into slot s, which this scan has not touched yet.
+  void touch(uint32_t s, bool hit);
+  /// Re-decides slot s from its current history and keeps occupied_ in step.
+  void decide(uint32_t s, VoxelHistory h);
+  void list(uint32_t s);
+  void unlist(uint32_t s);
 
   VoxelWindowConfig cfg_;
   double inv_res_;
   LocalGrid grid_;
+  WindowHistory history_;
   bool placed_ = false;
-  std::vector<Cell> cells_;
-  std::deque<Contribution> window_;
-  Contribution spare_;             // buffers recycled from the evicted scan
-  std::vector<uint32_t> occupied_;  // slots of occupied voxels
+  uint32_t now_ = 0;       // index of the current scan; stamps hold its low 8 bits
+  size_t in_window_ = 0;   // scans in the window
+  HugeArray<VoxelHistory> hist_;  // per slot
+  HugeArray<uint8_t> stamps_;     // per slot: low 8 bits of the scan that last touched it
+  size_t sweep_next_ = 0;         // next slot refresh_stale_stamps() looks at
+  // expiry_[t % N]: slots whose measurement of scan t matters once it expires
+  // (the voxel held a hit then, or got its first hit later); they are
+  // re-decided when scan t leaves the window, the only moment an untouched
+  // voxel's decision can change.
+  std::vector<std::vector<uint32_t>> expiry_;
+  // last_touch_[b]: observed voxels whose newest measurement is the scan with low bits b.
+  uint32_t last_touch_[256] = {};
+  std::vector<uint32_t> occupied_;                 // slots of occupied voxels
+  std::unordered_map<uint32_t, uint32_t> listed_;  // slot -> its index in occupied_
   size_t observed_ = 0;
   // Per-insert scratch, kept to avoid reallocating every scan.
   std::vector<VoxelKey> hit_keys_;
   std::vector<uint64_t> far_keys_;
+  std::vector<uint32_t> fresh_slots_;  // voxels the rays counted free this scan ...
+  std::vector<uint8_t> fresh_stamps_;  // ... and their stamps before
   InsertStats stats_;
 };
 

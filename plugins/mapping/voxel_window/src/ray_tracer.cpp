@@ -1,0 +1,78 @@
+#include "ray_tracer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kestrel {
+namespace mapping {
+
+RaySetup setup_ray(const Vec3& from, const VoxelKey& o, const VoxelKey& k) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  RaySetup r;
+  r.steps = 0;
+  for (int a = 0; a < 3; ++a) {
+    const int diff = k[a] - o[a];
+    r.rem[a] = std::abs(diff);
+    r.steps += r.rem[a];
+    r.step[a] = diff > 0 ? 1 : -1;
+    const double ad = std::max(std::abs(k[a] + 0.5 - from[a]), 1e-12);
+    r.t[a] = diff == 0 ? kInf : (diff > 0 ? (o[a] + 1.0 - from[a]) : (from[a] - o[a])) / ad;
+    r.dt[a] = 1.0 / ad;
+  }
+  return r;
+}
+
+FreshOut trace_ray(const RayGrid& g, const VoxelKey& o, const RaySetup& ray, FreshOut out, size_t* visits) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  int x = o.x(), y = o.y(), z = o.z();
+  double tx = ray.t[0], ty = ray.t[1], tz = ray.t[2];
+  int rx = ray.rem[0], ry = ray.rem[1], rz = ray.rem[2];
+  const int steps = ray.steps;
+  const int sx = ray.step[0], sy = ray.step[1], sz = ray.step[2];
+  const double dtx = ray.dt[0], dty = ray.dt[1], dtz = ray.dt[2];
+  const int lx = g.lx, ly = g.ly, lz = g.lz;
+  const unsigned nx = g.nx, ny = g.ny, nz = g.nz;
+  const int mx = g.mx, my = g.my, mz = g.mz;
+  const uint32_t* const tabx = g.tabx;
+  const uint32_t* const taby = g.taby;
+  const uint32_t* const tabz = g.tabz;
+  uint8_t* const stamps = g.stamps;
+  const uint8_t now8 = g.now8;
+  uint32_t* out_slot = out.slot;
+  uint8_t* out_stamp = out.old_stamp;
+  size_t n = 0;
+  for (int i = 0; i < steps; ++i) {
+    if (i > 0) {
+      // Branch-free axis choice, as in dda_traverse.
+      const bool bx = tx <= ty && tx <= tz;
+      const bool by = !bx && ty <= tz;
+      const bool bz = !bx && !by;
+      x += bx ? sx : 0;
+      y += by ? sy : 0;
+      z += bz ? sz : 0;
+      rx -= bx;
+      ry -= by;
+      rz -= bz;
+      tx = bx ? (rx ? tx + dtx : kInf) : tx;
+      ty = by ? (ry ? ty + dty : kInf) : ty;
+      tz = bz ? (rz ? tz + dtz : kInf) : tz;
+    }
+    // The box is convex: once a ray leaves it, it never comes back.
+    if ((static_cast<unsigned>(x - lx) >= nx) | (static_cast<unsigned>(y - ly) >= ny) |
+        (static_cast<unsigned>(z - lz) >= nz))
+      break;
+    ++n;
+    const uint32_t s = tabx[x & mx] | taby[y & my] | tabz[z & mz];
+    const uint8_t stamp = stamps[s];
+    if (stamp == now8) continue;  // retained in this scan, or already counted free
+    stamps[s] = now8;
+    *out_slot++ = s;
+    *out_stamp++ = stamp;
+  }
+  *visits += n;
+  return FreshOut{out_slot, out_stamp};
+}
+
+}  // namespace mapping
+}  // namespace kestrel
