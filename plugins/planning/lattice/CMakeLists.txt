@@ -5,6 +5,7 @@ add_library(kestrel_lattice_core STATIC
   src/heuristic_1d.cpp
   src/primitive.cpp
   src/primitive_checker.cpp
+  src/clearance_heuristic.cpp
   src/lattice_search.cpp
   src/lattice_planner.cpp
 )
@@ -18,7 +19,8 @@ kestrel_warnings(kestrel_lattice_core)
 kestrel_add_plugin(lattice planning SOURCES lattice_plugin.cpp LIBS kestrel_lattice_core)
 
 kestrel_add_gtest(lattice_test
-  SOURCES test/heuristic_test.cpp test/primitive_test.cpp test/planner_test.cpp test/worlds_test.cpp
+  SOURCES test/heuristic_test.cpp test/clearance_heuristic_test.cpp test/primitive_test.cpp test/planner_test.cpp
+          test/worlds_test.cpp
   LIBS kestrel_lattice_core Kestrel::framework)
 if(TARGET lattice_test)
   target_include_directories(lattice_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)

@@ -30,6 +30,12 @@ kestrel::ParamSchema lattice_schema() {
       .add_double("obstacle_weight", d.obstacle_weight, "1/s", 0.0, 1e6, "obstacle cost per second at d_min")
       .add_double("margin_cost", d.margin_cost, "1/s", 0.0, 1e9, "cost per second inside d_min (leaving a start in the margin)")
       .add_double("sample_spacing", d.sample_spacing, "m", 0.005, 1.0, "path length between collision samples (<= resolution)")
+      .add_bool("obstacle_heuristic", d.obstacle_heuristic,
+                "combine the 1D heuristic with a grid cost-to-go around obstacles (max of both lower bounds)")
+      .add_double("obstacle_heuristic_radius", d.obstacle_heuristic_radius, "m", 1.0, 1e4,
+                  "the obstacle-aware grid covers the geofence within this distance of the goal")
+      .add_double("heuristic_weight", d.heuristic_weight, "", 1.0, 10.0,
+                  "weighted A*: f = g + w h (1: optimal on the uniform lattice; ~1.2 crosses obstacle-cost plateaus fast)")
       .add_int("heuristic_range_cells", d.heuristic_range_cells, "", 16, 100000, "1D heuristic table half-width in finest cells")
       .add_int("max_nodes", d.max_nodes, "", 1000, 1e8, "memory guard: maximum generated lattice states per plan");
   return s;
@@ -55,6 +61,9 @@ class LatticePlugin final : public kestrel::Planner {
     c.obstacle_weight = p.get_double("obstacle_weight");
     c.margin_cost = p.get_double("margin_cost");
     c.sample_spacing = p.get_double("sample_spacing");
+    c.obstacle_heuristic = p.get_bool("obstacle_heuristic");
+    c.obstacle_heuristic_radius = p.get_double("obstacle_heuristic_radius");
+    c.heuristic_weight = p.get_double("heuristic_weight");
     c.heuristic_range_cells = static_cast<int>(p.get_int("heuristic_range_cells"));
     c.max_nodes = static_cast<long>(p.get_int("max_nodes"));
     planner_ = std::make_unique<kestrel::lattice::LatticePlanner>(c);  // validates, precomputes the heuristic

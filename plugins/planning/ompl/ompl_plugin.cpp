@@ -22,6 +22,7 @@ kestrel::ParamSchema ompl_schema() {
       .add_double("simplify_fraction", d.simplify_fraction, "", 0.0, 0.9, "share of the budget for path simplification")
       .add_double("goal_tolerance", d.goal_tolerance, "", 0.01, 5.0, "kinodynamic: |p - goal| [m] + |v| [m/s] accepted")
       .add_double("propagation_step", d.propagation_step, "s", 0.01, 0.25, "kinodynamic: propagation and checking step")
+      .add_double("time_limit", d.time_limit, "s", 0.0, 1e4, "cap on each plan's compute time (0: the request's budget)")
       .add_int("seed", 1, "", 0, 4294967295.0, "OMPL random seed (xor the run's seed)");
   return s;
 }
@@ -39,6 +40,7 @@ class OmplPlugin final : public kestrel::Planner {
     c.simplify_fraction = p.get_double("simplify_fraction");
     c.goal_tolerance = p.get_double("goal_tolerance");
     c.propagation_step = p.get_double("propagation_step");
+    c.time_limit = p.get_double("time_limit");
     c.seed = static_cast<uint32_t>(static_cast<uint64_t>(p.get_int("seed")) ^ ctx.seed());
     if (c.seed == 0) c.seed = 1;
     planner_ = std::make_unique<kestrel::ompl_planning::OmplPlanner>(c);

@@ -31,6 +31,10 @@ void LatticeConfig::validate() const {
   require(positive(sample_spacing) && sample_spacing <= resolution(),
           "sample_spacing must be in (0, resolution] so no voxel is skipped, got " + std::to_string(sample_spacing));
   require(heuristic_range_cells >= 16 && heuristic_range_cells <= 100000, "heuristic_range_cells must be in [16, 100000]");
+  require(std::isfinite(obstacle_heuristic_radius) && obstacle_heuristic_radius >= 1.0,
+          "obstacle_heuristic_radius must be >= 1 m");
+  require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0 && heuristic_weight <= 10.0,
+          "heuristic_weight must be in [1, 10], got " + std::to_string(heuristic_weight));
   require(max_nodes >= 1000, "max_nodes must be >= 1000");
 }
 

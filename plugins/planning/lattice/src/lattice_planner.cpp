@@ -10,6 +10,9 @@
 namespace kestrel::lattice {
 namespace {
 
+// Chebyshev distance [m] from the goal within which a direct move to rest on it is tried first.
+constexpr double kDirectGoalRange = 1.0;
+
 const LatticeConfig& validated(const LatticeConfig& cfg) {
   cfg.validate();
   return cfg;
@@ -48,6 +51,27 @@ const char* to_string(LatticeStatus s) {
 LatticePlanner::LatticePlanner(const LatticeConfig& cfg)
     : cfg_(validated(cfg)), levels_(cfg_) {
   for (int l = 0; l < levels_.count(); ++l) heuristics_.emplace_back(cfg_, levels_.level(l));
+  // A state is accepted at rest within its own grid step of the goal; the coarsest is the widest.
+  goal_window_ = levels_.level(levels_.count() - 1).pos_step * levels_.r0() + 1e-6;
+}
+
+std::shared_ptr<const ClearanceHeuristic> LatticePlanner::grid_for(const LatticeRequest& req) const {
+  GridKey key;
+  key.map = req.map;
+  key.centres = req.map->centres().data();
+  key.count = req.map->centres().size();
+  key.stamp = req.map->stamp();
+  key.goal = req.goal;
+  key.lo = req.bounds.min;
+  key.hi = req.bounds.max;
+  std::lock_guard<std::mutex> lock(grid_mu_);
+  if (!grid_ || !(key == grid_key_)) {
+    constexpr long kMaxCells = 4000000;  // 16 MB of distances: bounded memory and build time
+    grid_ = std::make_shared<const ClearanceHeuristic>(*req.map, req.bounds, req.goal, goal_window_, cfg_.d_min,
+                                                       cfg_.v_max, cfg_.rho, cfg_.obstacle_heuristic_radius, kMaxCells);
+    grid_key_ = key;
+  }
+  return grid_;
 }
 
 LatticeResult LatticePlanner::plan(const LatticeRequest& req) const {
@@ -81,10 +105,34 @@ LatticeResult LatticePlanner::plan(const LatticeRequest& req) const {
   const double d_start = req.map->distance(req.start_position);
   res.started_in_margin = d_start < checker.d_valid();
 
+  // Close to the goal a single two-piece move to rest on it is the plan: the
+  // lattice, whose boundary primitives last 2 tau, would keep the end of every
+  // replanned trajectory more than a replanning period away.
+  if ((req.goal - req.start_position).cwiseAbs().maxCoeff() <= kDirectGoalRange) {
+    Primitive direct;
+    if (two_piece_to_rest(req.start_position, req.start_velocity, req.goal, cfg_.u_max, cfg_.v_max,
+                          cfg_.velocity_limit == VelocityLimit::Euclidean, 4.0 * cfg_.tau, &direct)) {
+      const PrimitiveCheck chk = checker.check(direct, res.started_in_margin, d_start);
+      if (chk.valid && !chk.in_margin) {
+        res.trajectory = Trajectory(req.start_time);
+        for (int i = 0; i < direct.count; ++i) res.trajectory.append(direct.seg[static_cast<size_t>(i)]);
+        res.cost = direct.control + cfg_.rho * direct.duration + chk.cost;
+        res.goal_connected = true;
+        res.distance_queries = checker.queries();
+        return finish(LatticeStatus::Exact, "");
+      }
+    }
+  }
+
+  std::shared_ptr<const ClearanceHeuristic> grid;
+  // From inside the margin the first samples may lie in blocked cells; the bound assumes valid samples.
+  if (cfg_.obstacle_heuristic && !res.started_in_margin) grid = grid_for(req);
+  res.grid_bound = grid && grid->usable();
+
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(req.time_budget));
   LatticeSearch search(cfg_, levels_, heuristics_, checker, req.start_position, req.start_velocity, req.goal, d_start,
-                       deadline);
+                       deadline, res.grid_bound ? grid.get() : nullptr);
   const SearchOutcome outcome = search.run();
   res.expansions = search.expansions();
   res.generated = search.generated();
@@ -102,8 +150,18 @@ LatticeResult LatticePlanner::plan(const LatticeRequest& req) const {
                         : outcome == SearchOutcome::OutOfTime ? "time budget exceeded"
                                                                : "node limit exceeded";
     if (end < 0) {
-      return finish(outcome == SearchOutcome::Exhausted ? LatticeStatus::NoSolution : LatticeStatus::Timeout,
-                    std::string(cause) + "; no safe partial trajectory");
+      // Nothing checked reached rest: stop in place, so the vehicle always has something to fly.
+      const Primitive stop = brake_to_rest(req.start_position, req.start_velocity, cfg_.u_max);
+      const PrimitiveCheck chk = checker.check(stop, res.started_in_margin, d_start);
+      res.trajectory = req.start_velocity.norm() < 1e-9 ? hold(req.start_time, req.start_position, cfg_.tau)
+                                                        : Trajectory(req.start_time);
+      if (req.start_velocity.norm() >= 1e-9)
+        for (int i = 0; i < stop.count; ++i) res.trajectory.append(stop.seg[static_cast<size_t>(i)]);
+      res.cost = stop.control + cfg_.rho * stop.duration + chk.cost;
+      res.distance_queries = checker.queries();
+      return finish(LatticeStatus::Approximate,
+                    std::string(cause) + "; stopping in place" +
+                        (chk.valid ? "" : " (the braking path comes closer than d_min to an obstacle)"));
     }
     status = LatticeStatus::Approximate;
     why = std::string(cause) + "; best partial trajectory ends at rest " +

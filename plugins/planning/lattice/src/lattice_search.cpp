@@ -19,8 +19,9 @@ Primitive lattice_primitive(const Vec3& p0, const Vec3& v0, const Vec3& p1, cons
 
 LatticeSearch::LatticeSearch(const LatticeConfig& cfg, const LatticeLevels& levels, const std::vector<Heuristic1D>& h,
                              const PrimitiveChecker& checker, const Vec3& origin, const Vec3& start_velocity,
-                             const Vec3& goal, double start_distance, std::chrono::steady_clock::time_point deadline)
-    : cfg_(cfg), levels_(levels), h1d_(h), checker_(checker), origin_(origin), v_start_(start_velocity),
+                             const Vec3& goal, double start_distance, std::chrono::steady_clock::time_point deadline,
+                             const ClearanceHeuristic* grid)
+    : cfg_(cfg), levels_(levels), h1d_(h), checker_(checker), grid_(grid), origin_(origin), v_start_(start_velocity),
       goal_pos_(goal), deadline_(deadline) {
   goal_cells_ = (goal - origin) / levels.r0();
   // A lattice state at rest satisfies a parity rule (position + velocity index
@@ -64,8 +65,10 @@ double LatticeSearch::heuristic(const Cell& c, const VelIdx& v, int level) const
   VelIdx vl;
   for (int i = 0; i < 3; ++i) vl[i] = static_cast<int>(std::lround(static_cast<double>(v[i]) / L.vel_step));
   const double step = L.pos_step;
-  return h1d_[static_cast<size_t>(level)].estimate((c.cast<double>() - goal_cells_) / step,
-                                                   std::max(1.0, goal_tol_cells_ / step), vl);
+  const double h1 = h1d_[static_cast<size_t>(level)].estimate((c.cast<double>() - goal_cells_) / step,
+                                                              std::max(1.0, goal_tol_cells_ / step), vl);
+  // Both are lower bounds of the cost-to-go, so is their maximum.
+  return cfg_.heuristic_weight * (grid_ ? std::max(h1, grid_->at(position(c))) : h1);
 }
 
 bool LatticeSearch::is_goal(const SearchNode& n) const {
@@ -126,7 +129,7 @@ void LatticeSearch::push_edge(int32_t parent, const Cell& cell, const VelIdx& ve
   const double g = nodes_[static_cast<size_t>(parent)].g + prim_cost;
   // No pruning against other pending edges into this state: the cheapest may
   // still fail its lazy check, and then the next one must be there.
-  if (s.closed) return;
+  if (s.closed || !std::isfinite(s.h)) return;  // infinite h: no valid path from there reaches the goal
   PendingEdge e;
   e.parent = parent;
   e.child = n;

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "kestrel/lattice/clearance_heuristic.hpp"
 #include "kestrel/lattice/heuristic_1d.hpp"
 #include "kestrel/lattice/lattice_levels.hpp"
 #include "kestrel/lattice/primitive.hpp"
@@ -48,7 +49,8 @@ class LatticeSearch {
  public:
   LatticeSearch(const LatticeConfig& cfg, const LatticeLevels& levels, const std::vector<Heuristic1D>& h,
                 const PrimitiveChecker& checker, const Vec3& origin, const Vec3& start_velocity, const Vec3& goal,
-                double start_distance, std::chrono::steady_clock::time_point deadline);
+                double start_distance, std::chrono::steady_clock::time_point deadline,
+                const ClearanceHeuristic* grid = nullptr);
 
   SearchOutcome run();
 
@@ -91,6 +93,7 @@ class LatticeSearch {
   const LatticeLevels& levels_;
   const std::vector<Heuristic1D>& h1d_;  ///< one table per level
   const PrimitiveChecker& checker_;
+  const ClearanceHeuristic* grid_;  ///< obstacle-aware lower bound, or null
   Vec3 origin_, v_start_, goal_pos_;
   Eigen::Vector3d goal_cells_;
   double goal_tol_cells_ = 0.5;

@@ -1,5 +1,6 @@
 #include "kestrel/lattice/primitive.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace kestrel::lattice {
@@ -39,6 +40,30 @@ Primitive two_piece_primitive(const Vec3& p0, const Vec3& v0, const Vec3& p1, co
   s.u = a2;
   p.push(s);
   return p;
+}
+
+bool two_piece_to_rest(const Vec3& p0, const Vec3& v0, const Vec3& p1, double u_max, double v_max, bool euclidean,
+                       double t_max, Primitive* out) {
+  constexpr double kStep = 0.05, kEps = 1e-9;
+  for (double T = kStep; T <= t_max + kEps; T += kStep) {
+    Vec3 a1, a2;
+    bool ok = true;
+    for (int i = 0; i < 3 && ok; ++i) {
+      two_piece(p0[i], v0[i], p1[i], 0.0, T, &a1[i], &a2[i]);
+      ok = std::abs(a1[i]) <= u_max + kEps && std::abs(a2[i]) <= u_max + kEps &&
+           std::abs(v0[i] + 0.5 * T * a1[i]) <= std::max(v_max, std::abs(v0[i])) + kEps;
+    }
+    if (ok && euclidean && (v0 + 0.5 * T * a1).norm() > std::max(v_max, v0.norm()) + kEps) ok = false;
+    if (!ok) continue;
+    *out = two_piece_primitive(p0, v0, p1, Vec3::Zero(), T);
+    return true;
+  }
+  return false;
+}
+
+Primitive brake_to_rest(const Vec3& p0, const Vec3& v0, double u_max) {
+  const double T = std::max(v0.cwiseAbs().maxCoeff() / u_max, 1e-3);
+  return constant_acceleration(p0, v0, -v0 / T, T);
 }
 
 Primitive rest_to_rest(const Vec3& p0, const Vec3& delta, double u_max, double v_max) {

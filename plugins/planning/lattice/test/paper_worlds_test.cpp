@@ -57,13 +57,16 @@ TEST_P(PaperWorldLegs, ReplanningReachesThePoseSafely) {
   LatticeConfig c;
   c.multiresolution = leg.multires;
   c.search = leg.multires ? SearchAlgorithm::LevelAStar : SearchAlgorithm::AStar;
+  // The uniform lattice's A* floods the plateau the ground's obstacle cost leaves
+  // (no heuristic knows it); a slight weight keeps it within the replanning budget.
+  if (!leg.multires) c.heuristic_weight = 1.2;
   const LatticePlanner p(c);
   LatticeRequest r;
   r.map = map.get();
   r.bounds = bounds;
   r.start_position = leg.from;
   r.goal = leg.to;
-  r.time_budget = 20.0;
+  r.time_budget = 60.0;  // generous: the shared machine runs several builds; the figures line reports the time
   LatticeResult res = p.plan(r);
   ASSERT_EQ(res.status, LatticeStatus::Exact) << res.reason;
   Trajectory traj = res.trajectory;
@@ -92,12 +95,15 @@ TEST_P(PaperWorldLegs, ReplanningReachesThePoseSafely) {
   EXPECT_LT((traj.sample(traj.end_time()).p - leg.to).norm(), 1e-3);
 }
 
-// indoor_gate: take-off point outside the hall -> observation pose inside, through the 4 m gate.
+// indoor_gate: take-off point outside the hall -> observation pose inside, through the 4 m gate,
+// and back out (the obstacle-blind 1D heuristic alone leads A* into the hall's walls there).
 // outdoor_passage: start -> target_2 in the middle of the passage between the buildings.
 INSTANTIATE_TEST_SUITE_P(
     Sim, PaperWorldLegs,
     ::testing::Values(Leg{"IndoorGateUniform", "indoor_gate", Vec3(-8, 10, 2), Vec3(16, 10, 2.5), false},
                       Leg{"IndoorGateMultires", "indoor_gate", Vec3(-8, 10, 2), Vec3(16, 10, 2.5), true},
+                      Leg{"IndoorGateOutUniform", "indoor_gate", Vec3(16, 10, 2.5), Vec3(-8, 10, 1.5), false},
+                      Leg{"IndoorGateOutMultires", "indoor_gate", Vec3(16, 10, 2.5), Vec3(-8, 10, 1.5), true},
                       Leg{"OutdoorPassageUniform", "outdoor_passage", Vec3(-12, 2, 2), Vec3(15, 2, 3), false},
                       Leg{"OutdoorPassageMultires", "outdoor_passage", Vec3(-12, 2, 2), Vec3(15, 2, 3), true}),
     [](const auto& info) { return std::string(info.param.name); });

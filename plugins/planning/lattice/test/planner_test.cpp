@@ -172,12 +172,36 @@ TEST_P(BothLattices, UnreachableGoalInOpenSpaceTerminatesWithASafePartial) {
   const LatticePlanner p(cfg());
   const LatticeRequest r = request(*map, Vec3(-4, 0, 3), goal, 0.2);
   const LatticeResult res = p.plan(r);  // must terminate: the open lattice is unbounded
-  ASSERT_TRUE(res.status == LatticeStatus::Approximate || res.status == LatticeStatus::Timeout) << to_string(res.status);
+  ASSERT_EQ(res.status, LatticeStatus::Approximate) << to_string(res.status);
   EXPECT_LT(res.plan_time_s, 5.0);  // loose: 25x the budget
-  if (res.status == LatticeStatus::Approximate) {
-    EXPECT_EQ(check_trajectory(res.trajectory, limits(p.config()), *map, &r.start_position), "");
-    EXPECT_FALSE(res.reason.empty());
-  }
+  EXPECT_EQ(check_trajectory(res.trajectory, limits(p.config()), *map, &r.start_position), "");
+  EXPECT_FALSE(res.reason.empty());
+}
+
+TEST_P(BothLattices, BudgetOverrunStillLeavesAFlyableStop) {
+  // A moving, off-lattice start and a budget far too small for the 60 m flight:
+  // the result is checked, starts at the start state and ends at rest.
+  const auto map = planning_test::city_world(3, 30, 64.0);
+  const LatticePlanner p(cfg());
+  LatticeRequest r = request(*map, Vec3(0, 0, 2), Vec3(28, 26, 2), 1e-5);
+  r.start_velocity = Vec3(0.7, -0.3, 0.1);
+  const LatticeResult res = p.plan(r);
+  ASSERT_EQ(res.status, LatticeStatus::Approximate) << res.reason;
+  EXPECT_EQ(check_trajectory(res.trajectory, limits(p.config()), *map, &r.start_position, &r.start_velocity), "");
+}
+
+TEST_P(BothLattices, ReplanningNextToTheGoalEndsThere) {
+  // Within a metre of the goal a single move to rest on it is the plan (the
+  // lattice's boundary primitives alone last 2 tau).
+  const LatticePlanner p(cfg());
+  const auto map = make_empty_obstacle_map();
+  LatticeRequest r = request(*map, Vec3(0.4, 0.1, 2), Vec3(0.9, 0.3, 2.2));
+  r.start_velocity = Vec3(0.3, 0.1, 0.0);
+  const LatticeResult res = p.plan(r);
+  ASSERT_EQ(res.status, LatticeStatus::Exact) << res.reason;
+  EXPECT_LT((res.trajectory.sample(res.trajectory.end_time()).p - r.goal).norm(), 1e-9);
+  EXPECT_LE(res.trajectory.duration(), 2.0 * p.config().tau);
+  EXPECT_EQ(check_trajectory(res.trajectory, limits(p.config()), *map, &r.start_position, &r.start_velocity), "");
 }
 
 TEST_P(BothLattices, EuclideanVelocityLimitHolds) {

@@ -1,5 +1,6 @@
 #include "kestrel/ompl_planning/ompl_planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -53,6 +54,7 @@ void OmplConfig::validate() const {
   req(bounds_margin > 0.0, "bounds_margin must be > 0");
   req(simplify_fraction >= 0.0 && simplify_fraction < 1.0, "simplify_fraction must be in [0, 1)");
   req(goal_tolerance > 0.0, "goal_tolerance must be > 0");
+  req(std::isfinite(time_limit) && time_limit >= 0.0, "time_limit must be >= 0 (0: the request's budget)");
   req(propagation_step > 0.0 && propagation_step * v_max <= 0.25, "propagation_step * v_max must be <= 0.25 m");
 }
 
@@ -80,7 +82,10 @@ OmplResult OmplPlanner::plan(const OmplRequest& req) const {
     s << "goal is " << dg << " m from an obstacle, inside d_min = " << cfg_.d_min << " m";
     return finish(OmplStatus::InvalidGoal, s.str());
   }
-  detail::Outcome o = kinodynamic(cfg_.algorithm) ? detail::plan_kinodynamic(cfg_, req) : detail::plan_geometric(cfg_, req);
+  OmplRequest capped = req;
+  if (cfg_.time_limit > 0.0) capped.time_budget = std::min(req.time_budget, cfg_.time_limit);
+  detail::Outcome o =
+      kinodynamic(cfg_.algorithm) ? detail::plan_kinodynamic(cfg_, capped) : detail::plan_geometric(cfg_, capped);
   res.trajectory = std::move(o.trajectory);
   res.iterations = o.iterations;
   res.path_length = o.path_length;

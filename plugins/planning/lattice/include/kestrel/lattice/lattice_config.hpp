@@ -34,6 +34,15 @@ struct LatticeConfig {
   double margin_cost = 1000.0;    ///< cost per second spent inside d_min (only allowed leaving a start in the margin)
   double sample_spacing = 0.1;    ///< maximum path length between two collision samples [m]
 
+  /// Combine the 1D heuristic with the obstacle-aware grid bound (clearance_heuristic.hpp).
+  bool obstacle_heuristic = true;
+  double obstacle_heuristic_radius = 80.0;  ///< the grid covers the geofence within this of the goal [m]
+
+  /// Weighted A*: f = g + w h. 1 keeps the (uniform lattice's) optimality; a
+  /// little above 1 lets the search through the plateaus the obstacle costs
+  /// leave (the heuristic knows none of them), at most w times the optimal cost.
+  double heuristic_weight = 1.0;
+
   int heuristic_range_cells = 512;  ///< 1D heuristic table covers +-this many finest cells (linear beyond)
   long max_nodes = 4000000;         ///< memory guard: stop the search beyond this many generated states
 

@@ -3,9 +3,11 @@
 // multiresolution state lattice unrolled from the start state, with the 1D
 // heuristic and k-d tree obstacle costs. Free of the plugin machinery.
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#include "kestrel/lattice/clearance_heuristic.hpp"
 #include "kestrel/lattice/heuristic_1d.hpp"
 #include "kestrel/lattice/lattice_config.hpp"
 #include "kestrel/lattice/lattice_levels.hpp"
@@ -38,6 +40,7 @@ struct LatticeResult {
   int64_t distance_queries = 0;
   bool started_in_margin = false;
   bool goal_connected = false;  ///< the final rest-to-rest move onto the exact goal was appended
+  bool grid_bound = false;      ///< the obstacle-aware bound was part of the heuristic
 };
 
 class LatticePlanner {
@@ -46,7 +49,9 @@ class LatticePlanner {
   explicit LatticePlanner(const LatticeConfig& cfg);
 
   /// Never throws for a bad request: returns InvalidStart / InvalidGoal with a reason.
-  /// Const and free of shared mutable state: several plans may run concurrently.
+  /// A budget overrun or an unreachable goal still returns a flyable trajectory
+  /// (Approximate): the best checked partial path to rest, else a stop in place.
+  /// Several plans may run concurrently (the grid-bound cache is locked).
   LatticeResult plan(const LatticeRequest& req) const;
 
   const LatticeConfig& config() const { return cfg_; }
@@ -57,9 +62,29 @@ class LatticePlanner {
   const std::vector<Heuristic1D>& level_heuristics() const { return heuristics_; }
 
  private:
+  /// The obstacle-aware bound for this map and goal; rebuilt only when either
+  /// changes, so replanning towards one goal on one map pays for it once.
+  std::shared_ptr<const ClearanceHeuristic> grid_for(const LatticeRequest& req) const;
+
   LatticeConfig cfg_;
   LatticeLevels levels_;
   std::vector<Heuristic1D> heuristics_;
+  double goal_window_ = 0.0;  ///< Chebyshev half-width [m] within which the search may accept the goal
+
+  struct GridKey {
+    const ObstacleMap* map = nullptr;
+    const void* centres = nullptr;
+    size_t count = 0;
+    double stamp = 0.0;
+    Vec3 goal = Vec3::Zero(), lo = Vec3::Zero(), hi = Vec3::Zero();
+    bool operator==(const GridKey& o) const {
+      return map == o.map && centres == o.centres && count == o.count && stamp == o.stamp && goal == o.goal &&
+             lo == o.lo && hi == o.hi;
+    }
+  };
+  mutable std::mutex grid_mu_;
+  mutable GridKey grid_key_;
+  mutable std::shared_ptr<const ClearanceHeuristic> grid_;
 };
 
 }  // namespace kestrel::lattice

@@ -33,6 +33,15 @@ void two_piece(double p0, double v0, double p1, double v1, double T, double* a1,
 /// Two synchronised half-segments from (p0, v0) to (p1, v1) over T (two_piece per axis).
 Primitive two_piece_primitive(const Vec3& p0, const Vec3& v0, const Vec3& p1, const Vec3& v1, double T);
 
+/// Shortest two-piece primitive (durations on a 50 ms grid up to t_max) from
+/// (p0, v0) to rest at p1 with |u_i| <= u_max and every axis' speed within
+/// max(v_max, |v0_i|) (the norm too when `euclidean`). False if none exists.
+bool two_piece_to_rest(const Vec3& p0, const Vec3& v0, const Vec3& p1, double u_max, double v_max, bool euclidean,
+                       double t_max, Primitive* out);
+
+/// Braking to rest from (p0, v0): every axis stops together, the fastest at u_max.
+Primitive brake_to_rest(const Vec3& p0, const Vec3& v0, double u_max);
+
 /// Rest-to-rest move by `delta` with the shortest common duration that keeps
 /// |u| <= u_max and |v| <= v_max on every axis (bang-bang, two halves).
 Primitive rest_to_rest(const Vec3& p0, const Vec3& delta, double u_max, double v_max);

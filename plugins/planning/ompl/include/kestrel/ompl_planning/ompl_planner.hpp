@@ -29,6 +29,10 @@ struct OmplConfig {
   double goal_tolerance = 1.0;    ///< kinodynamic: |p - goal| + |v| accepted as reaching the goal
   double propagation_step = 0.1;  ///< kinodynamic: integration / checking step [s]
   uint32_t seed = 1;              ///< OMPL's RNG seed (deterministic runs)
+  /// Caps each plan's compute time below the request's budget [s] (0: the budget).
+  /// The asymptotically optimal planners use all the time they get, so an A/B
+  /// run can grant them a fixed multiple of another planner's time.
+  double time_limit = 0.0;
   void validate() const;          ///< throws std::invalid_argument naming the field
 };
 
