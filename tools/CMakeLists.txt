@@ -1,2 +1,4 @@
+# Scan and pose files for the offline commands.
+add_subdirectory(scanio)
 # The kestrel command line.
 add_subdirectory(kestrel)

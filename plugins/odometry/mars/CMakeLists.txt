@@ -1,19 +1,15 @@
 # plugins/odometry/mars: MARS surfel LiDAR odometry (the paper's method), plus
 # small libraries shared with the gicp baseline and the offline tools:
 #   kestrel_odom_common  input checks every odometry plugin applies
-#   kestrel_odom_eval    TUM pose files, ATE (Umeyama SE(3)) and RPE as evo computes them
 #   kestrel_odom_synth   synthetic spinning-LiDAR sweeps of box worlds (tests, benchmarks)
+# kestrel_odom_eval (pose files, ATE and RPE as evo computes them) lives in
+# tools/scanio: the kestrel CLI needs it whether or not this folder is built.
 set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/include)
 
 add_library(kestrel_odom_common STATIC common/scan_checks.cpp common/degeneracy.cpp)
 target_include_directories(kestrel_odom_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common ${_kestrel_inc})
 target_link_libraries(kestrel_odom_common PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_odom_common)
-
-add_library(kestrel_odom_eval STATIC eval/tum_io.cpp eval/trajectory_metrics.cpp)
-target_include_directories(kestrel_odom_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/eval ${_kestrel_inc})
-target_link_libraries(kestrel_odom_eval PUBLIC Eigen3::Eigen)
-kestrel_warnings(kestrel_odom_eval)
 
 add_library(kestrel_odom_synth STATIC synth/synthetic_lidar.cpp synth/flight.cpp)
 target_include_directories(kestrel_odom_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/synth ${_kestrel_inc})
@@ -49,6 +45,18 @@ if(TARGET odometry_plugins_test)
   add_dependencies(odometry_plugins_test kestrel_odometry_mars)
   if(TARGET kestrel_odometry_gicp)
     add_dependencies(odometry_plugins_test kestrel_odometry_gicp)
+  endif()
+endif()
+
+# kestrel odometry end to end (CLI, loader, scan files, deskewed output).
+kestrel_add_gtest(offline_odometry_test SOURCES test/test_offline_odometry.cpp
+  LIBS kestrel_scanio kestrel_odom_synth)
+if(TARGET offline_odometry_test)
+  target_include_directories(offline_odometry_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/scanio/test)
+  target_compile_definitions(offline_odometry_test PRIVATE KESTREL_CLI="$<TARGET_FILE:kestrel>")
+  add_dependencies(offline_odometry_test kestrel kestrel_odometry_mars)
+  if(TARGET kestrel_odometry_gicp)
+    add_dependencies(offline_odometry_test kestrel_odometry_gicp)
   endif()
 endif()
 

@@ -51,11 +51,48 @@ double path_length(const std::vector<PosePair>& pairs) {
   return len;
 }
 
-RpeResult relative_pose_error(const std::vector<PosePair>& pairs, double delta) {
-  if (!(delta > 0.0)) throw std::invalid_argument("RPE: delta must be > 0");
+namespace {
+// Reference path length up to each pair.
+std::vector<double> distances(const std::vector<PosePair>& pairs) {
   std::vector<double> along(pairs.size(), 0.0);
   for (size_t i = 1; i < pairs.size(); ++i)
     along[i] = along[i - 1] + (pairs[i].ref.position - pairs[i - 1].ref.position).norm();
+  return along;
+}
+
+// (Q_i^-1 Q_j)^-1 (P_i^-1 P_j): the estimate's motion i -> j seen from the reference's.
+Iso3 relative_error(const PosePair& a, const PosePair& b) {
+  return (a.ref.iso().inverse() * b.ref.iso()).inverse() * (a.est.iso().inverse() * b.est.iso());
+}
+}  // namespace
+
+DriftResult kitti_drift(const std::vector<PosePair>& pairs, const std::vector<double>& lengths, size_t step) {
+  const std::vector<double> along = distances(pairs);
+  DriftResult r;
+  double t_sum = 0, r_sum = 0;
+  for (double len : lengths) {
+    if (pairs.empty() || !(len > 0.0) || len > along.back()) continue;
+    r.lengths.push_back(len);
+    size_t j = 0;
+    for (size_t i = 0; i < pairs.size(); i += std::max<size_t>(step, 1)) {
+      j = std::max(j, i);
+      while (j < pairs.size() && along[j] - along[i] < len) ++j;
+      if (j >= pairs.size()) break;
+      const Iso3 e = relative_error(pairs[i], pairs[j]);
+      t_sum += e.translation().norm() / len;
+      r_sum += Eigen::AngleAxisd(e.rotation()).angle() * 180.0 / M_PI / len;
+      ++r.segments;
+    }
+  }
+  if (r.segments == 0) throw std::invalid_argument("drift: the reference path is shorter than every segment length");
+  r.trans_percent = 100.0 * t_sum / r.segments;
+  r.rot_deg_per_m = r_sum / r.segments;
+  return r;
+}
+
+RpeResult relative_pose_error(const std::vector<PosePair>& pairs, double delta) {
+  if (!(delta > 0.0)) throw std::invalid_argument("RPE: delta must be > 0");
+  const std::vector<double> along = distances(pairs);
   if (pairs.empty() || along.back() < delta)
     throw std::invalid_argument("RPE: reference path shorter than delta = " + std::to_string(delta) + " m");
   RpeResult r;
@@ -65,9 +102,7 @@ RpeResult relative_pose_error(const std::vector<PosePair>& pairs, double delta) 
     j = std::max(j, i);
     while (j < pairs.size() && along[j] - along[i] < delta) ++j;
     if (j >= pairs.size()) break;
-    const Iso3 dq = pairs[i].ref.iso().inverse() * pairs[j].ref.iso();
-    const Iso3 dp = pairs[i].est.iso().inverse() * pairs[j].est.iso();
-    const Iso3 e = dq.inverse() * dp;
+    const Iso3 e = relative_error(pairs[i], pairs[j]);
     const double et = e.translation().norm();
     const double er = Eigen::AngleAxisd(e.rotation()).angle() * 180.0 / M_PI;
     sq += et * et;

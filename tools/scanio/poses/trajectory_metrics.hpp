@@ -38,6 +38,19 @@ struct RpeResult {
 /// Throws std::invalid_argument for delta <= 0 or a path shorter than delta.
 RpeResult relative_pose_error(const std::vector<PosePair>& pairs, double delta);
 
+/// KITTI-style drift (the odometry benchmark's t_err and r_err): for start
+/// poses every `step` pairs and each segment length L, the first pose at least
+/// L metres of reference path later; the relative pose error's translation in
+/// % of L and rotation in deg/m, averaged over every such segment.
+struct DriftResult {
+  double trans_percent = 0;  ///< translational drift, % of distance
+  double rot_deg_per_m = 0;
+  size_t segments = 0;
+  std::vector<double> lengths;  ///< the segment lengths that fit the path
+};
+/// Lengths longer than the path are skipped; throws std::invalid_argument if none fits.
+DriftResult kitti_drift(const std::vector<PosePair>& pairs, const std::vector<double>& lengths, size_t step = 10);
+
 /// Length of the reference path.
 double path_length(const std::vector<PosePair>& pairs);
 

@@ -1,0 +1,150 @@
+// `kestrel export-sequence RECORDING --out DIR`: a flight recording's sweeps
+// (scans.bin, with per-point times) as a scan sequence of PCD, PLY or .bin
+// files, plus the simulator's truth as groundtruth.txt (TUM, base_link in
+// map, at each scan's end: the time odometry estimates refer to).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "commands.hpp"
+#include "recording_stream.hpp"
+#include "sequence.hpp"
+#include "tum_io.hpp"
+
+namespace kestrel::cli {
+
+namespace {
+constexpr const char* kUsage =
+    "usage: kestrel export-sequence RECORDING_DIR --out DIR [--format pcd|ply|bin] [--start S] [--duration S]";
+
+struct FlightLog {
+  Iso3 lidar_extrinsic = Iso3::Identity();
+  int scan_decimation = 1;
+  std::vector<StampedPose> truth;  ///< base_link in map, in time order
+};
+
+Pose pose7(const nlohmann::json& j) {
+  Pose p;
+  p.position = Vec3(j.at(0), j.at(1), j.at(2));
+  p.orientation = Quat(j.at(3), j.at(4), j.at(5), j.at(6)).normalized();
+  return p;
+}
+
+// Only the meta record and the truth channel: the rest of flight.jsonl is not needed here.
+FlightLog read_flight_log(const std::string& dir) {
+  const std::string f = dir + "/flight.jsonl";
+  std::ifstream in(f);
+  if (!in) throw std::runtime_error("cannot open flight recording '" + f + "'");
+  FlightLog log;
+  bool meta = false;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.find("\"meta\"") == std::string::npos && line.find("\"truth\"") == std::string::npos) continue;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const std::exception&) {
+      if (in.peek() == EOF) break;  // torn last line of a crashed run
+      throw std::runtime_error(f + ":" + std::to_string(n) + ": malformed line");
+    }
+    try {
+      const std::string ch = j.at("ch");
+      if (ch == "meta") {
+        meta = true;
+        if (j.contains("lidar_extrinsic")) log.lidar_extrinsic = pose7(j["lidar_extrinsic"]).iso();
+        log.scan_decimation = j.value("scan_decimation", 1);
+      } else if (ch == "truth" && j.contains("q")) {
+        StampedPose s;
+        s.t = j.at("t");
+        const auto& p = j.at("p");
+        const auto& q = j.at("q");
+        s.pose.position = Vec3(p.at(0), p.at(1), p.at(2));
+        s.pose.orientation = Quat(q.at(0), q.at(1), q.at(2), q.at(3)).normalized();
+        if (log.truth.empty() || s.t > log.truth.back().t) log.truth.push_back(s);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(f + ":" + std::to_string(n) + ": " + e.what());
+    }
+  }
+  if (!meta) throw std::runtime_error(f + ": no meta record: not a Kestrel flight recording");
+  if (log.truth.size() < 2)
+    throw std::runtime_error(f + ": no ground truth (truth channel): only simulated flights can be exported with it");
+  return log;
+}
+
+// Truth at t, interpolated between its two neighbours (50 Hz: linear and slerp suffice).
+std::optional<Pose> truth_at(const std::vector<StampedPose>& truth, double t) {
+  if (t < truth.front().t || t > truth.back().t) return std::nullopt;
+  const auto it = std::lower_bound(truth.begin(), truth.end(), t,
+                                   [](const StampedPose& s, double x) { return s.t < x; });
+  if (it == truth.begin()) return it->pose;
+  const StampedPose& a = *(it - 1);
+  const StampedPose& b = *it;
+  const double u = (t - a.t) / (b.t - a.t);
+  Pose p;
+  p.position = (1 - u) * a.pose.position + u * b.pose.position;
+  p.orientation = a.pose.orientation.slerp(u, b.pose.orientation);
+  return p;
+}
+}  // namespace
+
+int cmd_export_sequence(const Args& in) {
+  Args args = in;
+  const std::string out = take_option(args, "--out");
+  const scanio::ScanFormat format = scanio::parse_format(take_option(args, "--format", "pcd"));
+  const double start = std::stod(take_option(args, "--start", "0"));
+  const double duration = std::stod(take_option(args, "--duration", "1e9"));
+  if (args.size() != 1 || out.empty()) throw std::invalid_argument(kUsage);
+  const std::string& rec = args[0];
+
+  const FlightLog log = read_flight_log(rec);
+  if (log.scan_decimation != 1)
+    std::fprintf(stderr,
+                 "kestrel export-sequence: warning: the recording kept every %d-th sweep (recorder.scan_decimation); "
+                 "odometry needs every sweep: fly with scan_decimation: 1\n",
+                 log.scan_decimation);
+  scanio::RecordingScanReader reader(rec + "/scans.bin");
+  scanio::SequenceMeta meta;
+  meta.lidar_extrinsic = log.lidar_extrinsic;
+  // .bin keeps per-point times as a 5th float (KITTI's 4 would lose them).
+  meta.bin_layout = scanio::BinLayout::Xyzit;
+  std::optional<scanio::SequenceWriter> writer;
+  std::vector<StampedPose> ground_truth;
+  double t_first = NAN, max_speed = 0, length = 0;
+  Scan scan;
+  size_t skipped = 0;
+  while (reader.next(&scan)) {
+    if (scan.stamp < start || scan.end_time() > start + duration) continue;
+    const std::optional<Pose> truth = truth_at(log.truth, scan.end_time());
+    if (!truth) {
+      ++skipped;  // the sweep ended after the last truth record (a run cut short)
+      continue;
+    }
+    if (!writer) {
+      meta.period = scan.period;
+      writer.emplace(out, format, meta);
+      t_first = scan.stamp;
+    }
+    writer->write(scan);
+    if (!ground_truth.empty()) {
+      const double d = (truth->position - ground_truth.back().pose.position).norm();
+      length += d;
+      max_speed = std::max(max_speed, d / (scan.end_time() - ground_truth.back().t));
+    }
+    ground_truth.push_back({scan.end_time(), *truth});
+    if (writer->written() % 100 == 0) std::fprintf(stderr, "\r  %zu scans exported", writer->written());
+  }
+  if (!writer) throw std::runtime_error("'" + rec + "/scans.bin' has no sweep in the chosen time range with ground truth");
+  writer->finish();
+  odom::write_tum(out + "/groundtruth.txt", ground_truth);
+  std::printf("\nexported %zu sweeps (%.1f s from t = %.1f s, %.1f m flown, peak %.2f m/s) as .%s to %s%s\n",
+              writer->written(), ground_truth.back().t - t_first, t_first, length, max_speed,
+              scanio::to_string(format), out.c_str(),
+              skipped ? (" (" + std::to_string(skipped) + " sweeps without truth skipped)").c_str() : "");
+  return 0;
+}
+
+}  // namespace kestrel::cli

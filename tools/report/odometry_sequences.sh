@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# MARS vs GICP on a simulated sequence of every paper world, in one run.
+# Each mission is flown with the simulator's ground-truth odometry (quick,
+# and the flight does not depend on the odometry under test) recording every
+# sweep; the flight becomes a scan sequence (kestrel export-sequence), both
+# plugins run over it (kestrel odometry) and are scored against the truth
+# (kestrel eval-poses): ATE RMSE, drift, time per scan. Sequences are large
+# (about 3 GB per 2 minutes of 128 x 1024 sweeps): keep OUT out of the tree.
+#   usage: tools/report/odometry_sequences.sh [OUT_DIR] [FORMAT] [DURATION_S]
+#   environment: KESTREL (the kestrel binary), MISSIONS (default: the three paper missions)
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+OUT=${1:-/tmp/kestrel_sequences}
+FORMAT=${2:-pcd}
+DURATION=${3:-120}
+KESTREL=${KESTREL:-$ROOT/build/bin/kestrel}
+MISSIONS=${MISSIONS:-"indoor_gate outdoor_passage control_test"}
+PLUGINS=${PLUGINS:-"mars gicp"}
+mkdir -p "$OUT"
+
+for m in $MISSIONS; do
+  d=$OUT/$m
+  mkdir -p "$d"
+  if [ ! -f "$d/scans/groundtruth.txt" ]; then
+    cat > "$d/record.yaml" <<YAML
+# $m flown on the simulator's truth (1 cm noise), every sweep recorded.
+include: $ROOT/configs/$m.yaml
+odometry:
+  plugin: ground_truth
+  latency: 0.05
+  params:
+    position_noise: 0.01
+recorder:
+  scan_decimation: 1
+YAML
+    echo "== $m: flying"
+    "$KESTREL" run "$d/record.yaml" --out "$d/flight" --quiet --no-report > "$d/flight.log" 2>&1 || true
+    "$KESTREL" export-sequence "$d/flight" --out "$d/scans" --format "$FORMAT" --duration "$DURATION"
+    rm -f "$d/flight/scans.bin"  # the sequence holds the sweeps now
+  fi
+  for p in $PLUGINS; do
+    echo "== $m: $p"
+    "$KESTREL" odometry --plugin "$p" --scans "$d/scans" --out "$d/$p.tum" --timing "$d/$p.timing.csv" --quiet \
+      > "$d/$p.log" 2>&1 || { echo "   $p failed: see $d/$p.log"; continue; }
+    "$KESTREL" eval-poses "$d/scans/groundtruth.txt" "$d/$p.tum" --json "$d/$p.eval.json" --plot "$d/$p.png" \
+      > "$d/$p.eval.txt" 2>&1 || echo "   eval of $p failed: see $d/$p.eval.txt"
+  done
+done
+
+/usr/bin/python3 - "$OUT" $MISSIONS <<'PY'
+import csv, json, os, statistics, sys
+out, missions = sys.argv[1], sys.argv[2:]
+print(f"\n{'world':16} {'plugin':6} {'path m':>7} {'ATE rmse m':>10} {'RPE 1 m':>8} {'drift %':>8} {'ms/scan med':>11} {'p95':>6}")
+for m in missions:
+    for p in ("mars", "gicp"):
+        e = os.path.join(out, m, p + ".eval.json")
+        t = os.path.join(out, m, p + ".timing.csv")
+        if not os.path.exists(e):
+            print(f"{m:16} {p:6} (no result)")
+            continue
+        j = json.load(open(e))
+        ms = sorted(float(r["cpu_ms"]) for r in csv.DictReader(open(t)))
+        p95 = ms[min(len(ms) - 1, int(0.95 * len(ms)))]
+        print(f"{m:16} {p:6} {j['path_length_m']:7.1f} {j['ate']['rmse']:10.4f} {j.get('rpe', {}).get('trans_rmse', float('nan')):8.4f} "
+              f"{j.get('drift', {}).get('trans_percent', float('nan')):8.3f} {statistics.median(ms):11.1f} {p95:6.1f}")
+print("targets: ATE rmse <= 0.05 m, drift <= 0.3 %, MARS median <= 50 ms per scan (CPU time)")
+PY

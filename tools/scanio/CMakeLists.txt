@@ -1,0 +1,49 @@
+# tools/scanio: what the offline tools (kestrel odometry, eval-poses,
+# export-sequence, map) read and write.
+#   kestrel_odom_eval  pose files (TUM, KITTI) and trajectory metrics (ATE, RPE as evo
+#                      computes them); Eigen only, also used by the odometry plugins' tests
+#   kestrel_scanio     scan files (PCD, PLY through PCL; KITTI float32 .bin), scan
+#                      sequences (a folder of such files) and the recorder's scans.bin
+# PCL is confined to scans/pcl_formats.cpp: it is slow to compile.
+set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/include)
+
+add_library(kestrel_odom_eval STATIC poses/text_table.cpp poses/tum_io.cpp poses/kitti_io.cpp poses/pose_file.cpp
+  poses/trajectory_metrics.cpp)
+target_include_directories(kestrel_odom_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/poses ${_kestrel_inc})
+target_link_libraries(kestrel_odom_eval PUBLIC Eigen3::Eigen)
+kestrel_warnings(kestrel_odom_eval)
+
+set(_scanio_sources scans/scan_file.cpp scans/bin_format.cpp scans/sequence.cpp scans/recording_stream.cpp)
+set(_scanio_pcl OFF)
+if(KESTREL_WITH_PCL)
+  find_package(PCL 1.10 QUIET COMPONENTS common io)
+  if(PCL_FOUND)
+    set(_scanio_pcl ON)
+    list(APPEND _scanio_sources scans/pcl_formats.cpp)
+  endif()
+endif()
+if(NOT _scanio_pcl)
+  message(STATUS "tools/scanio: PCL io not found: PCD and PLY scan files are not supported")
+  list(APPEND _scanio_sources scans/pcl_formats_missing.cpp)
+endif()
+add_library(kestrel_scanio STATIC ${_scanio_sources})
+target_include_directories(kestrel_scanio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scans)
+target_link_libraries(kestrel_scanio PUBLIC kestrel_odom_eval nlohmann_json::nlohmann_json)
+if(_scanio_pcl)
+  target_include_directories(kestrel_scanio SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(kestrel_scanio PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(kestrel_scanio PRIVATE ${PCL_LIBRARIES})
+endif()
+kestrel_warnings(kestrel_scanio)
+
+if(KESTREL_BUILD_TESTS)
+  kestrel_add_gtest(scanio_test SOURCES test/test_scan_files.cpp test/test_pose_files.cpp
+    LIBS kestrel_scanio Kestrel::framework)
+  # The offline commands through the CLI (exit codes and messages).
+  kestrel_add_gtest(offline_cli_test SOURCES test/test_offline_cli.cpp LIBS kestrel_scanio)
+  if(TARGET offline_cli_test)
+    target_include_directories(offline_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+    target_compile_definitions(offline_cli_test PRIVATE KESTREL_CLI="$<TARGET_FILE:kestrel>")
+    add_dependencies(offline_cli_test kestrel)
+  endif()
+endif()
