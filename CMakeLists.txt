@@ -56,6 +56,7 @@ if(KESTREL_BUILD_TESTS)
 endif()
 
 add_subdirectory(framework)
+add_subdirectory(telemetry)  # operator console and MCAP logs (issue 9)
 if(KESTREL_WITH_SIM)
   add_subdirectory(sim)
 endif()

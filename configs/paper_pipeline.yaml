@@ -30,6 +30,7 @@ planning:
     u_max: 2.0
     rho: 16
     v_max: 1.0         # the ICUAS flights' speed limit
+    heuristic_weight: 1.2  # weighted A* (cost within 1.2x of optimal): plain A* floods the obstacle-cost plateau; see plugins/planning/lattice/README.md
 control:
   plugin: time_optimal
 timing:

@@ -15,7 +15,9 @@ add_library(kestrel_framework SHARED
   src/mission_runner.cpp
   src/flight_metrics.cpp
   src/pipeline.cpp
+  src/fault_injection.cpp
   src/flight_loop.cpp
+  src/flight_operator.cpp
   src/executive.cpp
 )
 add_library(Kestrel::framework ALIAS kestrel_framework)

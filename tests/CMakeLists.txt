@@ -1,6 +1,8 @@
 # Framework and end-to-end tests (plugin tests live beside each plugin).
 add_subdirectory(plugins)
 add_subdirectory(broken)
+add_subdirectory(faults)
+add_subdirectory(missions)
 
 set(_fw_libs Kestrel::framework yaml-cpp)
 kestrel_add_gtest(framework_params_test SOURCES framework/params_test.cpp framework/trajectory_test.cpp LIBS ${_fw_libs})

@@ -248,6 +248,42 @@ TreeNode element_node(const YAML::Node& t, const std::string& file) {
 
 namespace {
 
+// A list of typed maps ({type: X, ...keys of X}), as mission tasks and faults
+// are: each element validated against its type's schema.
+template <class Item>
+std::vector<Item> read_typed_list(const TreeNode* list, const std::string& what,
+                                  const std::vector<std::string>& types,
+                                  const ParamSchema* (*schema_of)(const std::string&),
+                                  std::vector<ConfigIssue>& issues) {
+  std::vector<Item> out;
+  std::string type_names;
+  for (const auto& t : types) type_names += (type_names.empty() ? "" : ", ") + t;
+  for (const YAML::Node& e : list->yaml) {
+    TreeNode tn = element_node(e, list->file);
+    if (!tn.is_map || !tn.child("type") || !tn.child("type")->yaml.IsScalar()) {
+      issues.push_back({tn.loc(), what + ": expected a map with 'type:' (one of " + type_names + ")"});
+      continue;
+    }
+    const std::string type = tn.child("type")->yaml.Scalar();
+    const ParamSchema* ts = schema_of(type);
+    if (!ts) {
+      const std::string near = closest_match(type, types);
+      issues.push_back({tn.child("type")->loc(), "unknown " + what + " type '" + type + "'" +
+                                                     (near.empty() ? "; types: " + type_names
+                                                                   : "; did you mean '" + near + "'?")});
+      continue;
+    }
+    tn.children.erase("type");
+    tn.order.erase(std::remove(tn.order.begin(), tn.order.end(), "type"), tn.order.end());
+    Item item;
+    item.type = type;
+    item.loc = tn.loc();
+    item.params = validate_map(&tn, *ts, what + " '" + type + "'", tn.loc(), issues);
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
 void read_mission(const TreeNode& node, PipelineConfig& cfg, std::vector<ConfigIssue>& issues) {
   TreeNode head = node;
   head.children.erase("tasks");
@@ -260,30 +296,15 @@ void read_mission(const TreeNode& node, PipelineConfig& cfg, std::vector<ConfigI
     issues.push_back({tasks ? tasks->loc() : node.loc(), "mission: 'tasks' must be a list of tasks"});
     return;
   }
-  for (const YAML::Node& t : tasks->yaml) {
-    // Each task is a map {type: X, ...keys of X}.
-    TreeNode tn = element_node(t, tasks->file);
-    if (!tn.is_map || !tn.child("type") || !tn.child("type")->yaml.IsScalar()) {
-      issues.push_back({tn.loc(), "mission task: expected a map with 'type:' (one of takeoff, goto, hover, rotate, land)"});
-      continue;
-    }
-    const std::string type = tn.child("type")->yaml.Scalar();
-    const ParamSchema* ts = task_schema(type);
-    if (!ts) {
-      const std::string near = closest_match(type, task_types());
-      issues.push_back({tn.child("type")->loc(), "unknown mission task type '" + type + "'" +
-                                                     (near.empty() ? "; types: takeoff, goto, hover, rotate, land"
-                                                                   : "; did you mean '" + near + "'?")});
-      continue;
-    }
-    tn.children.erase("type");
-    tn.order.erase(std::remove(tn.order.begin(), tn.order.end(), "type"), tn.order.end());
-    MissionTask mt;
-    mt.type = type;
-    mt.loc = tn.loc();
-    mt.params = validate_map(&tn, *ts, "mission task '" + type + "'", tn.loc(), issues);
-    cfg.mission.tasks.push_back(std::move(mt));
+  cfg.mission.tasks = read_typed_list<MissionTask>(tasks, "mission task", task_types(), &task_schema, issues);
+}
+
+void read_faults(const TreeNode& node, PipelineConfig& cfg, std::vector<ConfigIssue>& issues) {
+  if (!node.yaml.IsSequence()) {
+    issues.push_back({node.loc(), "'faults': expected a list of faults ({type: ..., at: ...})"});
+    return;
   }
+  cfg.faults = read_typed_list<FaultSpec>(&node, "fault", fault_types(), &fault_schema, issues);
 }
 
 }  // namespace
@@ -355,6 +376,7 @@ PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& defa
   }
   if (const TreeNode* n = root.child("mission")) read_mission(*n, cfg, issues);
   else issues.push_back({SourceLoc{cfg.file, 1, 1}, "missing 'mission:' section (a list of tasks)"});
+  if (const TreeNode* n = root.child("faults")) read_faults(*n, cfg, issues);
 
   std::stable_sort(issues.begin(), issues.end(), [](const ConfigIssue& a, const ConfigIssue& b) {
     if (a.loc.file != b.loc.file) return a.loc.file < b.loc.file;

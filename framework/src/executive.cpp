@@ -70,11 +70,17 @@ void print_summary_table(const Json& s, std::ostream& os) {
   num("odometry_ate_rmse_m", "m", 3);
   num("velocity_rmse_mps", "m/s", 3);
   num("replans", "", 0);
-  if (s.contains("plan_time_ms")) {
-    const Json& p = s["plan_time_ms"];
-    os << "  " << std::left << std::setw(24) << "plan_time_ms" << std::right << std::fixed << std::setprecision(1) << "median " << p.value("median", 0.0)
-       << ", p95 " << p.value("p95", 0.0) << ", max " << p.value("max", 0.0) << "\n";
-  }
+  auto dist = [&](const char* k, const char* unit, const char* tail) {
+    if (!s.contains(k)) return;
+    const Json& p = s[k];
+    os << "  " << std::left << std::setw(24) << k << std::right << std::fixed << std::setprecision(1) << "median "
+       << p.value("median", 0.0) << ", " << tail << " " << p.value(tail, 0.0) << ", max " << p.value("max", 0.0)
+       << " " << unit << "\n";
+  };
+  dist("plan_time_ms", "ms", "p95");
+  // The deployment executive's figures (--realtime).
+  dist("control_jitter_us", "us", "p99");
+  dist("scan_to_command_ms", "ms", "p99");
   num("real_time_factor", "x", 1);
   if (s.contains("failsafes"))
     for (const auto& e : s["failsafes"])

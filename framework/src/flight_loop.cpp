@@ -33,7 +33,6 @@ AttitudeCommand hover_command(double t) {
 
 constexpr double kLandedHeight = 0.15;  // m above the start height that counts as on the ground
 constexpr double kLandedTime = 1.0;     // s it must stay there, slow
-constexpr double kOdometryJump = 2.0;   // m between consecutive odometry poses that is not a flight
 
 }  // namespace
 
@@ -70,6 +69,7 @@ bool FlightLoop::guarded(double t, const std::string& slot, F&& f) {
     ++plugin_errors_;
     const std::string msg = slot + " plugin '" + cfg_.slots.at(slot).plugin + "' threw: " + e.what();
     if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", slot}, {"msg", msg}});
+    observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Error, slot, msg); });  // operator console
     // Input rejected at a boundary is not a plugin fault; anything else is.
     if (!dynamic_cast<const std::invalid_argument*>(&e)) last_throw_[slot] = {t, msg};
     return false;
@@ -90,6 +90,7 @@ void FlightLoop::handle_sensors(double t) {
   imus_.clear();
   for (ScanPtr& scan : scans_) {
     if (rec_) rec_->write_scan(*scan);
+    observe([&](FlightObserver& o) { o.on_scan(t, scan); });  // operator console
     const auto w0 = Clock::now();
     std::optional<OdometryEstimate> est;
     const bool ok = guarded(t, "odometry", [&] { est = p_.odometry->on_scan(*scan); });
@@ -115,13 +116,17 @@ void FlightLoop::deliver_odometry(double t) {
       if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "odometry"}, {"msg", "non-finite pose rejected"}});
       continue;
     }
-    if (last_odom_p_ && (e.pose.position - *last_odom_p_).norm() > kOdometryJump) {
+    // A jump: farther from the last accepted pose than the vehicle can have
+    // flown since (its estimated speed plus 1 m/s of doubt) plus the margin.
+    const double allowed = cfg_.supervisor.get_double("odometry_jump") + (state_.velocity.norm() + 1.0) * (e.t - last_odom_t_);
+    if (last_odom_p_ && (e.pose.position - *last_odom_p_).norm() > allowed) {
       sup_.raise(t, Fault::OdometryJump, "odometry jumped " + std::to_string((e.pose.position - *last_odom_p_).norm()) + " m");
       ++odom_rejected_;
       if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "odometry"}, {"msg", "pose jump rejected"}});
       continue;
     }
     last_odom_p_ = e.pose.position;
+    last_odom_t_ = e.t;
     sup_.odometry(t, true);
     guarded(t, "estimation", [&] { p_.estimation->on_odometry(e); });
     if (rec_) {
@@ -151,6 +156,7 @@ void FlightLoop::deliver_odometry(double t) {
   while (!pending_maps_.empty() && pending_maps_.front().first <= t + 1e-9) {
     map_ = pending_maps_.front().second;
     pending_maps_.pop_front();
+    observe([&](FlightObserver& o) { o.on_map(t, map_); });  // operator console
     // The obstacle map now and then, for the report's top-down view.
     constexpr double kMapRecordPeriod = 5.0;
     if (rec_ && t - last_map_record_ >= kMapRecordPeriod) {
@@ -217,6 +223,10 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
   pending_plan_ = std::move(pp);
 }
 
+// Holding because the planner failed: it keeps trying from where the vehicle
+// hovers, so that a planner that recovers lets the mission go on.
+bool FlightLoop::retrying_plan() const { return mode_ == SafetyMode::Hold && sup_.active(Fault::PlannerFailing); }
+
 void FlightLoop::deliver_plan(double t) {
   if (async_running_ && async_plan_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     pending_plan_ = async_plan_.get();
@@ -229,7 +239,7 @@ void FlightLoop::deliver_plan(double t) {
   const bool ok = usable(pp.result.status) && !pp.result.trajectory.empty();
   metrics_.plan(pp.result.stats.plan_time_s, ok);
   // A plan for a goal the mission has left behind neither counts nor flies.
-  const bool current = following_ && (pp.request.goal - goal_).norm() < 1e-6;
+  const bool current = (following_ || retrying_plan()) && (pp.request.goal - goal_).norm() < 1e-6;
   if (current) sup_.plan(t, ok);
   if (rec_) {
     Json pts = Json::array();
@@ -241,10 +251,14 @@ void FlightLoop::deliver_plan(double t) {
                             {"goal", vec(pp.request.goal)}, {"splice", pp.splice}, {"points", pts}});
   }
   if (!ok || !current) return;
+  // In hold the plan only proves the planner works again; the mission resumes afresh.
+  if (mode_ != SafetyMode::Nominal) return;
   // A replan whose start lies behind the vehicle's commitment is dropped.
   trajectory_ = pp.splice && !trajectory_.empty() ? trajectory_.spliced(pp.result.trajectory) : pp.result.trajectory;
   guarded(t, "tracking", [&] { p_.tracker->set_trajectory(trajectory_, plan_yaw_); });
   path_ = trajectory_.sample_positions(0.05);
+  observe([&](FlightObserver& o) { o.on_plan(t, path_); });  // operator console
+  observed_path_empty_ = path_.empty();
 }
 
 void FlightLoop::step_mission(double t) {
@@ -271,6 +285,9 @@ void FlightLoop::step_mission(double t) {
     std::cerr << "\n[failsafe] t=" << std::fixed << std::setprecision(2) << ev.t << " " << to_string(ev.from) << " -> "
               << to_string(ev.to) << ": " << ev.cause << "\n";
     if (rec_) rec_->write("failsafe", ev.t, {{"from", to_string(ev.from)}, {"to", to_string(ev.to)}, {"cause", ev.cause}});
+    observe([&](FlightObserver& o) {  // operator console
+      o.on_event(ev.t, LogLevel::Warn, "failsafe", std::string(to_string(ev.from)) + " -> " + to_string(ev.to) + ": " + ev.cause);
+    });
   }
   if (mode_ != SafetyMode::Nominal) {
     if (before == SafetyMode::Nominal) {
@@ -291,6 +308,7 @@ void FlightLoop::step_mission(double t) {
   }
   if (mission_done_) return;
   if (!sup_.armed()) return;  // on the ground, waiting for a valid state
+  apply_operator(t);          // operator console: goals, hold, land
   intent_ = mission_.update(t, state_, track_, landed_);
   switch (intent_.kind) {
     case MissionIntent::HoldAt:
@@ -418,12 +436,15 @@ RunResult FlightLoop::run() {
   // After the mission ends (or fails) the loop runs on until disarmed, at most this much longer.
   constexpr double kWindDown = 60.0;
   bool timed_out = false;
+  observe_start();  // operator console
   long k = 0;
   double t = 0;
   for (;; ++k) {
     t = k * dt_;
     *clock_ = t;
     if (opts_.realtime) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
+    // Operator console: a simulated flight paced for a watching operator (the sleep changes nothing simulated).
+    else if (opts_.pace > 0) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t / opts_.pace)));
     try {
       p_.hardware->advance(t, *this);
     } catch (const std::exception& e) {
@@ -441,6 +462,7 @@ RunResult FlightLoop::run() {
       if (ok) {
         state_ = s;
         sup_.arm(t);
+        observe([&](FlightObserver& o) { o.on_state(t, s); });  // operator console
       }
       EstimatorHealth h;
       guarded(t, "estimation", [&] { h = p_.estimation->health(); });
@@ -450,8 +472,12 @@ RunResult FlightLoop::run() {
                                          {"yaw", s.yaw()}, {"valid", ok}});
     }
     deliver_plan(t);
-    if (k % trk_ticks_ == 0) step_mission(t);
+    if (k % trk_ticks_ == 0) {
+      step_mission(t);
+      observe_tick(t);  // operator console
+    }
     if (k % plan_ticks_ == 0 && following_ && mode_ == SafetyMode::Nominal) maybe_plan(t, trajectory_.empty());
+    else if (k % plan_ticks_ == 0 && retrying_plan()) maybe_plan(t, true);
     if (k % ctrl_ticks_ == 0) {
       step_control(t);
       evaluate(t);
@@ -472,6 +498,7 @@ RunResult FlightLoop::run() {
     if (mission_done_ && t - done_t_ > kWindDown) break;
   }
   if (async_running_) async_plan_.wait();
+  observe([&](FlightObserver& o) { o.on_end(t); });  // operator console
   progress(t, true);
 
   RunResult r;

@@ -38,9 +38,18 @@ class FlightLoop : public SensorSink {
   void step_mission(double t);
   void maybe_plan(double t, bool from_current_state);
   void deliver_plan(double t);
+  bool retrying_plan() const;
   void step_control(double t);
   void evaluate(double t);
   void progress(double t, bool final_line);
+  // Operator console (issue 9), in flight_operator.cpp.
+  template <class F>
+  void observe(F&& f) {
+    for (FlightObserver* o : opts_.observers) f(*o);
+  }
+  void observe_start();
+  void observe_tick(double t);
+  void apply_operator(double t);
   double charge(double fixed, double measured) const;
   template <class F>
   bool guarded(double t, const std::string& slot, F&& f);
@@ -90,8 +99,10 @@ class FlightLoop : public SensorSink {
   std::map<std::string, std::pair<double, std::string>> last_throw_;  ///< slot -> (time, message)
   double last_scan_wall_ = -1;
   std::optional<Vec3> last_odom_p_;
+  double last_odom_t_ = 0;  ///< time stamp of last_odom_p_
   double last_progress_ = -1e9;
   double last_map_record_ = -1e9;
+  bool observed_path_empty_ = true;  ///< operator console: the observers last saw no plan
   std::chrono::steady_clock::time_point wall0_, last_ctrl_wall_;
 };
 

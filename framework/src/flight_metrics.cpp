@@ -13,6 +13,7 @@ Percentiles percentiles(std::vector<double> v) {
   auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))]; };
   p.median = at(0.5);
   p.p95 = at(0.95);
+  p.p99 = at(0.99);
   p.max = v.back();
   double s = 0;
   for (double x : v) s += x;
@@ -21,7 +22,7 @@ Percentiles percentiles(std::vector<double> v) {
 }
 
 Json to_json(const Percentiles& p) {
-  return {{"median", p.median}, {"p95", p.p95}, {"max", p.max}, {"mean", p.mean}, {"count", p.count}};
+  return {{"median", p.median}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max}, {"mean", p.mean}, {"count", p.count}};
 }
 
 void FlightMetrics::truth(const TruthState& s, double clearance, int collisions) {

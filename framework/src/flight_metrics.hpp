@@ -10,7 +10,7 @@
 namespace kestrel {
 
 struct Percentiles {
-  double median = 0, p95 = 0, max = 0, mean = 0;
+  double median = 0, p95 = 0, p99 = 0, max = 0, mean = 0;
   size_t count = 0;
 };
 Percentiles percentiles(std::vector<double> v);

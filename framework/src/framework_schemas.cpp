@@ -9,7 +9,8 @@ namespace kestrel {
 const std::vector<std::string>& top_level_keys() {
   static const std::vector<std::string> k = {"include", "name", "description", "seed", "world", "plugin_paths",
                                              "rates", "hardware", "odometry", "mapping", "estimation", "planning",
-                                             "tracking", "control", "mission", "supervisor", "recorder", "timing"};
+                                             "tracking", "control", "mission", "supervisor", "recorder", "timing",
+                                             "faults"};
   return k;
 }
 
@@ -30,6 +31,9 @@ const ParamSchema& supervisor_schema() {
                   "watchdogs arm this long after start, or as soon as the state is valid; the mission waits for a valid state")
       .add_double("imu_timeout", 0.2, "s", 0.01, 10, "IMU older than this trips the IMU watchdog")
       .add_double("odometry_timeout", 0.6, "s", 0.05, 10, "odometry older than this trips the odometry watchdog")
+      .add_double("odometry_jump", 0.5, "m", 0.05, 100,
+                  "an odometry pose farther than this from the last accepted one, beyond what the vehicle can have "
+                  "flown in between (estimated speed + 1 m/s), is a jump: rejected, and the vehicle holds")
       .add_double("estimator_timeout", 0.2, "s", 0.01, 10, "estimator state older than this trips its watchdog")
       .add_int("planner_failures", 3, "", 1, 100, "consecutive failed plans before holding position")
       .add_double("hold_timeout", 3.0, "s", 0, 600, "a cause that persists this long in hold escalates to land")
@@ -46,7 +50,12 @@ const ParamSchema& recorder_schema() {
   static const ParamSchema s = ParamSchema()
       .add_bool("enabled", true, "write the flight recording to --out")
       .add_int("scan_decimation", 5, "", 0, 1000, "record every n-th LiDAR scan (1 = all, 0 = none)")
-      .add_double("flush_period", 0.5, "s", 0.05, 1.0, "wall time between flushes to disk (bounds data lost on a crash)");
+      .add_double("flush_period", 0.5, "s", 0.05, 1.0, "wall time between flushes to disk (bounds data lost on a crash)")
+      // The MCAP flight log (issue 9), written by the kestrel tool next to the recording.
+      .add_bool("mcap", true, "also write flight.mcap (Foxglove / Lichtblick channels, see docs/operator-console.md)")
+      .add_enum("mcap_compression", "zstd", {"zstd", "lz4", "none"}, "compression of the MCAP chunks")
+      .add_int("mcap_chunk_kb", 1024, "KiB", 4, 65536,
+               "uncompressed size of an MCAP chunk; a crash loses at most the chunk being written");
   return s;
 }
 
@@ -95,6 +104,39 @@ const ParamSchema* task_schema(const std::string& type) {
   if (type == "hover") return &hover;
   if (type == "rotate") return &rotate;
   if (type == "land") return &land;
+  return nullptr;
+}
+
+const std::vector<std::string>& fault_types() {
+  static const std::vector<std::string> t = {"lidar_dropout", "imu_nan", "odometry_jump", "planner_fail",
+                                             "planner_overrun", "plugin_throw"};
+  return t;
+}
+
+const ParamSchema* fault_schema(const std::string& type) {
+  static const ParamSchema lidar = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the LiDAR stops delivering sweeps").required()
+      .add_double("duration", 2.0, "s", 0, 1e5, "how long no sweep arrives");
+  static const ParamSchema imu = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the IMU starts sending NaN").required()
+      .add_double("duration", 0.5, "s", 0, 1e5, "how long every IMU sample is NaN");
+  static const ParamSchema jump = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the odometry diverges").required()
+      .add_vector("offset", {2.0, 0.0, 0.0}, "m", 3, -1e3, 1e3,
+                  "added to every odometry position from then on (a divergence, not a blip)");
+  static const ParamSchema planner = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time of the first affected plan").required()
+      .add_double("duration", 5.0, "s", 0, 1e5, "plans requested in this window are affected");
+  static const ParamSchema thrower = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the plugin starts throwing").required()
+      .add_double("duration", 1.0, "s", 0, 1e5, "every step call in this window throws")
+      .add_enum("slot", "mapping", {"odometry", "mapping", "estimation", "planning", "tracking", "control"},
+                "the slot whose plugin throws");
+  if (type == "lidar_dropout") return &lidar;
+  if (type == "imu_nan") return &imu;
+  if (type == "odometry_jump") return &jump;
+  if (type == "planner_fail" || type == "planner_overrun") return &planner;
+  if (type == "plugin_throw") return &thrower;
   return nullptr;
 }
 

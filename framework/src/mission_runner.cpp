@@ -28,14 +28,41 @@ void MissionRunner::insert_goal(const Vec3& goal, double yaw) {
   t.params = Params::defaults(*task_schema("goto"));
   t.params.set("position", std::vector<double>{goal.x(), goal.y(), goal.z()});
   t.params.set("yaw", yaw);
+  insert_now(t, "superseded by operator goal");
+}
+
+void MissionRunner::insert_now(const MissionTask& t, const std::string& why) {
   tasks_.insert(tasks_.begin() + static_cast<long>(std::min(index_ + (started_ ? 1 : 0), tasks_.size())), t);
   if (started_ && index_ < tasks_.size()) {
-    // Abandon the current task in favour of the operator's goal.
-    results_.push_back({{"type", tasks_[index_].type}, {"ok", false}, {"reason", "superseded by operator goal"}});
+    // Abandon the current task in favour of the operator's.
+    results_.push_back({{"type", tasks_[index_].type}, {"ok", false}, {"reason", why}});
     ++index_;
     started_ = false;
   }
 }
+
+// --- operator console (issue 9) ---
+void MissionRunner::insert_hold(const Vec3& p, double yaw) {
+  MissionTask t;
+  t.type = "hover";
+  t.params = Params::defaults(*task_schema("hover"));
+  t.params.set("duration", 1e4);  // until the operator says otherwise (the schema's maximum)
+  insert_now(t, "superseded by operator hold");
+  hold_p_ = p;
+  hold_yaw_ = std::isnan(yaw) ? hold_yaw_ : yaw;
+}
+
+void MissionRunner::land_now() {
+  if (index_ >= tasks_.size()) return;
+  if (started_) results_.push_back({{"type", tasks_[index_].type}, {"ok", false}, {"reason", "superseded by operator land"}});
+  MissionTask t;
+  t.type = "land";
+  t.params = Params::defaults(*task_schema("land"));
+  tasks_.resize(index_);
+  tasks_.push_back(t);
+  started_ = false;
+}
+// --- end operator console ---
 
 void MissionRunner::start_task(double t, const VehicleState& est) {
   started_ = true;

@@ -26,6 +26,11 @@ class MissionRunner {
   MissionIntent update(double t, const VehicleState& est, const TrackingOutput& track, bool landed);
   /// Replaces the remaining mission with one goto (the operator's goal).
   void insert_goal(const Vec3& goal, double yaw);
+  // Operator console (issue 9).
+  /// The operator's hold: hover at p until the operator's next goal (the current task is abandoned).
+  void insert_hold(const Vec3& p, double yaw);
+  /// The operator's land: land where the vehicle is; the rest of the mission is dropped.
+  void land_now();
   std::string phase() const;
   bool finished() const { return index_ >= tasks_.size() || failed_; }
   bool failed() const { return failed_; }
@@ -34,6 +39,8 @@ class MissionRunner {
 
  private:
   void start_task(double t, const VehicleState& est);
+  /// Makes `t` the current task; a started task is abandoned (recorded with `why`).
+  void insert_now(const MissionTask& t, const std::string& why);
   void finish_task(double t, bool ok, const std::string& why);
 
   std::vector<MissionTask> tasks_;

@@ -1,5 +1,7 @@
 #include "pipeline.hpp"
 
+#include "fault_injection.hpp"
+
 #include <iostream>
 
 namespace kestrel {
@@ -41,6 +43,7 @@ Pipeline build_pipeline(const PipelineConfig& cfg, const PluginRegistry& reg, co
   p.by_slot = {{"hardware", p.hardware}, {"odometry", p.odometry}, {"mapping", p.mapping},
                {"estimation", p.estimation}, {"planning", p.planner}, {"tracking", p.tracker},
                {"control", p.controller}};
+  inject_faults(cfg, clock, p);  // no-op without `faults:`
 
   // Each plugin gets its own seed stream, so adding randomness to one module
   // does not change another's.

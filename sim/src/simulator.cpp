@@ -165,7 +165,14 @@ void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu
     while (step_count_ * dt < until - kEps) physics_step();
     if (t_next > t_end + kEps) break;
     if (t_imu <= t_next + kEps) {
-      const TruthState s = motion_ ? kinematic_truth(t_imu) : truth_at(t_imu);
+      TruthState s = motion_ ? kinematic_truth(t_imu) : truth_at(t_imu);
+      if (!motion_) {
+        // An accelerometer integrates between its samples (delta-velocity, as
+        // anti-aliased MEMS IMUs output): the mean acceleration of the interval,
+        // so that a short event, the gear hitting the ground, is felt too.
+        if (imu_count_ > 0) s.acceleration = (s.velocity - imu_last_velocity_) * config_.imu.rate_hz;
+        imu_last_velocity_ = s.velocity;
+      }
       ImuSample m = imu_.measure(s, imu_rng_);
       ++imu_count_;
       if (on_imu) on_imu(m);

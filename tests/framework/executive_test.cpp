@@ -211,3 +211,30 @@ TEST(Executive, KilledRunLeavesReadableLogLackingAtMostOneSecond) {
   // Start-up (loading plugins) takes well under a second; the log lags the kill by at most the flush period.
   EXPECT_GE(last_t, 4.0 - 1.0 - 1.0) << "recording ends at " << last_t;
 }
+
+// The deployment executive: on the wall clock, the summary carries the
+// control loop's period jitter and the scan-to-command latency (no bound is
+// asserted on them: this machine is shared; `kestrel run --realtime` reports them).
+TEST(Executive, RealtimeRunReportsJitterAndLatency) {
+  TempDir d, out;
+  const PipelineConfig cfg = load_pipeline(
+      d.write("p.yaml", testbed_pipeline("    - {type: takeoff}\n    - {type: hover, duration: 1}\n    - {type: land}\n")),
+      registry());
+  RunOptions o;
+  o.out_dir = out.path();
+  o.progress = false;
+  o.realtime = true;
+  const RunResult r = run_pipeline(cfg, registry(), o);
+  const Json& s = r.summary;
+  ASSERT_TRUE(s.contains("control_jitter_us")) << s.dump(1);
+  ASSERT_TRUE(s.contains("scan_to_command_ms")) << s.dump(1);
+  for (const char* k : {"median", "p99", "max"}) {
+    const double j = s["control_jitter_us"][k], l = s["scan_to_command_ms"][k];
+    EXPECT_TRUE(std::isfinite(j) && j >= 0) << k;
+    EXPECT_TRUE(std::isfinite(l) && l >= 0) << k;
+  }
+  EXPECT_LE(s["control_jitter_us"]["median"].get<double>(), s["control_jitter_us"]["max"].get<double>());
+  EXPECT_TRUE(s["realtime"].get<bool>());
+  // Real time: the wall clock ran about as long as the flight.
+  EXPECT_GT(s["wall_time_s"].get<double>(), 0.8 * s["mission_time_s"].get<double>());
+}

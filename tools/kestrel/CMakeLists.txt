@@ -1,6 +1,7 @@
 add_executable(kestrel
   main.cpp
   cmd_run.cpp
+  run_telemetry.cpp
   cmd_validate.cpp
   cmd_plugins.cpp
   cmd_docs.cpp
@@ -8,12 +9,21 @@ add_executable(kestrel
   cmd_compare.cpp
   compare_maps.cpp
   compare_runner.cpp
+  cmd_campaign.cpp
+  campaign_config.cpp
+  campaign_runs.cpp
+  campaign_results.cpp
   schema_json.cpp
+  cmd_odometry.cpp
+  cmd_eval_poses.cpp
+  cmd_export_sequence.cpp
+  offline_support.cpp
 )
-target_link_libraries(kestrel PRIVATE Kestrel::framework kestrel_sim)
+target_link_libraries(kestrel PRIVATE Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
 target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
-install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kestrel COMPONENT runtime)
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py
+  ${CMAKE_SOURCE_DIR}/tools/report/plot_trajectories.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kestrel COMPONENT runtime)
 kestrel_warnings(kestrel)
 set_target_properties(kestrel PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS kestrel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
@@ -30,4 +40,12 @@ if(KESTREL_BUILD_TESTS)
   add_test(NAME framework_run_writes_report
     COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DPLUGINS=${KESTREL_TEST_PLUGIN_DIR}
       -DWORK=${CMAKE_BINARY_DIR}/tests/report_run -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report.cmake)
+endif()
+
+# kestrel campaign: config errors, sharding and merging (flies two short runs).
+if(KESTREL_BUILD_TESTS AND TARGET kestrel_planning_lattice AND TARGET kestrel_mapping_voxel_window)
+  add_test(NAME framework_campaign_shards_merge
+    COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
+      -DWORK=${CMAKE_BINARY_DIR}/tests/campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign.cmake)
+  set_tests_properties(framework_campaign_shards_merge PROPERTIES TIMEOUT 900)
 endif()

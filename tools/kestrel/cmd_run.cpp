@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "kestrel/config.hpp"
 #include "kestrel/executive.hpp"
+#include "run_telemetry.hpp"
 
 namespace kestrel::cli {
 
@@ -24,7 +25,13 @@ int cmd_run(const Args& in) {
   const bool report = !take_flag(args, "--no-report");
   const std::string mt = take_option(args, "--max-time");
   if (!mt.empty()) opts.max_time = std::stod(mt);
-  if (args.size() != 1) throw std::invalid_argument("usage: kestrel run CONFIG [--seed N] [--out DIR] [--realtime]");
+  // Operator console (issue 9): a live flight is paced for its watcher unless --pace says otherwise.
+  const std::optional<uint16_t> live = take_live_port(args, 8765);
+  const std::string pace = take_option(args, "--pace");
+  opts.pace = !pace.empty() ? std::stod(pace) : live ? 1.0 : 0.0;
+  if (opts.pace < 0) throw std::invalid_argument("--pace must be >= 0 (0 = as fast as possible), got '" + pace + "'");
+  if (args.size() != 1)
+    throw std::invalid_argument("usage: kestrel run CONFIG [--seed N] [--out DIR] [--realtime] [--live [PORT]] [--pace X]");
 
   PluginRegistry reg;
   PipelineConfig cfg;
@@ -37,6 +44,7 @@ int cmd_run(const Args& in) {
   }
   RunResult r;
   try {
+    RunTelemetry telemetry(cfg, opts, live);  // the MCAP log is complete when this goes out of scope
     r = run_pipeline(cfg, reg, opts);
   } catch (const BringUpError& e) {
     std::cerr << "kestrel run: bring-up failed, nothing flew: " << e.what() << "\n";

@@ -17,6 +17,10 @@ int cmd_plugins(const Args& args);
 int cmd_docs(const Args& args);
 int cmd_report(const Args& args);
 int cmd_compare(const Args& args);
+int cmd_campaign(const Args& args);
+int cmd_odometry(const Args& args);
+int cmd_eval_poses(const Args& args);
+int cmd_export_sequence(const Args& args);
 /// Path of kestrel_report.py (source tree or install), "" if missing.
 std::string report_script();
 /// Writes report.html and PNGs into a recording folder; returns the exit status.

@@ -37,11 +37,19 @@ void usage(std::ostream& os) {
   os << "usage: kestrel <command> [args]\n\n"
         "  run CONFIG [--seed N] [--out DIR] [--realtime] [--max-time S] [--quiet] [--no-report]\n"
         "                          fly the pipeline's mission (simulated clock unless --realtime)\n"
+        "      [--live [PORT]] [--pace X]  serve the flight to Foxglove / Lichtblick on ws://127.0.0.1:PORT (8765),\n"
+        "                          take operator goals; a live simulated flight runs at real time unless --pace\n"
         "  validate CONFIG         check a pipeline against every plugin's schema\n"
         "  plugins [--json]        list the plugins found, with their parameter schemas\n"
         "  compare CONFIG --out DIR   planners x problems x seeds (and missions): table, csv, json, plots\n"
+        "  campaign CONFIG --out DIR [--seeds N] [--jobs J] [--shard i/n]   many seeds and worlds (docs/campaigns.md)\n"
+        "  campaign --merge DIR... --out DIR   merge the shards of a campaign\n"
         "  report DIR              plots and an HTML page of a recorded flight\n"
-        "  docs                    print the configuration reference (docs/configuration.md)\n";
+        "  docs                    print the configuration reference (docs/configuration.md)\n"
+        "  odometry --plugin NAME --scans DIR --out POSES [--deskewed-out DIR] [key=value ...]\n"
+        "                          run an odometry plugin over a scan sequence (docs/offline-tools.md)\n"
+        "  eval-poses REFERENCE ESTIMATE [--plot OUT.png]   ATE, RPE and drift of a trajectory\n"
+        "  export-sequence RECORDING --out DIR [--format pcd|ply|bin]   a flight's sweeps as a scan sequence\n";
 }
 }  // namespace
 
@@ -60,6 +68,10 @@ int main(int argc, char** argv) {
     if (verb == "docs") return cmd_docs(args);
     if (verb == "report") return cmd_report(args);
     if (verb == "compare") return cmd_compare(args);
+    if (verb == "campaign") return cmd_campaign(args);
+    if (verb == "odometry") return cmd_odometry(args);
+    if (verb == "eval-poses") return cmd_eval_poses(args);
+    if (verb == "export-sequence") return cmd_export_sequence(args);
     if (verb == "-h" || verb == "--help" || verb == "help") {
       usage(std::cout);
       return 0;

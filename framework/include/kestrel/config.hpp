@@ -52,6 +52,14 @@ struct MissionTask {
   SourceLoc loc;
 };
 
+/// One injected fault (`faults:`, docs/faults.md): a named failure of one
+/// part of the pipeline at a given time, to show what the supervisor does.
+struct FaultSpec {
+  std::string type;
+  Params params;
+  SourceLoc loc;
+};
+
 struct MissionConfig {
   std::string name;
   double max_time = 600.0;  ///< s; the mission fails when it is exceeded
@@ -70,6 +78,7 @@ struct PipelineConfig {
   Params supervisor;  ///< see framework_schemas.cpp
   Params recorder;
   Params timing;
+  std::vector<FaultSpec> faults;  ///< injected faults, in file order (usually none)
 };
 
 /// Loads and validates `path`. Throws ConfigErrors (all issues) or
@@ -85,6 +94,9 @@ const ParamSchema& mission_schema();
 /// Schema of one mission task type; nullptr for an unknown type.
 const ParamSchema* task_schema(const std::string& type);
 const std::vector<std::string>& task_types();
+/// Schema of one fault type (`faults:`); nullptr for an unknown type.
+const ParamSchema* fault_schema(const std::string& type);
+const std::vector<std::string>& fault_types();
 /// Top-level keys of a pipeline file.
 const std::vector<std::string>& top_level_keys();
 

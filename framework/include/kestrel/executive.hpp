@@ -7,9 +7,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "kestrel/config.hpp"
 #include "kestrel/context.hpp"
+#include "kestrel/flight_observer.hpp"
 #include "kestrel/loader.hpp"
 
 namespace kestrel {
@@ -26,6 +28,11 @@ struct RunOptions {
   bool realtime = false;         ///< wall-clock scheduling (deployment)
   bool progress = true;          ///< live progress line on stderr
   double max_time = -1;          ///< overrides mission.max_time if > 0
+  // Operator console (issue 9): observers see the flight, the operator's
+  // commands reach the mission. Neither changes a flight without commands.
+  std::vector<FlightObserver*> observers;  ///< not owned; called on the loop's thread
+  OperatorCommands* commands = nullptr;    ///< not owned; polled each mission step
+  double pace = 0;  ///< simulated clock only: > 0 paces the loop to `pace` x wall time (0 = as fast as it goes)
 };
 
 struct RunResult {

@@ -112,6 +112,7 @@ class Simulator : public GroundTruthSource {
   uint64_t step_count_ = 0;
   uint64_t scan_seq_ = 0;
   uint64_t imu_count_ = 0;
+  Vec3 imu_last_velocity_ = Vec3::Zero();  ///< truth velocity at the previous IMU sample (dynamic mode)
   uint64_t gnss_count_ = 0;
   std::deque<TruthState> history_;
   std::vector<CollisionEvent> collision_events_;

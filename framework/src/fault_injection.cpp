@@ -1,0 +1,208 @@
+#include "fault_injection.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace kestrel {
+namespace {
+
+using Clock = std::function<double()>;
+
+/// A half-open window [at, at + duration) of simulated time.
+struct Window {
+  double at = 0, duration = 0;
+  bool contains(double t) const { return t >= at && t < at + duration; }
+};
+
+Window window_of(const FaultSpec& f) {
+  return {f.params.get_double("at"), f.params.has("duration") ? f.params.get_double("duration") : 0.0};
+}
+
+// Forwards the lifecycle of every decorator to the wrapped plugin.
+template <class Slot>
+class Forwarding : public Slot {
+ public:
+  explicit Forwarding(std::shared_ptr<Slot> inner) : inner_(std::move(inner)) {}
+  void configure(const Params& params, Context& ctx) override { inner_->configure(params, ctx); }
+  void activate() override { inner_->activate(); }
+  void deactivate() override { inner_->deactivate(); }
+  Json report() const override { return inner_->report(); }
+
+ protected:
+  std::shared_ptr<Slot> inner_;
+};
+
+// LiDAR dropout and IMU NaN: a sensor sink between the hardware and the executive.
+class FaultyHardware final : public Forwarding<Hardware>, private SensorSink {
+ public:
+  FaultyHardware(std::shared_ptr<Hardware> inner, Window lidar_off, Window imu_nan)
+      : Forwarding(std::move(inner)), lidar_off_(lidar_off), imu_nan_(imu_nan) {}
+  void advance(double t_end, SensorSink& sink) override {
+    out_ = &sink;
+    inner_->advance(t_end, *this);
+  }
+  void command(const AttitudeCommand& cmd) override { inner_->command(cmd); }
+  Iso3 lidar_extrinsic() const override { return inner_->lidar_extrinsic(); }
+  const GroundTruthSource* ground_truth() const override { return inner_->ground_truth(); }
+  Pose initial_pose() const override { return inner_->initial_pose(); }
+  bool finished() const override { return inner_->finished(); }
+
+ private:
+  void on_scan(ScanPtr scan) override {
+    if (!lidar_off_.contains(scan->end_time())) out_->on_scan(std::move(scan));
+  }
+  void on_imu(const ImuSample& imu) override {
+    if (!imu_nan_.contains(imu.t)) return out_->on_imu(imu);
+    ImuSample bad = imu;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    bad.specific_force = Vec3::Constant(nan);
+    bad.angular_velocity = Vec3::Constant(nan);
+    out_->on_imu(bad);
+  }
+  Window lidar_off_, imu_nan_;
+  SensorSink* out_ = nullptr;
+};
+
+// Odometry divergence: from `at` on, every pose is off by `offset`.
+class DivergingOdometry final : public Forwarding<Odometry> {
+ public:
+  DivergingOdometry(std::shared_ptr<Odometry> inner, double at, Vec3 offset)
+      : Forwarding(std::move(inner)), at_(at), offset_(offset) {}
+  std::optional<OdometryEstimate> on_scan(const Scan& scan) override {
+    auto e = inner_->on_scan(scan);
+    if (e && e->t >= at_) e->pose.position += offset_;
+    return e;
+  }
+  void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
+  bool deskewed_last_scan(std::vector<Vec3f>* points) const override { return inner_->deskewed_last_scan(points); }
+
+ private:
+  double at_;
+  Vec3 offset_;
+};
+
+// A planner that fails (no solution) or overruns its budget (nothing usable in time).
+class FailingPlanner final : public Forwarding<Planner> {
+ public:
+  FailingPlanner(std::shared_ptr<Planner> inner, Clock clock, Window w, PlanStatus status)
+      : Forwarding(std::move(inner)), clock_(std::move(clock)), w_(w), status_(status) {}
+  PlanResult plan(const PlanRequest& rq) override {
+    if (!w_.contains(clock_())) return inner_->plan(rq);
+    PlanResult r;
+    r.status = status_;
+    r.reason = status_ == PlanStatus::Timeout ? "injected fault: the planner exceeded its time budget"
+                                              : "injected fault: the planner found no solution";
+    return r;
+  }
+
+ private:
+  Clock clock_;
+  Window w_;
+  PlanStatus status_;
+};
+
+// A plugin that throws from its step calls for a while (not from its lifecycle).
+struct Thrower {
+  Clock clock;
+  Window w;
+  std::string slot;
+  void maybe_throw() const {
+    if (w.contains(clock())) throw std::runtime_error("injected fault: " + slot + " step threw");
+  }
+};
+
+class ThrowingOdometry final : public Forwarding<Odometry> {
+ public:
+  ThrowingOdometry(std::shared_ptr<Odometry> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  std::optional<OdometryEstimate> on_scan(const Scan& scan) override { th_.maybe_throw(); return inner_->on_scan(scan); }
+  void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
+  bool deskewed_last_scan(std::vector<Vec3f>* points) const override { return inner_->deskewed_last_scan(points); }
+ private:
+  Thrower th_;
+};
+
+class ThrowingMapping final : public Forwarding<Mapping> {
+ public:
+  ThrowingMapping(std::shared_ptr<Mapping> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  void insert(const RegisteredScan& scan) override { th_.maybe_throw(); inner_->insert(scan); }
+  ObstacleMapPtr obstacles() const override { return inner_->obstacles(); }
+  void counts(size_t* occupied, size_t* free) const override { inner_->counts(occupied, free); }
+ private:
+  Thrower th_;
+};
+
+class ThrowingEstimation final : public Forwarding<Estimation> {
+ public:
+  ThrowingEstimation(std::shared_ptr<Estimation> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
+  void on_odometry(const OdometryEstimate& odom) override { inner_->on_odometry(odom); }
+  VehicleState state(double t) override { th_.maybe_throw(); return inner_->state(t); }
+  EstimatorHealth health() const override { return inner_->health(); }
+ private:
+  Thrower th_;
+};
+
+class ThrowingPlanner final : public Forwarding<Planner> {
+ public:
+  ThrowingPlanner(std::shared_ptr<Planner> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  PlanResult plan(const PlanRequest& rq) override { th_.maybe_throw(); return inner_->plan(rq); }
+ private:
+  Thrower th_;
+};
+
+class ThrowingTracker final : public Forwarding<Tracker> {
+ public:
+  ThrowingTracker(std::shared_ptr<Tracker> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  void set_trajectory(const Trajectory& tr, double yaw) override { inner_->set_trajectory(tr, yaw); }
+  TrackingOutput step(const VehicleState& s, double t) override { th_.maybe_throw(); return inner_->step(s, t); }
+  void clear() override { inner_->clear(); }
+ private:
+  Thrower th_;
+};
+
+class ThrowingController final : public Forwarding<Controller> {
+ public:
+  ThrowingController(std::shared_ptr<Controller> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  AttitudeCommand step(const VehicleState& s, const Waypoint& g, double t) override {
+    th_.maybe_throw();
+    return inner_->step(s, g, t);
+  }
+  Json debug() const override { return inner_->debug(); }
+ private:
+  Thrower th_;
+};
+
+void wrap_thrower(Pipeline& p, Thrower th) {
+  const std::string& s = th.slot;
+  if (s == "odometry") p.odometry = std::make_shared<ThrowingOdometry>(p.odometry, th);
+  else if (s == "mapping") p.mapping = std::make_shared<ThrowingMapping>(p.mapping, th);
+  else if (s == "estimation") p.estimation = std::make_shared<ThrowingEstimation>(p.estimation, th);
+  else if (s == "planning") p.planner = std::make_shared<ThrowingPlanner>(p.planner, th);
+  else if (s == "tracking") p.tracker = std::make_shared<ThrowingTracker>(p.tracker, th);
+  else if (s == "control") p.controller = std::make_shared<ThrowingController>(p.controller, th);
+  else throw std::invalid_argument("plugin_throw: no such slot '" + s + "'");
+}
+
+}  // namespace
+
+void inject_faults(const PipelineConfig& cfg, const Clock& clock, Pipeline& p) {
+  if (cfg.faults.empty()) return;
+  for (const FaultSpec& f : cfg.faults) {
+    const Window w = window_of(f);
+    if (f.type == "lidar_dropout") p.hardware = std::make_shared<FaultyHardware>(p.hardware, w, Window{});
+    else if (f.type == "imu_nan") p.hardware = std::make_shared<FaultyHardware>(p.hardware, Window{}, w);
+    else if (f.type == "odometry_jump") {
+      const auto& o = f.params.get_vector("offset");
+      p.odometry = std::make_shared<DivergingOdometry>(p.odometry, w.at, Vec3(o[0], o[1], o[2]));
+    } else if (f.type == "planner_fail") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::NoSolution);
+    else if (f.type == "planner_overrun") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::Timeout);
+    else if (f.type == "plugin_throw") wrap_thrower(p, Thrower{clock, w, f.params.get_string("slot")});
+    else throw std::invalid_argument("unknown fault type '" + f.type + "'");  // the config's schema prevents this
+  }
+  p.by_slot = {{"hardware", p.hardware}, {"odometry", p.odometry}, {"mapping", p.mapping},
+               {"estimation", p.estimation}, {"planning", p.planner}, {"tracking", p.tracker},
+               {"control", p.controller}};
+}
+
+}  // namespace kestrel

@@ -1,0 +1,91 @@
+#include "kestrel/telemetry/async_observer.hpp"
+
+#include <algorithm>
+
+namespace kestrel::telemetry {
+
+AsyncObserver::AsyncObserver(FlightObserver& inner, size_t capacity)
+    : inner_(inner), capacity_(capacity), worker_([this] { work(); }) {}
+
+AsyncObserver::~AsyncObserver() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+}
+
+void AsyncObserver::push(bool droppable, std::function<void()> f) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (capacity_ > 0 && q_.size() >= capacity_) {
+      auto it = std::find_if(q_.begin(), q_.end(), [](const Call& c) { return c.droppable; });
+      if (it != q_.end()) {
+        q_.erase(it);
+        ++dropped_;
+      }
+    }
+    q_.push_back({droppable, std::move(f)});
+  }
+  cv_.notify_one();
+}
+
+void AsyncObserver::work() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [&] { return stop_ || !q_.empty(); });
+    if (q_.empty()) {
+      if (stop_) return;
+      continue;
+    }
+    Call c = std::move(q_.front());
+    q_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    c.run();
+    lock.lock();
+    busy_ = false;
+    if (q_.empty()) idle_.notify_all();
+  }
+}
+
+void AsyncObserver::drain() {
+  std::unique_lock<std::mutex> lock(mu_);
+  idle_.wait(lock, [&] { return q_.empty() && !busy_; });
+}
+
+size_t AsyncObserver::dropped() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return dropped_;
+}
+
+void AsyncObserver::on_start(const FlightInfo& info) {
+  push(false, [this, info] { inner_.on_start(info); });
+}
+void AsyncObserver::on_scan(double t, const ScanPtr& scan) {
+  push(true, [this, t, scan] { inner_.on_scan(t, scan); });
+}
+void AsyncObserver::on_map(double t, const ObstacleMapPtr& map) {
+  push(true, [this, t, map] { inner_.on_map(t, map); });
+}
+void AsyncObserver::on_plan(double t, const std::vector<Vec3>& path) {
+  push(false, [this, t, path] { inner_.on_plan(t, path); });  // the last plan must reach the viewer
+}
+void AsyncObserver::on_state(double t, const VehicleState& state) {
+  push(true, [this, t, state] { inner_.on_state(t, state); });
+}
+void AsyncObserver::on_waypoint(double t, const Waypoint& wp, const std::string& phase, const std::string& mode) {
+  push(true, [this, t, wp, phase, mode] { inner_.on_waypoint(t, wp, phase, mode); });
+}
+void AsyncObserver::on_event(double t, LogLevel level, const std::string& source, const std::string& msg) {
+  push(false, [this, t, level, source, msg] { inner_.on_event(t, level, source, msg); });
+}
+void AsyncObserver::on_end(double t) {
+  push(false, [this, t] { inner_.on_end(t); });
+  // Queued sweeps and maps may belong to plugins (their deleters, their
+  // vtables): they must be gone before the executive unloads the plugins.
+  drain();
+}
+
+}  // namespace kestrel::telemetry

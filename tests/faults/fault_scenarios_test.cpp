@@ -1,0 +1,124 @@
+// The fault scenarios of configs/faults/ (docs/faults.md), flown on the real
+// plugins: each must end in its expected safe state, without a collision,
+// with the event in the log and nothing recorded lost.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "kestrel/config.hpp"
+#include "kestrel/executive.hpp"
+#include "kestrel/loader.hpp"
+#include "kestrel/recorder.hpp"
+
+namespace fs = std::filesystem;
+using kestrel::Json;
+
+namespace {
+
+struct Scenario {
+  std::string name;
+  std::vector<std::string> modes;  ///< the supervisor's modes, in order ("to" of each failsafe event)
+  std::string first_cause;         ///< a word of the first event's cause
+  bool mission_finished;           ///< every task done despite the fault
+};
+
+std::ostream& operator<<(std::ostream& os, const Scenario& s) { return os << s.name; }
+
+struct Flight {
+  Json summary;
+  std::vector<Json> records;  ///< flight.jsonl, every line
+  std::string dir;
+};
+
+Flight fly(const std::string& name) {
+  kestrel::PluginRegistry reg({KESTREL_PLUGIN_DIR});
+  const auto cfg = kestrel::load_pipeline(std::string(KESTREL_SOURCE_DIR) + "/configs/faults/" + name + ".yaml", reg);
+  kestrel::RunOptions o;
+  o.out_dir = (fs::temp_directory_path() / ("kestrel_fault_" + name)).string();
+  fs::remove_all(o.out_dir);
+  o.progress = false;
+  Flight f;
+  f.summary = kestrel::run_pipeline(cfg, reg, o).summary;
+  f.dir = o.out_dir;
+  std::ifstream in(o.out_dir + "/flight.jsonl");
+  std::string line;
+  while (std::getline(in, line)) f.records.push_back(Json::parse(line));  // throws on a torn line
+  return f;
+}
+
+std::vector<std::string> modes_of(const Json& summary) {
+  std::vector<std::string> m;
+  for (const Json& e : summary["failsafes"]) m.push_back(e["to"]);
+  return m;
+}
+
+class FaultScenario : public ::testing::TestWithParam<Scenario> {};
+
+TEST_P(FaultScenario, EndsInItsSafeStateWithoutCollisionAndLogsIt) {
+  const Scenario& sc = GetParam();
+  const Flight f = fly(sc.name);
+  const Json& s = f.summary;
+  SCOPED_TRACE(s.dump(1).substr(0, 4000));
+
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_EQ(modes_of(s), sc.modes);
+  ASSERT_FALSE(s["failsafes"].empty());
+  EXPECT_NE(s["failsafes"][0]["cause"].get<std::string>().find(sc.first_cause), std::string::npos);
+
+  bool all_done = s["tasks"].size() == 4;  // base.yaml's four tasks
+  for (const Json& t : s["tasks"]) all_done = all_done && t["ok"].get<bool>();
+  EXPECT_EQ(all_done, sc.mission_finished);
+  // Whatever happened, the vehicle ends on the ground, disarmed or landed.
+  const Json& last_cmd = *std::find_if(f.records.rbegin(), f.records.rend(),
+                                       [](const Json& r) { return r["ch"] == "command"; });
+  EXPECT_FALSE(last_cmd["armed"].get<bool>());
+
+  // The events are in the log as they are in the summary.
+  size_t logged = 0;
+  for (const Json& r : f.records) logged += r["ch"] == "failsafe";
+  EXPECT_EQ(logged, s["failsafes"].size());
+  // Nothing recorded lost: the log runs to the end of the flight, the sweeps read back whole.
+  EXPECT_NEAR(f.records.back()["t"].get<double>(), s["mission_time_s"].get<double>(), 0.1);
+  EXPECT_NO_THROW(kestrel::read_scans(f.dir + "/scans.bin"));
+  EXPECT_TRUE(fs::exists(f.dir + "/summary.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Faults, FaultScenario,
+    ::testing::Values(Scenario{"lidar_dropout", {"hold", "nominal"}, "odometry", true},
+                      Scenario{"odometry_jump", {"hold", "land", "disarm"}, "odometry_jump", false},
+                      Scenario{"imu_nan", {"land", "disarm"}, "imu_stale", false},
+                      Scenario{"planner_fail", {"hold", "nominal"}, "planner_failing", true},
+                      Scenario{"planner_overrun", {"hold", "land", "disarm"}, "planner_failing", false},
+                      Scenario{"plugin_throw", {"hold", "nominal"}, "mapping", true},
+                      Scenario{"goal_in_obstacle", {"land", "disarm"}, "mission failed", false}),
+    [](const auto& info) { return info.param.name; });
+
+// A wall rising across the planned path is an obstacle, not a fault: the map
+// marks it, a replan goes around it, and the mission finishes untroubled.
+TEST(FaultScenarioWall, ReplansAroundAWallThatRisesAcrossThePath) {
+  const Flight f = fly("wall_appears");
+  const Json& s = f.summary;
+  SCOPED_TRACE(s.dump(1).substr(0, 4000));
+  EXPECT_TRUE(s["success"].get<bool>()) << s["failure"];
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  // The first plan runs straight through x = 8.5 (the wall is not there yet);
+  // a later plan towards the same goal keeps clear of the wall's line.
+  bool straight_first = false, around_later = false;
+  for (const Json& r : f.records) {
+    if (r["ch"] != "plan" || r["status"] != "exact_solution" || r["goal"][0].get<double>() < 11) continue;
+    double min_gap = 1e9;  // distance of the plan from the wall's segment x = 8.5, |y| <= 3.5, z <= 4
+    for (const Json& q : r["points"]) {
+      const double x = q[0], y = q[1], z = q[2];
+      const double dy = std::max(0.0, std::abs(y) - 3.5), dz = std::max(0.0, z - 4.0);
+      min_gap = std::min(min_gap, std::sqrt((x - 8.5) * (x - 8.5) + dy * dy + dz * dz));
+    }
+    if (r["t"].get<double>() < 9.0 && min_gap < 0.3) straight_first = true;
+    if (r["t"].get<double>() > 9.5 && min_gap > 1.0) around_later = true;
+  }
+  EXPECT_TRUE(straight_first);
+  EXPECT_TRUE(around_later);
+}
+
+}  // namespace

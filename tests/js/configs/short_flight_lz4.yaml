@@ -1,0 +1,4 @@
+# short_flight.yaml with the MCAP chunks in lz4.
+include: short_flight.yaml
+recorder:
+  mcap_compression: lz4
