@@ -1,7 +1,9 @@
 # The control test's yard (control_test.yaml) with a wall that rises across
 # the path of configs/faults/wall_appears.yaml: seven posts 1 m wide, side by
-# side across y in [-3.5, 3.5] at x = 8.5, 4 m high, coming up out of the ground
-# between t = 9 s and 9.5 s while the vehicle flies east at 1.5 m.
+# side across y in [-3.5, 3.5] at x = 8.5, 10 m high (the lattice likes to fly
+# high, away from the ground's obstacle cost, so the wall must be taller than
+# that to be in the way), coming up out of the ground between t = 9 s and 9.5 s
+# while the vehicle flies east.
 # (Generated from control_test.yaml; keep the two yards alike.)
 name: fault_wall
 ground: {z: 0.0}
@@ -109,7 +111,7 @@ objects:
 actors:
 - name: wall_0
   radius: 0.5
-  height: 4.0
+  height: 10.0
   waypoints:
   - t: 0
     position: [8.5, -3.0, -10.0]
@@ -119,7 +121,7 @@ actors:
     position: [8.5, -3.0, 0.0]
 - name: wall_1
   radius: 0.5
-  height: 4.0
+  height: 10.0
   waypoints:
   - t: 0
     position: [8.5, -2.0, -10.0]
@@ -129,7 +131,7 @@ actors:
     position: [8.5, -2.0, 0.0]
 - name: wall_2
   radius: 0.5
-  height: 4.0
+  height: 10.0
   waypoints:
   - t: 0
     position: [8.5, -1.0, -10.0]
@@ -139,7 +141,7 @@ actors:
     position: [8.5, -1.0, 0.0]
 - name: wall_3
   radius: 0.5
-  height: 4.0
+  height: 10.0
   waypoints:
   - t: 0
     position: [8.5, 0.0, -10.0]
@@ -149,7 +151,7 @@ actors:
     position: [8.5, 0.0, 0.0]
 - name: wall_4
   radius: 0.5
-  height: 4.0
+  height: 10.0
   waypoints:
   - t: 0
     position: [8.5, 1.0, -10.0]
@@ -159,7 +161,7 @@ actors:
     position: [8.5, 1.0, 0.0]
 - name: wall_5
   radius: 0.5
-  height: 4.0
+  height: 10.0
   waypoints:
   - t: 0
     position: [8.5, 2.0, -10.0]
@@ -169,7 +171,7 @@ actors:
     position: [8.5, 2.0, 0.0]
 - name: wall_6
   radius: 0.5
-  height: 4.0
+  height: 10.0
   waypoints:
   - t: 0
     position: [8.5, 3.0, -10.0]
