@@ -8,7 +8,7 @@ packages=(
   libpcl-dev liboctomap-dev libompl-dev libceres-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
-  libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev nodejs npm
+  libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -23,6 +23,14 @@ else
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# Node.js and npm: Debian's, unless the machine already has a node and npm of
+# its own (installing Debian's npm over another Node.js breaks apt).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "setup: installing nodejs npm"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
 fi
 # The operator-console and MCAP tests use Foxglove's own JavaScript clients,
 # pinned by tests/js/package-lock.json (npm ci: exactly those versions).
