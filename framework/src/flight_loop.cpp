@@ -290,6 +290,7 @@ void FlightLoop::step_mission(double t) {
     });
   }
   if (mode_ != SafetyMode::Nominal) {
+    apply_operator(t);  // operator console: in a failsafe only "land" changes anything
     if (before == SafetyMode::Nominal) {
       hold_p_ = state_.position;
       hold_yaw_ = state_.yaw();

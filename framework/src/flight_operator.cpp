@@ -70,7 +70,22 @@ void FlightLoop::apply_operator(double t) {
   for (const OperatorCommand& c : opts_.commands->take()) {
     std::string reply;
     LogLevel level = LogLevel::Info;
-    if (c.kind == OperatorCommand::Invalid) {
+    const bool failsafe = mode_ != SafetyMode::Nominal;
+    if (failsafe && c.kind != OperatorCommand::Invalid) {
+      // The supervisor has the vehicle: the operator may make it safer (land
+      // now), not send it anywhere.
+      if (c.kind == OperatorCommand::Land) {
+        sup_.request_land(t, "operator: land");
+        mission_.land_now();
+        reply = "land: the supervisor lands here (it was in " + std::string(to_string(mode_)) + ")";
+      } else if (c.kind == OperatorCommand::Hold) {
+        reply = std::string("hold: the supervisor is already in ") + to_string(mode_);
+      } else {
+        reply = std::string("goal rejected: the supervisor is in ") + to_string(mode_) +
+                "; goals are taken again once it is nominal";
+        level = LogLevel::Warn;
+      }
+    } else if (c.kind == OperatorCommand::Invalid) {
       reply = c.problem;
       level = LogLevel::Warn;
     } else if (c.kind == OperatorCommand::Goal) {

@@ -238,3 +238,51 @@ TEST(Executive, RealtimeRunReportsJitterAndLatency) {
   // Real time: the wall clock ran about as long as the flight.
   EXPECT_GT(s["wall_time_s"].get<double>(), 0.8 * s["mission_time_s"].get<double>());
 }
+
+// Operator commands while the supervisor holds: "land" lands at once, a goal
+// is refused with the reason (the supervisor, not the operator, has the vehicle).
+TEST(Executive, OperatorLandInAFailsafeHoldLandsAndAGoalIsRefused) {
+  struct HoldWatcher final : FlightObserver {
+    OperatorCommands* q = nullptr;
+    bool sent = false;
+    std::vector<std::string> replies;
+    void on_waypoint(double, const Waypoint&, const std::string&, const std::string& mode) override {
+      if (sent || mode != "hold") return;
+      sent = true;
+      OperatorCommand goal;
+      goal.position = Vec3(1, 1, 1.5);
+      q->push(goal);
+      OperatorCommand land;
+      land.kind = OperatorCommand::Land;
+      q->push(land);
+    }
+    void on_event(double, LogLevel, const std::string& source, const std::string& msg) override {
+      if (source == "operator") replies.push_back(msg);
+    }
+  };
+  TempDir d, out;
+  const PipelineConfig cfg = load_pipeline(
+      d.write("p.yaml", testbed_pipeline(kHopMission, "", "{}", "{}", "{fail_after: 0}")), registry());
+  OperatorCommands q;
+  HoldWatcher w;
+  w.q = &q;
+  RunOptions o;
+  o.out_dir = out.path();
+  o.progress = false;
+  o.observers = {&w};
+  o.commands = &q;
+  const RunResult r = run_pipeline(cfg, registry(), o);
+  ASSERT_TRUE(w.sent);
+  const auto modes = modes_entered(r.summary);
+  ASSERT_GE(modes.size(), 2u) << r.summary["failsafes"].dump();
+  EXPECT_EQ(modes[0], "hold");
+  EXPECT_EQ(modes[1], "land");
+  EXPECT_NE(r.summary["failsafes"][1]["cause"].get<std::string>().find("operator: land"), std::string::npos)
+      << r.summary["failsafes"].dump();
+  // Landed well before the hold would have escalated by itself (hold_timeout 3 s).
+  EXPECT_LT(r.summary["failsafes"][1]["t"].get<double>() - r.summary["failsafes"][0]["t"].get<double>(), 1.0);
+  ASSERT_EQ(w.replies.size(), 2u);
+  EXPECT_NE(w.replies[0].find("goal rejected: the supervisor is in hold"), std::string::npos) << w.replies[0];
+  EXPECT_NE(w.replies[1].find("land"), std::string::npos) << w.replies[1];
+  EXPECT_EQ(r.summary["collisions"], 0);
+}
