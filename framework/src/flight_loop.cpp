@@ -196,10 +196,7 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
   }
   rq.goal = goal_;
   rq.map = map_;
-  const auto& mn = cfg_.supervisor.get_vector("geofence_min");
-  const auto& mx = cfg_.supervisor.get_vector("geofence_max");
-  rq.bounds.min = Vec3(mn[0], mn[1], mn[2]);
-  rq.bounds.max = Vec3(mx[0], mx[1], mx[2]);
+  rq.bounds = sup_.geofence();
   rq.time_budget = t_plan;
   auto work = [this, pp]() mutable {
     const auto w0 = Clock::now();

@@ -33,17 +33,6 @@ std::string goal_problem(const OperatorCommand& c, const Box& fence, const Obsta
   return "";
 }
 
-/// The supervisor's geofence as a box (geofence_min / geofence_max).
-template <class P>
-Box geofence_of(const P& supervisor) {
-  const auto& mn = supervisor.get_vector("geofence_min");
-  const auto& mx = supervisor.get_vector("geofence_max");
-  Box b;
-  b.min = Vec3(mn[0], mn[1], mn[2]);
-  b.max = Vec3(mx[0], mx[1], mx[2]);
-  return b;
-}
-
 }  // namespace
 
 void FlightLoop::observe_start() {
@@ -51,7 +40,7 @@ void FlightLoop::observe_start() {
   info.mission = cfg_.mission.name;
   info.initial_pose = initial_;
   info.T_base_lidar = T_base_lidar_;
-  info.geofence = geofence_of(cfg_.supervisor);
+  info.geofence = sup_.geofence();
   observe([&](FlightObserver& o) { o.on_start(info); });
 }
 
@@ -91,7 +80,7 @@ void FlightLoop::apply_operator(double t) {
     } else if (c.kind == OperatorCommand::Goal) {
       OperatorCommand goal = c;
       if (goal.keep_altitude) goal.position.z() = state_.position.z();
-      reply = goal_problem(goal, geofence_of(cfg_.supervisor), *map_);
+      reply = goal_problem(goal, sup_.geofence(), *map_);
       if (reply.empty()) {
         mission_.insert_goal(goal.position, goal.yaw);
         reply = "goal accepted: flying to " + fmt(goal.position);

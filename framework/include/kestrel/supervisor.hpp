@@ -61,6 +61,8 @@ class Supervisor {
   /// The operator or mission ends the flight: land now.
   void request_land(double t, const std::string& cause);
   bool active(Fault f) const { return active_.count(f) != 0; }
+  /// The geofence (supervisor.geofence_min / geofence_max): also the planner's bounds and the operator's goal check.
+  const Box& geofence() const { return geofence_; }
 
  private:
   void set_mode(double t, SafetyMode m, const std::string& cause);
