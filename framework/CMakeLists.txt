@@ -20,6 +20,7 @@ add_library(kestrel_framework SHARED
   src/fault_injection.cpp
   src/flight_guard.cpp
   src/flight_loop.cpp
+  src/slot_worker.cpp
   src/flight_operator.cpp
   src/executive.cpp
 )

@@ -33,7 +33,13 @@ class ExecContext final : public Context {
   }
   uint64_t seed() const override { return seed_; }
   bool simulated() const override { return simulated_; }
-  const GroundTruthSource* ground_truth() const override { return truth_; }
+  const GroundTruthSource* ground_truth() const override {
+    truth_read_ = true;
+    return truth_;
+  }
+  /// The plugin asked for the simulator's ground truth: its calls stay on the
+  /// loop's thread, where the truth is consistent.
+  bool reads_ground_truth() const { return truth_read_; }
   std::string resolve_path(const std::string& p) const override {
     const std::filesystem::path fp(p);
     return fp.is_absolute() ? p : (std::filesystem::path(dir_) / fp).lexically_normal().string();
@@ -53,6 +59,7 @@ class ExecContext final : public Context {
   std::string dir_, world_;
   Recorder* rec_;
   const GroundTruthSource* truth_ = nullptr;
+  mutable bool truth_read_ = false;
   std::map<std::string, double> last_print_;
   Iso3 extrinsic_ = Iso3::Identity();
 };

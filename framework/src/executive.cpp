@@ -7,6 +7,7 @@
 
 #include "flight_loop.hpp"
 #include "pipeline.hpp"
+#include "slot_worker.hpp"
 
 namespace kestrel {
 
@@ -16,9 +17,13 @@ RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry
   if (!opts.out_dir.empty() && cfg.recorder.get_bool("enabled"))
     rec = std::make_unique<Recorder>(opts.out_dir, cfg.recorder.get_double("flush_period"),
                                      static_cast<int>(cfg.recorder.get_int("scan_decimation")));
-  // The one clock every module reads: simulated seconds, advanced by the loop.
+  // The one clock every module reads: simulated seconds, advanced by the loop
+  // (a call running on a slot's worker thread reads the time it was made at).
   auto clock_value = std::make_shared<double>(0.0);
-  std::function<double()> clock = [clock_value] { return *clock_value; };
+  std::function<double()> clock = [clock_value] {
+    const double* pinned = pinned_clock();
+    return pinned ? *pinned : *clock_value;
+  };
 
   // A config's own plugin_paths are searched first (as when it was validated).
   std::unique_ptr<PluginRegistry> own;

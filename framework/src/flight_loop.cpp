@@ -38,7 +38,9 @@ constexpr double kLandedTime = 1.0;     // s it must stay there, slow
 
 FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeline& p, Recorder* rec, double* clock)
     : cfg_(cfg), opts_(opts), p_(p), rec_(rec), clock_(clock), sup_(cfg.supervisor),
-      mission_(cfg.mission, p.hardware->initial_pose()) {
+      mission_(cfg.mission, p.hardware->initial_pose()),
+      odometry_worker_(!p.contexts.at("odometry")->reads_ground_truth()),
+      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth()) {
   dt_ = cfg.timing.get_double("step");
   est_ticks_ = ticks_of(cfg.rates.estimator, dt_);
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
@@ -67,31 +69,43 @@ void FlightLoop::handle_sensors(double t) {
     sup_.imu(imu.t, ok);
     if (!ok) continue;
     guarded(t, "estimation", [&] { p_.estimation->on_imu(imu); });
-    guarded(t, "odometry", [&] { p_.odometry->on_imu(imu); });
+    odometry_imu_calls_.push_back(odometry_worker_.post(t, [this, imu] { p_.odometry->on_imu(imu); }));
     if (rec_) rec_->write("imu", imu.t, {{"f", vec(imu.specific_force)}, {"w", vec(imu.angular_velocity)},
                                          {"q", {imu.orientation.w(), imu.orientation.x(), imu.orientation.y(), imu.orientation.z()}}});
   }
   imus_.clear();
+  finish_odometry_calls(t, false);
   for (ScanPtr& scan : scans_) {
     if (rec_) rec_->write_scan(*scan);
     observe([&](FlightObserver& o) { o.on_scan(t, scan); });  // operator console
-    const auto w0 = Clock::now();
-    std::optional<OdometryEstimate> est;
-    const bool ok = guarded(t, "odometry", [&] { est = p_.odometry->on_scan(*scan); });
-    const double took = since(w0);
-    if (!ok) ++odom_rejected_;
-    if (est) {
-      pending_odom_.push_back({t + charge(cfg_.slots.at("odometry").latency, took), *est, scan, since(wall0_)});
-    }
+    PendingOdometry po{post<std::optional<OdometryEstimate>>(
+                           odometry_worker_, t, [this, scan](std::optional<OdometryEstimate>& est) { est = p_.odometry->on_scan(*scan); }),
+                       scan, since(wall0_)};
+    pending_odom_.push_back(std::move(po));
   }
   scans_.clear();
 }
 
+// The IMU samples odometry has taken: a throw there is reported like any other.
+void FlightLoop::finish_odometry_calls(double t, bool wait) {
+  while (!odometry_imu_calls_.empty()) {
+    std::future<void>& f = odometry_imu_calls_.front();
+    if (!wait && f.wait_for(std::chrono::seconds(0)) != std::future_status::ready) break;
+    guarded(t, "odometry", [&] { f.get(); });
+    odometry_imu_calls_.pop_front();
+  }
+}
+
 void FlightLoop::deliver_odometry(double t) {
-  while (!pending_odom_.empty() && pending_odom_.front().due <= t + 1e-9) {
+  while (!pending_odom_.empty() && arrived(pending_odom_.front().call, "odometry", t)) {
     PendingOdometry po = std::move(pending_odom_.front());
     pending_odom_.pop_front();
-    OdometryEstimate e = po.est;
+    if (!guarded(t, "odometry", [&] { po.call.done.get(); })) {
+      ++odom_rejected_;
+      continue;
+    }
+    if (!*po.call.out) continue;  // no pose for this sweep (still starting up)
+    OdometryEstimate e = **po.call.out;
     const Iso3 T_map_base = T_map_odom_ * e.pose.iso();
     e.pose = Pose::from_iso(T_map_base);
     const bool finite = e.pose.position.allFinite() && all_finite(e.pose.orientation) && e.covariance.allFinite();
@@ -111,7 +125,7 @@ void FlightLoop::deliver_odometry(double t) {
     }
     last_odom_p_ = e.pose.position;
     last_odom_t_ = e.t;
-    sup_.odometry(t, true);
+    sup_.odometry(t, true, e.degenerate);
     guarded(t, "estimation", [&] { p_.estimation->on_odometry(e); });
     if (rec_) {
       const Quat& q = e.pose.orientation;
@@ -119,27 +133,26 @@ void FlightLoop::deliver_odometry(double t) {
                                     {"degenerate", e.degenerate}, {"delivered", t}});
     }
     if (const GroundTruthSource* gt = p_.hardware->ground_truth()) metrics_.odometry(e.pose, gt->truth_at(e.t));
-    // Mapping, with the registered pose of the sweep.
-    RegisteredScan rs;
-    rs.t = po.scan->end_time();
+    // Mapping, with the registered pose of the sweep, on the mapping worker.
     const Iso3 T_map_lidar = T_map_base * T_base_lidar_;
-    rs.origin = T_map_lidar.translation();
-    const Eigen::Matrix3f R = T_map_lidar.rotation().cast<float>();
-    const Eigen::Vector3f tr = T_map_lidar.translation().cast<float>();
-    rs.points.reserve(po.scan->points.size());
-    for (const LidarPoint& lp : po.scan->points) rs.points.push_back(R * Vec3f(lp.x, lp.y, lp.z) + tr);
-    const auto w0 = Clock::now();
-    ObstacleMapPtr snap;
-    if (guarded(t, "mapping", [&] {
-          p_.mapping->insert(rs);
-          snap = p_.mapping->obstacles();
-        }) && snap)
-      pending_maps_.push_back({t + charge(cfg_.slots.at("mapping").latency, since(w0)), snap});
+    pending_maps_.push_back(post<ObstacleMapPtr>(mapping_worker_, t, [this, T_map_lidar, scan = po.scan](ObstacleMapPtr& snap) {
+      RegisteredScan rs;
+      rs.t = scan->end_time();
+      rs.origin = T_map_lidar.translation();
+      const Eigen::Matrix3f R = T_map_lidar.rotation().cast<float>();
+      const Eigen::Vector3f tr = T_map_lidar.translation().cast<float>();
+      rs.points.reserve(scan->points.size());
+      for (const LidarPoint& lp : scan->points) rs.points.push_back(R * Vec3f(lp.x, lp.y, lp.z) + tr);
+      p_.mapping->insert(rs);
+      snap = p_.mapping->obstacles();
+    }));
     if (opts_.realtime) last_scan_wall_ = po.received_wall;
   }
-  while (!pending_maps_.empty() && pending_maps_.front().first <= t + 1e-9) {
-    map_ = pending_maps_.front().second;
+  while (!pending_maps_.empty() && arrived(pending_maps_.front(), "mapping", t)) {
+    Call<ObstacleMapPtr> mc = std::move(pending_maps_.front());
     pending_maps_.pop_front();
+    if (!guarded(t, "mapping", [&] { mc.done.get(); }) || !*mc.out) continue;
+    map_ = *mc.out;
     guard_trajectory(t);
     observe([&](FlightObserver& o) { o.on_map(t, map_); });  // operator console
     // The obstacle map now and then, for the report's top-down view.
@@ -186,7 +199,8 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
   rq.deterministic = !measured_;
   pp.generation = plan_generation_;
   last_request_from_current_ = !pp.splice;
-  auto work = [this, pp]() mutable {
+  auto work = [this, pp, t]() mutable {
+    pin_clock(&t);  // the planner reads the time it was asked at, also on its own thread
     const auto w0 = Clock::now();
     try {
       pp.result = p_.planner->plan(pp.request);
@@ -195,6 +209,7 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
       pp.result.reason = std::string("planner threw: ") + e.what();
     }
     pp.result.stats.plan_time_s = since(w0);
+    pin_clock(nullptr);
     return pp;
   };
   if (opts_.realtime) {
@@ -507,6 +522,9 @@ RunResult FlightLoop::run() {
     if (mission_done_ && t - done_t_ > kWindDown) break;
   }
   if (async_running_) async_plan_.wait();
+  odometry_worker_.drain();
+  mapping_worker_.drain();
+  finish_odometry_calls(t, true);
   observe([&](FlightObserver& o) { o.on_end(t); });  // operator console
   progress(t, true);
 
@@ -515,8 +533,8 @@ RunResult FlightLoop::run() {
   const bool mission_ok = mission_.finished() && !mission_.failed() && !timed_out;
   const bool safe = !gt || gt->collisions() == 0;
   r.success = mission_ok && safe && sup_.events().empty();
-  if (!mission_ok) r.failure = timed_out ? "mission exceeded max_time" : mission_.failure().empty() ? "mission did not finish: " + mission_.phase() : mission_.failure();
-  else if (!safe) r.failure = "collision";
+  if (!safe) r.failure = "collision";  // first: with the sim's crash_on_collision it also ended the flight
+  else if (!mission_ok) r.failure = timed_out ? "mission exceeded max_time" : mission_.failure().empty() ? "mission did not finish: " + mission_.phase() : mission_.failure();
   else if (!sup_.events().empty()) r.failure = "failsafe triggered: " + sup_.events().front().cause;
 
   Json& s = r.summary;

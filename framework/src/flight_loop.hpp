@@ -9,6 +9,7 @@
 #include "kestrel/supervisor.hpp"
 #include "mission_runner.hpp"
 #include "pipeline.hpp"
+#include "slot_worker.hpp"
 
 namespace kestrel {
 
@@ -21,9 +22,16 @@ class FlightLoop : public SensorSink {
   void on_imu(const ImuSample& imu) override { imus_.push_back(imu); }
 
  private:
+  // A call handed to a slot's worker: what it returned and how long it took.
+  template <class R>
+  struct Call {
+    double t = 0;              ///< when it was made
+    std::future<void> done;    ///< ready when it has run; rethrows its throw
+    std::shared_ptr<R> out = std::make_shared<R>();
+    std::shared_ptr<double> took = std::make_shared<double>(0.0);  ///< s of compute
+  };
   struct PendingOdometry {
-    double due;
-    OdometryEstimate est;
+    Call<std::optional<OdometryEstimate>> call;
     ScanPtr scan;
     double received_wall;
   };
@@ -55,6 +63,11 @@ class FlightLoop : public SensorSink {
   void observe_tick(double t);
   void apply_operator(double t);
   double charge(double fixed, double measured) const;
+  template <class R, class F>
+  Call<R> post(SlotWorker& w, double t, F&& f);
+  template <class R>
+  bool arrived(Call<R>& c, const std::string& slot, double t);
+  void finish_odometry_calls(double t, bool wait);
   template <class F>
   bool guarded(double t, const std::string& slot, F&& f);
 
@@ -76,7 +89,9 @@ class FlightLoop : public SensorSink {
   std::vector<ScanPtr> scans_;
   std::vector<ImuSample> imus_;
   std::deque<PendingOdometry> pending_odom_;
-  std::deque<std::pair<double, ObstacleMapPtr>> pending_maps_;
+  std::deque<Call<ObstacleMapPtr>> pending_maps_;
+  SlotWorker odometry_worker_, mapping_worker_;
+  std::deque<std::future<void>> odometry_imu_calls_;  ///< IMU samples handed to odometry, oldest first
   std::optional<PendingPlan> pending_plan_;
   std::future<PendingPlan> async_plan_;
   bool async_running_ = false;
@@ -116,6 +131,33 @@ class FlightLoop : public SensorSink {
   bool observed_path_empty_ = true;  ///< operator console: the observers last saw no plan
   std::chrono::steady_clock::time_point wall0_, last_ctrl_wall_;
 };
+
+template <class R, class F>
+FlightLoop::Call<R> FlightLoop::post(SlotWorker& w, double t, F&& f) {
+  Call<R> c;
+  c.t = t;
+  c.done = w.post(t, [out = c.out, took = c.took, f = std::forward<F>(f)]() mutable {
+    const auto w0 = std::chrono::steady_clock::now();
+    f(*out);
+    *took = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  });
+  return c;
+}
+
+// Whether a call's result is due at t: after the slot's fixed latency, or
+// (charge: measured) after the compute time it took. On the vehicle a call
+// that has not finished is simply not due yet; in simulation the loop waits.
+template <class R>
+bool FlightLoop::arrived(Call<R>& c, const std::string& slot, double t) {
+  if (!measured_) {
+    if (c.t + cfg_.slots.at(slot).latency > t + 1e-9) return false;
+    c.done.wait();
+    return true;
+  }
+  if (opts_.realtime && c.done.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+  c.done.wait();
+  return c.t + *c.took <= t + 1e-9;
+}
 
 // A plugin call that may throw: the error is counted, logged and (unless it
 // rejected bad input) raised as a fault; the flight goes on.

@@ -34,6 +34,10 @@ const ParamSchema& supervisor_schema() {
       .add_double("odometry_jump", 0.5, "m", 0.05, 100,
                   "an odometry pose farther than this from the last accepted one, beyond what the vehicle can have "
                   "flown in between (estimated speed + 1 m/s), is a jump: rejected, and the vehicle holds")
+      .add_double("degenerate_timeout", 15.0, "s", 0, 600,
+                  "odometry that reports degenerate geometry (a direction its scans leave unconstrained, so the pose "
+                  "drifts along it) this long without a break trips a fault: hold, then land; short spells, such as "
+                  "an open yard at take-off, are normal (0 disables)")
       .add_double("estimator_timeout", 0.2, "s", 0.01, 10, "estimator state older than this trips its watchdog")
       .add_int("planner_failures", 3, "", 1, 100, "consecutive failed plans before holding position")
       .add_double("hold_timeout", 3.0, "s", 0, 600, "a cause that persists this long in hold escalates to land")
@@ -41,6 +45,9 @@ const ParamSchema& supervisor_schema() {
       .add_double("land_speed", 0.5, "m/s", 0.1, 2, "descent speed when landing")
       .add_vector("geofence_min", {-1e4, -1e4, -1}, "m", 3, std::nullopt, std::nullopt, "geofence lower corner (map)")
       .add_vector("geofence_max", {1e4, 1e4, 100}, "m", 3, std::nullopt, std::nullopt, "geofence upper corner (map)")
+      .add_double("geofence_margin", 0.5, "m", 0, 10,
+                  "planned trajectories keep this far inside the geofence, so that a tracking error along the fence "
+                  "(a flight ceiling, say) does not breach it")
       .add_double("max_altitude", 30, "m", 0.5, 500, "altitude above the start limit")
       .add_double("min_plan_altitude", 0.5, "m", -100, 100,
                   "planned trajectories stay this high above the start (the take-off point): the LiDAR never "

@@ -25,6 +25,7 @@ const char* to_string(Fault f) {
     case Fault::PluginThrew: return "plugin_threw";
     case Fault::Geofence: return "geofence";
     case Fault::OdometryJump: return "odometry_jump";
+    case Fault::OdometryDegenerate: return "odometry_degenerate";
   }
   return "?";
 }
@@ -47,9 +48,11 @@ Supervisor::Supervisor(const Params& p)
       est_timeout_(p.get_double("estimator_timeout")),
       hold_timeout_(p.get_double("hold_timeout")),
       land_timeout_(p.get_double("land_timeout")),
+      degenerate_timeout_(p.get_double("degenerate_timeout")),
       planner_failures_limit_(static_cast<int>(p.get_int("planner_failures"))),
       max_alt_(p.get_double("max_altitude")),
-      min_plan_alt_(p.get_double("min_plan_altitude")) {
+      min_plan_alt_(p.get_double("min_plan_altitude")),
+      fence_margin_(p.get_double("geofence_margin")) {
   const auto& mn = p.get_vector("geofence_min");
   const auto& mx = p.get_vector("geofence_max");
   geofence_.min = Vec3(mn[0], mn[1], mn[2]);
@@ -58,6 +61,13 @@ Supervisor::Supervisor(const Params& p)
 
 Box Supervisor::planning_bounds(const Vec3& from) const {
   Box b = geofence_;
+  // Inside the fence by the margin (where the fence is that large), so that
+  // flying a plan along the fence does not breach it.
+  for (int i = 0; i < 3; ++i)
+    if (b.max[i] - b.min[i] > 2 * fence_margin_) {
+      b.min[i] += fence_margin_;
+      b.max[i] -= fence_margin_;
+    }
   if (!std::isnan(start_alt_)) b.min.z() = std::max(b.min.z(), std::min(start_alt_ + min_plan_alt_, from.z()));
   return b;
 }
@@ -65,8 +75,11 @@ Box Supervisor::planning_bounds(const Vec3& from) const {
 void Supervisor::imu(double t, bool valid) {
   if (valid) last_imu_ = t;
 }
-void Supervisor::odometry(double t, bool valid) {
-  if (valid) last_odom_ = t;
+void Supervisor::odometry(double t, bool valid, bool degenerate) {
+  if (!valid) return;
+  last_odom_ = t;
+  if (!degenerate) degenerate_since_ = -1;
+  else if (degenerate_since_ < 0) degenerate_since_ = t;
 }
 void Supervisor::estimator(double t, bool valid) {
   if (valid) last_est_ = t;
@@ -129,6 +142,14 @@ SafetyMode Supervisor::update(double t, const Vec3& position, bool landed) {
   age_fault(Fault::ImuStale, last_imu_, imu_timeout_, "IMU");
   age_fault(Fault::OdometryStale, last_odom_, odom_timeout_, "odometry");
   age_fault(Fault::EstimatorStale, last_est_, est_timeout_, "estimator state");
+  // Short degenerate spells are normal (an open yard at take-off); a long one
+  // means the pose drifts along the direction the scans do not see.
+  if (degenerate_timeout_ > 0) {
+    const double spell = degenerate_since_ < 0 ? 0.0 : t - degenerate_since_;
+    std::ostringstream os;
+    os << "odometry degenerate for " << spell << " s (limit " << degenerate_timeout_ << " s)";
+    set_fault(t, Fault::OdometryDegenerate, spell > degenerate_timeout_, os.str());
+  }
   if (position.allFinite()) {
     if (std::isnan(start_alt_)) start_alt_ = position.z();
     const bool out = !geofence_.contains(position) || position.z() - start_alt_ > max_alt_;

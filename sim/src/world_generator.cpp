@@ -13,6 +13,12 @@ namespace {
 
 using Rng = std::mt19937_64;
 
+// How far under a roof a mission keeps: the vehicle's half height plus the
+// planner's clearance, so that a roof first seen on the way up is no surprise.
+constexpr double kRoofClearance = 1.0;
+// The paper's planner keeps d_min = 1 m from every obstacle (plus a voxel).
+constexpr double kPlannerClearance = 1.25;
+
 double uni(Rng& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
 
 Pose ground_pose(double x, double y, double z, double yaw) {
@@ -49,6 +55,7 @@ WorldSpec cluttered_hall(Rng& rng, const GeneratorParams& p) {
   WallSpec front{{0, W}, {0, 0}, 0.0, H, t, {{W / 2, p.gate_width, 0.0, gate_top}}};
   w.walls.push_back(front);
   w.boxes.push_back({Vec3(L / 2, W / 2, H + 0.1), Vec3(L + t, W + t, 0.2), 0.0});  // roof
+  w.flight_ceiling = H - kRoofClearance;
   w.start = ground_pose(-6, W / 2, 0, 0);
   w.poses["goal"] = ground_pose(L - 3, W / 2, 1.5, 0);
   KeepOut keep;
@@ -110,21 +117,31 @@ WorldSpec rooms(Rng& rng, const GeneratorParams& p) {
   w.bounds = Box{Vec3(-2, -2, -0.5), Vec3(L + 2, W + 2, H + 2)};
   add_closed_walls(&w, 0, 0, L, W, H, t);
   w.walls.push_back({{0, W}, {0, 0}, 0.0, H, t, {}});
-  w.boxes.push_back({Vec3(L / 2, W / 2, H + 0.1), Vec3(L + t, W + t, 0.2), 0.0});
-  const double door_top = std::min(2.1, H - 0.3);
+  w.boxes.push_back({Vec3(L / 2, W / 2, H + 0.1), Vec3(L + t, W + t, 0.2), 0.0});  // ceiling
+  w.flight_ceiling = H - kRoofClearance;
+  const double door_top = std::min(3.0, H - 0.5);  // d_min above the floor and below the lintel
   auto door_at = [&](double len) { return uni(rng, p.door_width / 2 + 0.4, len - p.door_width / 2 - 0.4); };
   // Every wall between neighbouring rooms has one door: all rooms connect.
+  // Furniture keeps clear of the doors by the planner's safety distance.
+  KeepOut doors;
+  const double door_keep = p.door_width / 2 + kPlannerClearance;
   for (int i = 1; i < nx; ++i)
-    for (int j = 0; j < ny; ++j)
-      w.walls.push_back({{i * rx, j * ry}, {i * rx, (j + 1) * ry}, 0.0, H, t, {{door_at(ry), p.door_width, 0.0, door_top}}});
+    for (int j = 0; j < ny; ++j) {
+      const double at = door_at(ry);
+      w.walls.push_back({{i * rx, j * ry}, {i * rx, (j + 1) * ry}, 0.0, H, t, {{at, p.door_width, 0.0, door_top}}});
+      doors.add(i * rx, j * ry + at, door_keep);
+    }
   for (int j = 1; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      w.walls.push_back({{i * rx, j * ry}, {(i + 1) * rx, j * ry}, 0.0, H, t, {{door_at(rx), p.door_width, 0.0, door_top}}});
+    for (int i = 0; i < nx; ++i) {
+      const double at = door_at(rx);
+      w.walls.push_back({{i * rx, j * ry}, {(i + 1) * rx, j * ry}, 0.0, H, t, {{at, p.door_width, 0.0, door_top}}});
+      doors.add(i * rx + at, j * ry, door_keep);
+    }
   w.start = ground_pose(rx / 2, ry / 2, 0, 0);
   w.poses["goal"] = ground_pose(L - rx / 2, W - ry / 2, 1.2, 0);
   // Furniture along the walls, clear of the room centres (start and goal).
   const int n = int(std::round(p.density * nx * ny * 3));
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0, tries = 0; k < n && tries < 50 * n; ++tries) {
     const int i = int(uni(rng, 0, nx)), j = int(uni(rng, 0, ny));
     const double sx = uni(rng, 0.4, 1.2), sy = uni(rng, 0.4, 1.2), sz = uni(rng, 0.5, 2.0);
     const int side = int(uni(rng, 0, 4));
@@ -135,7 +152,9 @@ WorldSpec rooms(Rng& rng, const GeneratorParams& p) {
     if (side == 3) y = (j + 1) * ry - t / 2 - sy / 2 - 0.05;
     if (side < 2) y += uni(rng, -0.3, 0.3) * ry;
     else x += uni(rng, -0.3, 0.3) * rx;
+    if (!doors.clear(x, y, 0.5 * std::hypot(sx, sy))) continue;  // in front of a door: drawn again
     w.boxes.push_back({Vec3(x, y, sz / 2), Vec3(sx, sy, sz), 0.0});
+    ++k;
   }
   return w;
 }

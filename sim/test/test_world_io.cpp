@@ -177,6 +177,23 @@ TEST_P(Generated, SameSeedSameWorldAndFreeStart) {
   EXPECT_GT(a.boxes.size() + a.cylinders.size(), 5u);
 }
 
+TEST_P(Generated, FlightCeilingStaysUnderTheRoofAndAboveTheGoal) {
+  const WorldSpec s = generate_world(GetParam(), 7);
+  if (GetParam() == WorldKind::PillarForest) {
+    EXPECT_FALSE(s.flight_ceiling) << "an open forest needs no ceiling";
+    return;
+  }
+  ASSERT_TRUE(s.flight_ceiling);
+  EXPECT_GT(*s.flight_ceiling, s.poses.at("goal").position.z() + 0.5);
+  // Straight up from the goal the first thing hit is the roof, at least 1 m
+  // above the ceiling (the body and the planner's clearance fit under it).
+  const World w(s);
+  const Vec3 above = s.poses.at("goal").position;
+  const auto hit = w.raycast(above, Vec3::UnitZ(), 50.0, 0.0);
+  ASSERT_TRUE(hit);
+  EXPECT_GE(above.z() + hit->range, *s.flight_ceiling + 1.0 - 1e-4);  // ranges are floats
+}
+
 INSTANTIATE_TEST_SUITE_P(Kinds, Generated,
                          ::testing::Values(WorldKind::ClutteredHall, WorldKind::PillarForest, WorldKind::Rooms),
                          [](const ::testing::TestParamInfo<WorldKind>& i) {
@@ -255,6 +272,20 @@ TEST_P(Generated, GoalIsReachableFromTheStartForTheBody) {
     const WorldSpec s = generate_world(GetParam(), seed);
     World w(s);
     EXPECT_TRUE(reachable(w, s.start.position, s.poses.at("goal").position, 1.2, kBody)) << "seed " << seed;
+  }
+}
+
+// What the campaigns need: a way the paper's planner can take, which keeps
+// d_min = 1 m from everything (doors, gaps between furniture and trunks).
+// (In the hall the planner may also climb over the crates and racks, so a
+// horizontal search at one height says nothing there.)
+TEST_P(Generated, GoalIsReachableKeepingThePlannersSafetyDistance) {
+  if (GetParam() == WorldKind::ClutteredHall) GTEST_SKIP() << "the hall's clutter can be overflown";
+  constexpr double kDMin = 1.0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const WorldSpec s = generate_world(GetParam(), seed);
+    World w(s);
+    EXPECT_TRUE(reachable(w, s.start.position, s.poses.at("goal").position, 1.5, kDMin + 0.1)) << "seed " << seed;
   }
 }
 

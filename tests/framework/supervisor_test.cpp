@@ -88,6 +88,34 @@ TEST(Supervisor, ImuLossLandsAtOnce) {
   EXPECT_NE(s.events()[0].cause.find("imu_stale"), std::string::npos);
 }
 
+TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
+  Supervisor s = make();
+  double t = 0;
+  // Degenerate spells of 10 s with a good scan between them: nominal.
+  for (int k = 0; t < 40; t += 0.1, ++k) {
+    s.imu(t, true);
+    s.estimator(t, true);
+    s.odometry(t, true, k % 100 != 0);
+    EXPECT_EQ(s.update(t, Vec3(0, 0, 1), false), SafetyMode::Nominal) << "t " << t;
+  }
+  // Then degenerate without a break: hold after degenerate_timeout (15 s), land 3 s later.
+  s.odometry(t, true, false);  // the last good scan
+  t += 0.1;
+  const double from = t;
+  for (; t < from + 25; t += 0.1) {
+    s.imu(t, true);
+    s.estimator(t, true);
+    s.odometry(t, true, true);
+    s.update(t, Vec3(0, 0, 1), false);
+  }
+  ASSERT_EQ(s.events().size(), 2u);
+  EXPECT_EQ(s.events()[0].to, SafetyMode::Hold);
+  EXPECT_NEAR(s.events()[0].t, from + 15.0, 0.15);
+  EXPECT_NE(s.events()[0].cause.find("odometry_degenerate"), std::string::npos) << s.events()[0].cause;
+  EXPECT_EQ(s.events()[1].to, SafetyMode::Land);
+  EXPECT_NEAR(s.events()[1].t, from + 18.0, 0.15);
+}
+
 TEST(Supervisor, RepeatedPlannerFailuresHold) {
   Supervisor s = make();
   healthy(s, 0);
@@ -119,11 +147,12 @@ TEST(Supervisor, PlanningBoundsKeepPlansAboveTheTakeOffPoint) {
   Supervisor s(p);
   s.arm(0.0);
   healthy(s, 0);
-  EXPECT_EQ(s.planning_bounds(Vec3(0, 0, 2)).min.z(), s.geofence().min.z());  // no start known yet
+  EXPECT_EQ(s.planning_bounds(Vec3(0, 0, 2)).min.z(), s.geofence().min.z() + 0.5);  // no start known yet: the margin
   s.update(0, Vec3(0, 0, 0.3), false);                                          // on the ground
   EXPECT_DOUBLE_EQ(s.planning_bounds(Vec3(1, 1, 2)).min.z(), 0.8);
   EXPECT_DOUBLE_EQ(s.planning_bounds(Vec3(1, 1, 0.6)).min.z(), 0.6);  // a plan from lower still starts
-  EXPECT_TRUE(s.planning_bounds(Vec3(1, 1, 2)).max == s.geofence().max);
+  // Everywhere else geofence_margin (0.5 m) inside the fence: tracking along it does not breach it.
+  EXPECT_TRUE(s.planning_bounds(Vec3(1, 1, 2)).max.isApprox(s.geofence().max - Vec3::Constant(0.5)));
   EXPECT_EQ(s.geofence().min.z(), -1.0);  // the geofence itself is unchanged: on the ground is no breach
 }
 

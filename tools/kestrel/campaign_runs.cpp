@@ -68,6 +68,10 @@ std::string run_config(const CampaignConfig& c, const CampaignWorld& w, uint64_t
     VehicleState s;
     s.orientation = goal.orientation;
     y << "world: world.yaml\n";
+    // The operator's geofence: the site, and under its roof if it has one.
+    Vec3 fence_max = spec.bounds.max;
+    if (spec.flight_ceiling) fence_max.z() = std::min(fence_max.z(), *spec.flight_ceiling);
+    y << "supervisor: {geofence_min: " << vec(spec.bounds.min) << ", geofence_max: " << vec(fence_max) << "}\n";
     y << "mission:\n  name: " << w.name << "\n  max_time: " << num(c.max_time) << "\n  tasks:\n";
     y << "    - {type: takeoff, altitude: 1.5}\n";
     y << "    - {type: goto, position: " << vec(goal.position) << ", yaw: " << num(s.yaw()) << ", tolerance: 0.3}\n";

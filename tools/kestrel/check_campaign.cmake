@@ -31,3 +31,13 @@ foreach(w pillar_forest/1 rooms/1)
     message(FATAL_ERROR "run ${w} left no summary.json")
   endif()
 endforeach()
+# A generated world under a roof is flown under it: the run's geofence stops
+# the planner, to which unseen space is free, from routing over the walls.
+foreach(shard 0 1)
+  if(EXISTS ${WORK}/shard_${shard}/runs/rooms/1/config.yaml)
+    file(READ ${WORK}/shard_${shard}/runs/rooms/1/config.yaml cfg)
+    if(NOT cfg MATCHES "geofence_max: \\[[^]]*, 3\\]")
+      message(FATAL_ERROR "the rooms run is not fenced under its 4 m ceiling:\n${cfg}")
+    endif()
+  endif()
+endforeach()

@@ -30,6 +30,7 @@ enum class Fault {
   PluginThrew,      ///< a plugin threw during a step -> hold
   Geofence,         ///< outside the geofence or above max altitude -> hold
   OdometryJump,     ///< the odometry jumped implausibly -> hold
+  OdometryDegenerate,  ///< the scans have not constrained every direction for a long while: drifting -> hold, then land
 };
 const char* to_string(Fault f);
 
@@ -39,7 +40,8 @@ class Supervisor {
   explicit Supervisor(const Params& p);
 
   void imu(double t, bool valid);
-  void odometry(double t, bool valid);
+  /// `degenerate`: the odometry says its scans leave a direction unconstrained.
+  void odometry(double t, bool valid, bool degenerate = false);
   void estimator(double t, bool valid);
   void plan(double t, bool usable);
   /// A fault raised from outside (a plugin threw, a jump detected); `detail` goes into the cause.
@@ -63,7 +65,7 @@ class Supervisor {
   bool active(Fault f) const { return active_.count(f) != 0; }
   /// The geofence (supervisor.geofence_min / geofence_max): also the planner's bounds and the operator's goal check.
   const Box& geofence() const { return geofence_; }
-  /// The planner's bounds: the geofence with its floor raised to min_plan_altitude
+  /// The planner's bounds: the geofence shrunk by geofence_margin, with its floor raised to min_plan_altitude
   /// above the start, since the LiDAR never sees below the ground and unseen space
   /// is planned through as free. The floor never rises above `from` (the plan's
   /// start), so a vehicle pushed low can still plan its way up.
@@ -76,11 +78,12 @@ class Supervisor {
   double startup_grace_;
   bool armed_ = false;
   double armed_at_ = 0;
-  double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_;
+  double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
   int planner_failures_limit_;
   Box geofence_;
-  double max_alt_, min_plan_alt_;
+  double max_alt_, min_plan_alt_, fence_margin_;
   double last_imu_ = -1, last_odom_ = -1, last_est_ = -1;
+  double degenerate_since_ = -1;  ///< start of the current run of degenerate odometry (-1: none)
   int plan_failures_ = 0;
   double start_alt_ = std::numeric_limits<double>::quiet_NaN();
   std::map<Fault, std::string> active_;  ///< fault -> cause text

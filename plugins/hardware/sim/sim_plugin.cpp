@@ -68,7 +68,10 @@ ParamSchema sim_schema() {
       .add_string("gnss_log", "", "file for the fixes, one 't x y z sigma sky' line each (relative to the config)")
       // Ground truth.
       .add_double("body_radius", d.body_radius, "m", 0.05, 3, "collision sphere of the vehicle about base_link")
-      .add_double("truth_history", d.history, "s", 1, 120, "seconds of truth kept for truth_at()");
+      .add_double("truth_history", d.history, "s", 1, 120, "seconds of truth kept for truth_at()")
+      .add_bool("crash_on_collision", true,
+                "a collision ends the flight, as it would the real vehicle's (false: it flies on through, to see "
+                "what the pipeline does next)");
   return s;
 }
 
@@ -138,6 +141,7 @@ class SimHardware : public Hardware {
       throw std::invalid_argument("sim hardware: the config has no `world:` entry (e.g. world: ../worlds/indoor_gate.yaml)");
     world_ = sim::World::load(world_file);  // WorldFileError names the file and line
     config_ = to_config(params, ctx.seed());
+    crash_on_collision_ = params.get_bool("crash_on_collision");
     sim_ = std::make_unique<sim::Simulator>(world_, config_);
     initial_ = sim_->truth().pose;
     if (config_.gnss.enabled) {
@@ -183,6 +187,8 @@ class SimHardware : public Hardware {
 
   Iso3 lidar_extrinsic() const override { return config_.lidar.extrinsic; }
   const GroundTruthSource* ground_truth() const override { return sim_.get(); }
+  /// The vehicle hit something: the flight is over.
+  bool finished() const override { return crash_on_collision_ && sim_ && sim_->collisions() > 0; }
   /// base_link resting on its gear at the world's start: the map frame's anchor.
   Pose initial_pose() const override { return initial_; }
 
@@ -211,6 +217,7 @@ class SimHardware : public Hardware {
   Pose initial_;
   std::ofstream gnss_out_;
   uint64_t scans_ = 0, imu_ = 0, points_ = 0, gnss_ = 0;
+  bool crash_on_collision_ = true;
 };
 
 }  // namespace

@@ -194,3 +194,30 @@ TEST(SimPlugin, GnssFixesGoToTheLogOutsideAndStopInTheHall) {
   }
   EXPECT_EQ(n, 50);
 }
+
+// A collision is a crash: the flight is over (the executive stops on
+// finished()); crash_on_collision: false flies on, for debugging.
+TEST(SimPlugin, CollisionEndsTheFlightUnlessToldToFlyOn) {
+  const auto dir = std::filesystem::temp_directory_path() / "kestrel_sim_crash";
+  std::filesystem::create_directories(dir);
+  const std::string world = (dir / "low_roof.yaml").string();
+  std::ofstream(world) << "name: low_roof\nground: {z: 0}\nbounds: {min: [-10, -10, -1], max: [10, 10, 10]}\n"
+                          "start: {position: [0, 0, 0], yaw: 0}\n"
+                          "objects:\n  - {box: {center: [0, 0, 2.5], size: [4, 4, 0.2], yaw: 0}}\n";
+  for (bool crash : {true, false}) {
+    FakeContext ctx;
+    ctx.world = world;
+    Params p = Params::defaults(*descriptor()->schema());
+    p.set("crash_on_collision", crash);
+    auto hw = make(p, ctx);
+    Sink sink;
+    AttitudeCommand c;
+    c.climb_rate = 1.0;
+    hw->command(c);
+    hw->advance(1.0, sink);
+    EXPECT_FALSE(hw->finished()) << "climbing, still clear of the roof";
+    hw->advance(4.0, sink);  // up into the roof at 2.4 m
+    EXPECT_GE(hw->report()["collisions"].get<int>(), 1);
+    EXPECT_EQ(hw->finished(), crash) << "crash_on_collision " << crash;
+  }
+}

@@ -18,7 +18,9 @@ struct GeneratorParams {
   double width = 20.0;     ///< y extent, m
   double height = 8.0;     ///< hall / room height, m
   double density = 0.5;    ///< 0..1, how much clutter
-  double door_width = 1.6; ///< doors between rooms, m (the 1 m body needs margin)
+  /// Doors between rooms, m, 3 m high: the paper's planner keeps d_min = 1 m
+  /// from every obstacle voxel (25 cm), so a door must be wider than 2.25 m.
+  double door_width = 2.8;
   double gate_width = 4.0; ///< the hall's gate, m
   /// Free radius kept around the start and the goal so that both are reachable.
   double keep_free = 2.0;

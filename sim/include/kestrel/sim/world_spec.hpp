@@ -3,6 +3,7 @@
 // random-world generator describes, before it is turned into a ray-castable
 // scene (world.hpp). ENU map frame, metres, radians.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,11 @@ struct WorldSpec {
   std::vector<WallSpec> walls;
   std::vector<MeshSpec> meshes;
   std::vector<ActorSpec> actors;
+  /// A generated world's advice to the mission that flies it: the highest
+  /// the vehicle should plan (m), under a roof that a LiDAR below it sees only
+  /// overhead. Without it the planner, to which unseen space is free, plans
+  /// over the walls through the roof. Not part of the world file.
+  std::optional<double> flight_ceiling;
 };
 
 /// Checks sizes, finiteness, bounds and actor waypoint order; throws
