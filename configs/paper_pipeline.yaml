@@ -11,7 +11,7 @@ odometry:
   latency: 0.05        # the paper's odometry keeps up with the 10 Hz LiDAR
 mapping:
   plugin: voxel_window
-  latency: 0.01
+  latency: 0.1         # a sweep's map is out with the next sweep (10 Hz); mapping runs beside the next odometry
   params:
     resolution: 0.25   # paper 3.D
     window_scans: 30   # N = 30
