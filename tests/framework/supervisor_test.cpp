@@ -98,11 +98,11 @@ TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
     s.odometry(t, true, k % 100 != 0);
     EXPECT_EQ(s.update(t, Vec3(0, 0, 1), false), SafetyMode::Nominal) << "t " << t;
   }
-  // Then degenerate without a break: hold after degenerate_timeout (15 s), land 3 s later.
+  // Then degenerate without a break: hold after degenerate_timeout (20 s), land 3 s later.
   s.odometry(t, true, false);  // the last good scan
   t += 0.1;
   const double from = t;
-  for (; t < from + 25; t += 0.1) {
+  for (; t < from + 30; t += 0.1) {
     s.imu(t, true);
     s.estimator(t, true);
     s.odometry(t, true, true);
@@ -110,10 +110,10 @@ TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
   }
   ASSERT_EQ(s.events().size(), 2u);
   EXPECT_EQ(s.events()[0].to, SafetyMode::Hold);
-  EXPECT_NEAR(s.events()[0].t, from + 15.0, 0.15);
+  EXPECT_NEAR(s.events()[0].t, from + 20.0, 0.15);
   EXPECT_NE(s.events()[0].cause.find("odometry_degenerate"), std::string::npos) << s.events()[0].cause;
   EXPECT_EQ(s.events()[1].to, SafetyMode::Land);
-  EXPECT_NEAR(s.events()[1].t, from + 18.0, 0.15);
+  EXPECT_NEAR(s.events()[1].t, from + 23.0, 0.15);
 }
 
 TEST(Supervisor, RepeatedPlannerFailuresHold) {
