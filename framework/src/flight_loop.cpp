@@ -571,6 +571,9 @@ RunResult FlightLoop::run() {
   s["pipeline"] = pl;
   s["modules"] = mods;
   s["realtime"] = opts_.realtime;
+  Json waited = Json::object();
+  for (const char* slot : {"odometry", "mapping"}) waited[slot] = waited_[slot];
+  s["loop_waited_s"] = waited;  // wall time the loop spent waiting for each slot's worker
   s["wall_time_s"] = since(wall0_);
   s["real_time_factor"] = s["wall_time_s"].get<double>() > 0 ? t / s["wall_time_s"].get<double>() : 0.0;
   return r;

@@ -92,6 +92,7 @@ class FlightLoop : public SensorSink {
   std::deque<Call<ObstacleMapPtr>> pending_maps_;
   SlotWorker odometry_worker_, mapping_worker_;
   std::deque<std::future<void>> odometry_imu_calls_;  ///< IMU samples handed to odometry, oldest first
+  std::map<std::string, double> waited_;  ///< slot -> wall seconds the loop waited for its results
   std::optional<PendingPlan> pending_plan_;
   std::future<PendingPlan> async_plan_;
   bool async_running_ = false;
@@ -149,14 +150,15 @@ FlightLoop::Call<R> FlightLoop::post(SlotWorker& w, double t, F&& f) {
 // that has not finished is simply not due yet; in simulation the loop waits.
 template <class R>
 bool FlightLoop::arrived(Call<R>& c, const std::string& slot, double t) {
-  if (!measured_) {
-    if (c.t + cfg_.slots.at(slot).latency > t + 1e-9) return false;
+  if (!measured_ && c.t + cfg_.slots.at(slot).latency > t + 1e-9) return false;
+  const bool ready = c.done.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  if (!ready && opts_.realtime) return false;
+  if (!ready) {  // the loop waits: the slot's compute is what limits the real-time factor
+    const auto w0 = std::chrono::steady_clock::now();
     c.done.wait();
-    return true;
+    waited_[slot] += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   }
-  if (opts_.realtime && c.done.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
-  c.done.wait();
-  return c.t + *c.took <= t + 1e-9;
+  return !measured_ || c.t + *c.took <= t + 1e-9;
 }
 
 // A plugin call that may throw: the error is counted, logged and (unless it
