@@ -13,7 +13,8 @@ if(KESTREL_BUILD_TESTS)
   target_link_libraries(kestrel_ekf_testdata PUBLIC kestrel_ekf_core)
   kestrel_warnings(kestrel_ekf_testdata)
 endif()
-kestrel_add_gtest(ekf_test SOURCES test/ekf_accuracy_test.cpp test/ekf_input_test.cpp test/ekf_model_test.cpp
+kestrel_add_gtest(ekf_test SOURCES test/ekf_accuracy_test.cpp test/ekf_hover_test.cpp test/ekf_input_test.cpp
+  test/ekf_model_test.cpp
   LIBS kestrel_ekf_testdata)
 
 # With the simulator's IMU model, when the simulator library is part of the build.

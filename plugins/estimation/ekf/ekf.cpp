@@ -1,6 +1,7 @@
 #include "ekf.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +33,15 @@ Quat propagate(const Quat& q, const Vec3& w, double dt) {
   return (q * Quat(Eigen::AngleAxisd(angle, w.normalized()))).normalized();
 }
 
+/// The covariance C with every variance below sigma^2 raised to it, along C's
+/// own axes: a direction the odometry reports as weak keeps its large variance.
+Mat3 at_least(const Mat3& C, double sigma) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(C);
+  if (eig.eigenvalues().minCoeff() >= sigma * sigma) return C;  // honest already: exactly as given
+  const Vec3 var = eig.eigenvalues().cwiseMax(sigma * sigma);
+  return eig.eigenvectors() * var.asDiagonal() * eig.eigenvectors().transpose();
+}
+
 /// Kalman update of (x, P) with innovation y = z - H x, in Joseph form so
 /// that P stays symmetric positive definite over long flights.
 template <int M>
@@ -56,6 +66,7 @@ void EkfConfig::validate() const {
   require(positive(accel_noise), "accel_noise must be > 0");
   require(nonneg(tilt_noise), "tilt_noise must be >= 0");
   require(positive(odom_position_noise), "odom_position_noise must be > 0");
+  require(nonneg(odom_position_floor), "odom_position_floor must be >= 0");
   require(nonneg(init_position_sigma), "init_position_sigma must be >= 0");
   require(positive(init_velocity_sigma), "init_velocity_sigma must be > 0");
   require(positive(init_accel_sigma), "init_accel_sigma must be > 0");
@@ -116,7 +127,7 @@ InputResult Ekf::add_odometry(const OdometryEstimate& odom, double now) {
   e.odom.position = odom.pose.position;
   e.odom.orientation = odom.pose.orientation.normalized();
   e.odom.position_cov = config_.use_odometry_covariance
-                            ? Mat3(odom.covariance.topLeftCorner<3, 3>())
+                            ? at_least(Mat3(odom.covariance.topLeftCorner<3, 3>()), config_.odom_position_floor)
                             : Mat3(Mat3::Identity() * config_.odom_position_noise * config_.odom_position_noise);
   e.odom.yaw_var = odom.covariance(5, 5);
   insert(std::move(e));

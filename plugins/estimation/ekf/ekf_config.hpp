@@ -18,6 +18,12 @@ struct EkfConfig {
   double tilt_noise = 0.005;          ///< rad: 1-sigma roll/pitch error of the IMU attitude (leaks g into x, y)
   double odom_position_noise = 0.02;  ///< m: 1-sigma odometry position noise when its covariance is not used
   bool use_odometry_covariance = true;  ///< take the position noise from the odometry's covariance
+  /// m: lower bound of the odometry's position 1-sigma along any direction when its covariance is
+  /// used. Scan registration reports the inverse Hessian of thousands of surfel residuals as if
+  /// they were independent: sub-millimetre, while the pose is really off by several millimetres
+  /// (map and surfel errors it cannot see). Trusted as is, each pose pins the position and the
+  /// velocity becomes the 10 Hz difference of the poses, noise the controller then chases.
+  double odom_position_floor = 0.01;
   double init_position_sigma = 0.05;  ///< m: initial uncertainty beyond the first odometry's own
   double init_velocity_sigma = 0.2;   ///< m/s: initial velocity uncertainty (the filter starts at rest)
   double init_accel_sigma = 0.5;      ///< m/s^2: initial acceleration uncertainty

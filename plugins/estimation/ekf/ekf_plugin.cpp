@@ -20,6 +20,9 @@ ParamSchema ekf_schema() {
       .add_double("tilt_noise", d.tilt_noise, "rad", 0.0, 0.5, "1-sigma roll/pitch error of the IMU attitude")
       .add_bool("use_odometry_covariance", d.use_odometry_covariance,
                 "take the odometry position noise from its covariance (else odom_position_noise)")
+      .add_double("odom_position_floor", d.odom_position_floor, "m", 0.0, 1.0,
+                  "lower bound of the odometry position 1-sigma when its covariance is used (scan-registration "
+                  "covariances are far too small)")
       .add_double("odom_position_noise", d.odom_position_noise, "m", 1e-4, 10.0,
                   "1-sigma odometry position noise if its covariance is not used")
       .add_double("init_position_sigma", d.init_position_sigma, "m", 0.0, 100.0,
@@ -50,6 +53,7 @@ class EkfPlugin final : public Estimation {
     c.accel_noise = p.get_double("accel_noise");
     c.tilt_noise = p.get_double("tilt_noise");
     c.use_odometry_covariance = p.get_bool("use_odometry_covariance");
+    c.odom_position_floor = p.get_double("odom_position_floor");
     c.odom_position_noise = p.get_double("odom_position_noise");
     c.init_position_sigma = p.get_double("init_position_sigma");
     c.init_velocity_sigma = p.get_double("init_velocity_sigma");

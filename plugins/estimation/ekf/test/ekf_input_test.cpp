@@ -238,6 +238,9 @@ TEST(EkfInput, BadConfigurationNamesTheField) {
   c = {};
   c.yaw_offset = std::numeric_limits<double>::infinity();
   EXPECT_NE(message(c).find("yaw_offset"), std::string::npos);
+  c = {};
+  c.odom_position_floor = -0.01;
+  EXPECT_NE(message(c).find("odom_position_floor"), std::string::npos);
 }
 
 TEST(EkfInput, HistoryIsBoundedOverALongRun) {

@@ -57,7 +57,14 @@ Vec3 ControlTestFlight::pva(double t, int d) const {
   return out;
 }
 
-Quat ControlTestFlight::attitude(double t) const {
+Vec3 VerticalBobFlight::pva(double t, int d) const {
+  const double w = 2 * M_PI / period_;
+  const double c = std::cos(w * t), s = std::sin(w * t);
+  const double z = d == 0 ? altitude_ - amplitude_ * c : d == 1 ? amplitude_ * w * s : amplitude_ * w * w * c;
+  return Vec3(0.0, 0.0, z);
+}
+
+Quat Flight::attitude(double t) const {
   // A multirotor tilts its thrust axis along a + g; the yaw turns slowly.
   const Vec3 zb = (pva(t, 2) + Vec3(0, 0, 9.81)).normalized();
   const double yaw = 0.3 + 0.5 * std::sin(2 * M_PI * t / 40.0);
@@ -70,7 +77,7 @@ Quat ControlTestFlight::attitude(double t) const {
   return Quat(R).normalized();
 }
 
-Truth ControlTestFlight::at(double t) const {
+Truth Flight::at(double t) const {
   Truth s;
   s.t = t;
   s.p = pva(t, 0);
@@ -83,7 +90,7 @@ Truth ControlTestFlight::at(double t) const {
   return s;
 }
 
-std::vector<Event> make_events(const ControlTestFlight& flight, const SensorConfig& s) {
+std::vector<Event> make_events(const Flight& flight, const SensorConfig& s) {
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   auto gauss3 = [&](double sigma) {
@@ -125,7 +132,8 @@ std::vector<Event> make_events(const ControlTestFlight& flight, const SensorConf
     e.odom.pose.position = tr.p + dp;
     e.odom.pose.orientation = (tr.q * small_rotation(dr)).normalized();
     e.odom.covariance.setZero();
-    e.odom.covariance.topLeftCorner<3, 3>() = Mat3::Identity() * s.odom_sigma * s.odom_sigma;
+    const double claimed = s.odom_reported_sigma < 0.0 ? s.odom_sigma : s.odom_reported_sigma;
+    e.odom.covariance.topLeftCorner<3, 3>() = Mat3::Identity() * claimed * claimed;
     e.odom.covariance.bottomRightCorner<3, 3>() = Mat3::Identity() * s.odom_rot_sigma * s.odom_rot_sigma;
     ev.push_back(e);
   }
@@ -142,7 +150,7 @@ std::vector<Event> make_events(const ControlTestFlight& flight, const SensorConf
 
 namespace kestrel::ekf::testing {
 
-std::vector<Sample> run_filter(Ekf& ekf, const ControlTestFlight& flight, const std::vector<Event>& events) {
+std::vector<Sample> run_filter(Ekf& ekf, const Flight& flight, const std::vector<Event>& events) {
   std::vector<Sample> out;
   for (const auto& e : events) {
     if (!e.is_imu) {

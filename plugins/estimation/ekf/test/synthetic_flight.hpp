@@ -19,12 +19,26 @@ struct Truth {
   Vec3 omega;   // body rates
 };
 
+/// A trajectory with the attitude a multirotor flies it with (thrust axis along a + g).
+class Flight {
+ public:
+  virtual ~Flight() = default;
+  Truth at(double t) const;
+  virtual double duration() const = 0;
+
+ protected:
+  /// Position (derivative 0), velocity (1) or acceleration (2) at t.
+  virtual Vec3 pva(double t, int derivative) const = 0;
+
+ private:
+  Quat attitude(double t) const;
+};
+
 /// The paper's control test: five targets, minimum-jerk legs at <= 1 m/s peak, 4 s holds.
-class ControlTestFlight {
+class ControlTestFlight final : public Flight {
  public:
   ControlTestFlight();
-  Truth at(double t) const;
-  double duration() const { return duration_; }
+  double duration() const override { return duration_; }
 
  private:
   struct Leg {
@@ -33,8 +47,20 @@ class ControlTestFlight {
   };
   std::vector<Leg> legs_;
   double duration_ = 0.0;
-  Vec3 pva(double t, int derivative) const;
-  Quat attitude(double t) const;
+  Vec3 pva(double t, int derivative) const override;
+};
+
+/// Hovering after take-off while bobbing up and down, as a vehicle does whose
+/// altitude loop is disturbed: z = altitude - amplitude cos(2 pi t / period), from rest.
+class VerticalBobFlight final : public Flight {
+ public:
+  VerticalBobFlight(double altitude, double amplitude, double period, double duration)
+      : altitude_(altitude), amplitude_(amplitude), period_(period), duration_(duration) {}
+  double duration() const override { return duration_; }
+
+ private:
+  double altitude_, amplitude_, period_, duration_;
+  Vec3 pva(double t, int derivative) const override;
 };
 
 struct SensorConfig {
@@ -51,6 +77,7 @@ struct SensorConfig {
   double odom_phase = 0.005;          // s: scan ends do not line up with IMU stamps
   double odom_sigma = 0.015;          // m
   double odom_rot_sigma = 0.005;      // rad
+  double odom_reported_sigma = -1.0;  // m: position 1-sigma the odometry's covariance claims (< 0: odom_sigma)
   double odom_latency = 0.05;         // s: processing time, the odometry arrives this late
   double dropout_start = -1.0, dropout_end = -1.0;  // s: no odometry stamped in [start, end)
   double gravity = 9.81;
@@ -66,7 +93,7 @@ struct Event {
 };
 
 /// All IMU and odometry events of the flight, sorted by arrival time (ties: IMU first).
-std::vector<Event> make_events(const ControlTestFlight& flight, const SensorConfig& s);
+std::vector<Event> make_events(const Flight& flight, const SensorConfig& s);
 
 }  // namespace kestrel::ekf::testing
 
@@ -85,7 +112,7 @@ struct Sample {
 
 /// Feeds the events to the filter in arrival order ("now" = arrival) and
 /// queries state(t) right after every IMU sample, as the executive does at 50 Hz.
-std::vector<Sample> run_filter(Ekf& ekf, const ControlTestFlight& flight, const std::vector<Event>& events);
+std::vector<Sample> run_filter(Ekf& ekf, const Flight& flight, const std::vector<Event>& events);
 
 /// Root-mean-square velocity error (norm over the three axes) of the valid samples in [t_from, t_to].
 double velocity_rmse(const std::vector<Sample>& s, double t_from, double t_to);
