@@ -2,7 +2,7 @@
 
 # The algorithm core: no plugin machinery, tested directly.
 add_library(kestrel_voxel_window_core STATIC src/voxel_window.cpp src/ray_tracer.cpp src/ray_tracer_avx512.cpp
-  src/ray_tracer_inner_avx512.cpp)
+  src/ray_tracer_inner_avx512.cpp src/point_binning_avx512.cpp)
 # Header-only framework types (kestrel/types.hpp) only: the core does not link the framework.
 target_include_directories(kestrel_voxel_window_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_SOURCE_DIR}/framework/include)
@@ -17,7 +17,7 @@ target_include_directories(kestrel_mapping_synthetic INTERFACE ${CMAKE_CURRENT_S
 
 kestrel_add_gtest(voxel_window_test
   SOURCES test/voxel_window_test.cpp test/dda_test.cpp test/window_history_test.cpp test/ray_tracer_test.cpp
-    test/reference_window_test.cpp test/slot_index_test.cpp
+    test/reference_window_test.cpp test/slot_index_test.cpp test/walk_paths_test.cpp
   LIBS kestrel_voxel_window_core kestrel_mapping_synthetic)
 if(TARGET voxel_window_test)
   # The ray walks are internal to the core (src/ray_tracer.hpp).

@@ -3,11 +3,13 @@
 // written out for the local grid, in a scalar form and an AVX-512 form that
 // walks eight rays at once. Both visit exactly the voxels dda_traverse
 // visits (same arithmetic, same tie-breaking), mark every voxel not yet
-// marked in this scan's visited bitmap and report it for the history update
-// that follows (VoxelWindowMap::count_misses). The bitmap holds one bit per
-// slot (512 KiB at the default extent): it stays in the L2 cache, where the
-// per-slot stamps (4 MiB) and histories (32 MiB) do not, and most visits
-// near the sensor only read it. Internal to the voxel_window core.
+// marked in this scan's visited bitmap and report it. The history update
+// that follows (VoxelWindowMap::count_misses) takes the marked voxels from
+// the bitmap, in slot order, and only the number of reported ones from the
+// walks. The bitmap holds one bit per slot (512 KiB at the default extent):
+// it stays in the L2 cache, where the per-slot stamps (4 MiB) and histories
+// (32 MiB) do not, and most visits near the sensor only read it. Internal
+// to the voxel_window core.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -68,8 +70,22 @@ inline RaySetup setup_ray(const Vec3& from, const VoxelKey& o, const VoxelKey& k
 /// to `out` the slots it is the first in this scan to pass. Returns the new end of `out`.
 uint32_t* trace_ray(const RayGrid& g, const VoxelKey& o, const RaySetup& ray, uint32_t* out, size_t* visits);
 
-/// Whether this CPU runs trace_rays_avx512.
+// The AVX-512 walks exist on x86 only; elsewhere (the ARM vehicle computer)
+// the *_avx512 functions below are the portable walk and never chosen.
+// KESTREL_NO_AVX512 builds the portable variant on x86 too (to check it).
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(KESTREL_NO_AVX512)
+#define KESTREL_VOXEL_WINDOW_AVX512 1
+#else
+#define KESTREL_VOXEL_WINDOW_AVX512 0
+#endif
+
+/// Whether VoxelWindowMap uses its AVX-512 code (trace_rays_avx512,
+/// trace_inner_rays_avx512, bin8_avx512 of point_binning.hpp): the CPU has
+/// AVX-512 and set_vector_paths() did not turn it off.
 bool avx512_available();
+/// Turns the AVX-512 paths off (false) or back on, process-wide: for tests
+/// of the portable paths, which a CPU with AVX-512 would otherwise never take.
+void set_vector_paths(bool enabled);
 /// The same walk for up to 8 rays at once, one per AVX-512 lane. Visits the
 /// same voxels as trace_ray on each; only the order of `out` differs.
 uint32_t* trace_rays_avx512(const RayGrid& g, const VoxelKey& o, const RaySetup* rays, int count, uint32_t* out,

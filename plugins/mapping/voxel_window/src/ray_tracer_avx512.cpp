@@ -3,19 +3,37 @@
 // waiting; eight independent rays in the lanes of one register fill that
 // wait. The arithmetic is trace_ray's, lane by lane, so each ray visits
 // exactly the same voxels; compiled for AVX-512 only in this function and
-// used only when the CPU has it (avx512_available()).
+// used only when the CPU has it (avx512_available()). Also home of the
+// switch between the AVX-512 and the portable paths (set_vector_paths).
+#include "ray_tracer.hpp"
+
+#include <atomic>
+
+namespace kestrel {
+namespace mapping {
+namespace {
+std::atomic<bool> vector_paths_enabled{true};
+}  // namespace
+
+void set_vector_paths(bool enabled) { vector_paths_enabled.store(enabled, std::memory_order_relaxed); }
+
+}  // namespace mapping
+}  // namespace kestrel
+
+#if KESTREL_VOXEL_WINDOW_AVX512
+
 #include <immintrin.h>
 
 #include <limits>
 
-#include "ray_tracer.hpp"
+#include "slot_avx512.hpp"
 
 namespace kestrel {
 namespace mapping {
 
 bool avx512_available() {
   static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-  return ok;
+  return ok && vector_paths_enabled.load(std::memory_order_relaxed);
 }
 
 __attribute__((target("avx512f,avx512vl"))) uint32_t* trace_rays_avx512(const RayGrid& g, const VoxelKey& o,
@@ -50,9 +68,6 @@ __attribute__((target("avx512f,avx512vl"))) uint32_t* trace_rays_avx512(const Ra
   const __m256i nx = _mm256_set1_epi32(static_cast<int>(g.nx)), ny = _mm256_set1_epi32(static_cast<int>(g.ny)),
                 nz = _mm256_set1_epi32(static_cast<int>(g.nz));
   const __m256i mx = _mm256_set1_epi32(g.mx), my = _mm256_set1_epi32(g.my), mz = _mm256_set1_epi32(g.mz);
-  const __m256i seven = _mm256_set1_epi32(7);
-  const __m128i shift_y = _mm_cvtsi32_si128(g.brick_bits_x);
-  const __m128i shift_z = _mm_cvtsi32_si128(g.brick_bits_x + g.brick_bits_y);
   const __m256i low5 = _mm256_set1_epi32(31);
   uint32_t* const visited = g.visited;
   size_t n = 0;
@@ -90,16 +105,8 @@ __attribute__((target("avx512f,avx512vl"))) uint32_t* trace_rays_avx512(const Ra
     if (!act) break;
     n += static_cast<size_t>(__builtin_popcount(act));
     // LocalGrid::slot, lane by lane.
-    const __m256i px = _mm256_and_si256(x, mx), py = _mm256_and_si256(y, my), pz = _mm256_and_si256(z, mz);
-    const __m256i inner = _mm256_or_si256(
-        _mm256_and_si256(px, seven),
-        _mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(py, seven), 3),
-                        _mm256_slli_epi32(_mm256_and_si256(pz, seven), 6)));
-    const __m256i brick = _mm256_or_si256(
-        _mm256_srli_epi32(px, LocalGrid::kBrickBits),
-        _mm256_or_si256(_mm256_sll_epi32(_mm256_srli_epi32(py, LocalGrid::kBrickBits), shift_y),
-                        _mm256_sll_epi32(_mm256_srli_epi32(pz, LocalGrid::kBrickBits), shift_z)));
-    const __m256i slot = _mm256_or_si256(_mm256_slli_epi32(brick, 3 * LocalGrid::kBrickBits), inner);
+    const __m256i slot = slot8(_mm256_and_si256(x, mx), _mm256_and_si256(y, my), _mm256_and_si256(z, mz),
+                               g.brick_bits_x, g.brick_bits_y);
     // The visited bit of each lane's voxel.
     const __m256i word = _mm256_mmask_i32gather_epi32(zero, act, _mm256_srli_epi32(slot, 5),
                                                       reinterpret_cast<const int*>(visited), 4);
@@ -123,3 +130,23 @@ __attribute__((target("avx512f,avx512vl"))) uint32_t* trace_rays_avx512(const Ra
 
 }  // namespace mapping
 }  // namespace kestrel
+
+#else  // not x86: no AVX-512 to dispatch to
+
+namespace kestrel {
+namespace mapping {
+
+bool avx512_available() { return false; }
+
+// Never chosen (avx512_available() is false); defined with the portable walk
+// so the interface, and code calling it, stays the same on every target.
+uint32_t* trace_rays_avx512(const RayGrid& g, const VoxelKey& o, const RaySetup* rays, int count, uint32_t* out,
+                            size_t* visits) {
+  for (int i = 0; i < count; ++i) out = trace_ray(g, o, rays[i], out, visits);
+  return out;
+}
+
+}  // namespace mapping
+}  // namespace kestrel
+
+#endif

@@ -19,6 +19,10 @@
 // chained each step to the previous step's memory traffic; this way nothing
 // in the walk waits for the gather but the buffer's cursor, and most visits
 // (voxels already passed by earlier rays) never reach the scalar loop.
+#include "ray_tracer.hpp"
+
+#if KESTREL_VOXEL_WINDOW_AVX512
+
 #include <immintrin.h>
 
 // GCC 12 flags the unmasked 512-bit intrinsics' internal undefined operand
@@ -26,9 +30,8 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
-
-#include "ray_tracer.hpp"
 
 namespace kestrel {
 namespace mapping {
@@ -74,11 +77,12 @@ struct Wide {
   __m512d lo, hi;
 };
 
-__attribute__((target("avx512f"))) inline void set(Wide& v, int lane, double x) {
-  if (lane < 8)
-    v.lo = _mm512_mask_mov_pd(v.lo, static_cast<__mmask8>(1u << lane), _mm512_set1_pd(x));
-  else
-    v.hi = _mm512_mask_mov_pd(v.hi, static_cast<__mmask8>(1u << (lane - 8)), _mm512_set1_pd(x));
+// Lane m of v set to x. Both halves under their part of the mask: no branch
+// on which half holds the lane (the refilled lane is unpredictable).
+__attribute__((target("avx512f"))) inline void set(Wide& v, __mmask16 m, double x) {
+  const __m512d b = _mm512_set1_pd(x);
+  v.lo = _mm512_mask_mov_pd(v.lo, static_cast<__mmask8>(m), b);
+  v.hi = _mm512_mask_mov_pd(v.hi, static_cast<__mmask8>(m >> 8), b);
 }
 
 // Lanes (of 16) where a <= b.
@@ -95,6 +99,40 @@ __attribute__((target("avx512f"))) inline void advance(Wide& t, const Wide& dt, 
                             static_cast<__mmask8>(ended >> 8), inf);
 }
 
+// setup_ray's t and dt (the part with divisions) of a lane's next rays,
+// set up eight at a time: a ray's six divisions dominated its setup, and
+// eight rays share each vector division. Same operations as setup_ray, so
+// the same values.
+struct Setups {
+  alignas(64) double t[3][8];
+  alignas(64) double dt[3][8];
+  int count = 0, taken = 0;
+};
+
+__attribute__((target("avx512f"))) inline void setup8(const Vec3& from, const VoxelKey& o, const VoxelKey* k,
+                                                     int count, Setups& s) {
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  for (int a = 0; a < 3; ++a) {
+    alignas(32) int32_t ka[8];
+    __mmask8 pos = 0, none = 0;  // rays stepping up / not stepping on this axis
+    for (int j = 0; j < 8; ++j) {
+      ka[j] = j < count ? k[j][a] : o[a];
+      pos |= static_cast<__mmask8>((ka[j] > o[a]) << j);
+      none |= static_cast<__mmask8>((ka[j] == o[a]) << j);
+    }
+    const __m512d kd = _mm512_cvtepi32_pd(_mm256_load_si256(reinterpret_cast<const __m256i*>(ka)));
+    // max(|k + 0.5 - from|, 1e-12)
+    const __m512d ad = _mm512_max_pd(
+        _mm512_abs_pd(_mm512_sub_pd(_mm512_add_pd(kd, _mm512_set1_pd(0.5)), _mm512_set1_pd(from[a]))),
+        _mm512_set1_pd(1e-12));
+    const __m512d num = _mm512_mask_blend_pd(pos, _mm512_set1_pd(from[a] - o[a]), _mm512_set1_pd(o[a] + 1.0 - from[a]));
+    _mm512_store_pd(s.t[a], _mm512_mask_blend_pd(none, _mm512_div_pd(num, ad), inf));
+    _mm512_store_pd(s.dt[a], _mm512_div_pd(_mm512_set1_pd(1.0), ad));
+  }
+  s.count = count;
+  s.taken = 0;
+}
+
 }  // namespace
 
 __attribute__((target("avx512f"))) size_t trace_inner_rays_avx512(
@@ -107,10 +145,11 @@ __attribute__((target("avx512f"))) size_t trace_inner_rays_avx512(
   // it mostly waiting).
   constexpr int kLanes = 16;
   const Dilation dil[3] = {{0, 0, g.mx}, {3, g.brick_bits_x, g.my}, {6, g.brick_bits_x + g.brick_bits_y, g.mz}};
-  // Lane l walks the rays of the l-th sixteenth of `targets`, one after the
-  // other: a lane whose ray ended takes the next one at once, so no lane
-  // idles while a long ray of the same batch finishes, and the rays in
-  // flight point in different directions (see keep_fresh).
+  // Lane l walks the rays of the l-th sixteenth of `targets` (until it
+  // steals part of another lane's, below), one after the other: a lane whose
+  // ray ended takes the next one at once, so no lane idles while a long ray
+  // of the same batch finishes, and the rays in flight point in different
+  // directions (see keep_fresh).
   size_t next[kLanes], last[kLanes];
   const size_t share = (count + kLanes - 1) / kLanes;
   __mmask16 more = 0;
@@ -134,22 +173,48 @@ __attribute__((target("avx512f"))) size_t trace_inner_rays_avx512(
   constexpr size_t kChunk = 2048;
   alignas(64) uint32_t walked[kChunk + kLanes];
   size_t pending = 0, n = 0;
+  Setups setups[kLanes];
 
   for (;;) {
     // Lanes without voxels left take their next ray (rays of zero steps end at once).
-    for (__mmask16 idle = _mm512_cmple_epi32_mask(left, zero) & more; idle;
-         idle = _mm512_cmple_epi32_mask(left, zero) & more) {
+    for (;;) {
+      __mmask16 idle = _mm512_cmple_epi32_mask(left, zero);
+      // A lane done with its share takes the second half of the largest
+      // share left (work stealing): equal shares of rays are not equal
+      // shares of steps, and without this the lanes with the longest
+      // shares walked on alone at the end (a quarter of all steps had
+      // idle lanes). Each lane still walks consecutive targets.
+      for (__mmask16 starving = idle & static_cast<__mmask16>(~more); starving && more;
+           starving &= static_cast<__mmask16>(starving - 1)) {
+        int v = 0;
+        for (int u = 1; u < kLanes; ++u)
+          if (last[u] - next[u] > last[v] - next[v]) v = u;
+        if (last[v] - next[v] < 2) break;
+        const int l = __builtin_ctz(starving);
+        next[l] = next[v] + (last[v] - next[v]) / 2;
+        last[l] = last[v];
+        last[v] = next[l];  // the victim's set-up rays beyond this are simply not taken
+        setups[l].count = setups[l].taken = 0;
+        more |= static_cast<__mmask16>(1u << l);
+      }
+      idle &= more;
+      if (!idle) break;
       const int l = __builtin_ctz(idle);
       const __mmask16 m = static_cast<__mmask16>(1u << l);
+      Setups& su = setups[l];
+      if (su.taken == su.count)
+        setup8(from, o, &targets[next[l]], static_cast<int>(std::min<size_t>(8, last[l] - next[l])), su);
+      const int j = su.taken++;
       const VoxelKey& k = targets[next[l]];
       if (++next[l] == last[l]) more &= static_cast<__mmask16>(~m);
-      const RaySetup r = setup_ray(from, o, k);
-      set(tx, l, r.t[0]);
-      set(ty, l, r.t[1]);
-      set(tz, l, r.t[2]);
-      set(dtx, l, r.dt[0]);
-      set(dty, l, r.dt[1]);
-      set(dtz, l, r.dt[2]);
+      set(tx, m, su.t[0][j]);
+      set(ty, m, su.t[1][j]);
+      set(tz, m, su.t[2][j]);
+      set(dtx, m, su.dt[0][j]);
+      set(dty, m, su.dt[1][j]);
+      set(dtz, m, su.dt[2][j]);
+      const int step[3] = {k.x() > o.x() ? 1 : -1, k.y() > o.y() ? 1 : -1, k.z() > o.z() ? 1 : -1};
+      const int steps = std::abs(k.x() - o.x()) + std::abs(k.y() - o.y()) + std::abs(k.z() - o.z());
       px = set(px, m, dil[0](o.x()));
       py = set(py, m, dil[1](o.y()));
       pz = set(pz, m, dil[2](o.z()));
@@ -157,13 +222,13 @@ __attribute__((target("avx512f"))) size_t trace_inner_rays_avx512(
       ey = set(ey, m, dil[1](k.y()));
       ez = set(ez, m, dil[2](k.z()));
       // +1: set the gaps so the carry crosses them; -1: the borrow crosses zeros by itself.
-      fx = set(fx, m, r.step[0] > 0 ? ~dil[0](-1) : 0u);
-      fy = set(fy, m, r.step[1] > 0 ? ~dil[1](-1) : 0u);
-      fz = set(fz, m, r.step[2] > 0 ? ~dil[2](-1) : 0u);
-      ix = set(ix, m, static_cast<uint32_t>(r.step[0]));
-      iy = set(iy, m, static_cast<uint32_t>(r.step[1]));
-      iz = set(iz, m, static_cast<uint32_t>(r.step[2]));
-      left = set(left, m, static_cast<uint32_t>(r.steps));
+      fx = set(fx, m, step[0] > 0 ? ~dil[0](-1) : 0u);
+      fy = set(fy, m, step[1] > 0 ? ~dil[1](-1) : 0u);
+      fz = set(fz, m, step[2] > 0 ? ~dil[2](-1) : 0u);
+      ix = set(ix, m, static_cast<uint32_t>(step[0]));
+      iy = set(iy, m, static_cast<uint32_t>(step[1]));
+      iz = set(iz, m, static_cast<uint32_t>(step[2]));
+      left = set(left, m, static_cast<uint32_t>(steps));
     }
     // Lanes whose ray has voxels left to visit (trace_ray's i < steps).
     const __mmask16 act = _mm512_cmpgt_epi32_mask(left, zero);
@@ -210,3 +275,25 @@ __attribute__((target("avx512f"))) size_t trace_inner_rays_avx512(
 
 }  // namespace mapping
 }  // namespace kestrel
+
+#else  // not x86: no AVX-512 to dispatch to
+
+namespace kestrel {
+namespace mapping {
+
+// Never chosen (avx512_available() is false); the portable walk, ray by ray.
+size_t trace_inner_rays_avx512(const RayGrid& g, const Vec3& from, const VoxelKey& o, const VoxelKey* targets,
+                               size_t count, std::vector<uint32_t>& out, size_t used, size_t* visits) {
+  for (size_t i = 0; i < count; ++i) {
+    const RaySetup ray = setup_ray(from, o, targets[i]);
+    const size_t room = static_cast<size_t>(ray.steps) + 1;
+    if (out.size() - used < room) out.resize(std::max(out.size() + out.size() / 2, used + room));
+    used = static_cast<size_t>(trace_ray(g, o, ray, out.data() + used, visits) - out.data());
+  }
+  return used;
+}
+
+}  // namespace mapping
+}  // namespace kestrel
+
+#endif

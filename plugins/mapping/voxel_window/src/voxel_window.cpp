@@ -1,5 +1,6 @@
 #include "kestrel/mapping/voxel_window.hpp"
 
+#include "point_binning.hpp"
 #include "ray_tracer.hpp"
 
 #include <algorithm>
@@ -29,6 +30,15 @@ VoxelKey unpack(uint64_t u) {
   const uint64_t m = (1u << 21) - 1;
   return VoxelKey(static_cast<int>((u >> 42) & m) - kKeyBias, static_cast<int>((u >> 21) & m) - kKeyBias,
                   static_cast<int>(u & m) - kKeyBias);
+}
+
+// floor(v) as an int, for |v| < 2^31: truncation rounds towards zero, so
+// negative non-integers are one too high. Exactly std::floor's value, in a
+// few instructions instead of the portable build's long SSE2 emulation
+// (the hot loop of bin_points runs it three times per point).
+inline int floor_int(double v) {
+  const int t = static_cast<int>(v);
+  return t - (static_cast<double>(t) > v);
 }
 
 std::string fmt(const Vec3& v) {
@@ -84,8 +94,7 @@ VoxelWindowMap::VoxelWindowMap(const VoxelWindowConfig& config)
 }
 
 VoxelKey VoxelWindowMap::key_of(const Vec3& p) const {
-  return VoxelKey(static_cast<int>(std::floor(p.x() * inv_res_)), static_cast<int>(std::floor(p.y() * inv_res_)),
-                  static_cast<int>(std::floor(p.z() * inv_res_)));
+  return VoxelKey(floor_int(p.x() * inv_res_), floor_int(p.y() * inv_res_), floor_int(p.z() * inv_res_));
 }
 
 void VoxelWindowMap::validate_scan(const Vec3& origin, const std::vector<Vec3f>& points) const {
@@ -95,22 +104,23 @@ void VoxelWindowMap::validate_scan(const Vec3& origin, const std::vector<Vec3f>&
     throw std::invalid_argument("voxel_window: sensor origin " + fmt(origin) + " is farther than " +
                                 std::to_string(limit) + " m from the map origin");
   if (points.empty()) throw std::invalid_argument("voxel_window: empty scan (no points)");
-  for (size_t i = 0; i < points.size(); ++i)
-    if (!points[i].allFinite())
-      throw std::invalid_argument("voxel_window: point " + std::to_string(i) + " of the scan is not finite " +
-                                  fmt(points[i].cast<double>()));
 }
 
 void VoxelWindowMap::insert(const Vec3& origin, const std::vector<Vec3f>& points) {
   validate_scan(origin, points);
+  const VoxelKey lo = placement(key_of(origin));
+  // Binning checks the points (one pass over the scan instead of two) and
+  // writes only scratch: a bad point leaves the map as it was.
+  bin_points(origin, points, lo);
   stats_ = InsertStats();
   stats_.points = points.size();
-  follow(key_of(origin));
+  stats_.retained = hit_keys_.size();
+  follow(lo);
   ++now_;
   in_window_ = std::min(in_window_ + 1, static_cast<size_t>(cfg_.window_scans));
   expire_oldest();
   refresh_stale_stamps();
-  bin_points(origin, points);
+  count_hits();
   trace_rays(origin);
 }
 
@@ -126,19 +136,24 @@ void VoxelWindowMap::clear_all() {
   in_window_ = 0;
 }
 
-void VoxelWindowMap::follow(const VoxelKey& vehicle) {
+VoxelKey VoxelWindowMap::placement(const VoxelKey& vehicle) const {
   const Eigen::Vector3i half = grid_.size() / 2;
-  if (!placed_) {
-    grid_.set_lo(vehicle - half);
-    placed_ = true;
-    return;
-  }
+  if (!placed_) return vehicle - half;
   // Hysteresis: move only once the vehicle is a quarter box from the centre,
   // so the (rare) slab clearing is amortised over many scans.
   VoxelKey new_lo = grid_.lo();
   const VoxelKey centre = grid_.lo() + half;
   for (int a = 0; a < 3; ++a)
     if (std::abs(vehicle[a] - centre[a]) > grid_.size()[a] / 4) new_lo[a] = vehicle[a] - half[a];
+  return new_lo;
+}
+
+void VoxelWindowMap::follow(const VoxelKey& new_lo) {
+  if (!placed_) {
+    grid_.set_lo(new_lo);
+    placed_ = true;
+    return;
+  }
   if (new_lo != grid_.lo()) {
     shift_to(new_lo);
     stats_.recentred = true;
@@ -263,7 +278,7 @@ void VoxelWindowMap::unlist(uint32_t s) {
   }
 }
 
-void VoxelWindowMap::bin_points(const Vec3& origin, const std::vector<Vec3f>& points) {
+void VoxelWindowMap::bin_points(const Vec3& origin, const std::vector<Vec3f>& points, const VoxelKey& lo) {
   hit_keys_.clear();
   hit_slots_.clear();
   far_keys_.clear();
@@ -271,36 +286,87 @@ void VoxelWindowMap::bin_points(const Vec3& origin, const std::vector<Vec3f>& po
   std::fill(visited_.begin(), visited_.end(), 0u);
   uint32_t* const visited = visited_.data();
   const double r2max = cfg_.max_range * cfg_.max_range;
-  for (const Vec3f& pf : points) {
-    const Vec3 p = pf.cast<double>();
-    const Vec3 d = p - origin;
-    const double r2 = d.squaredNorm();
-    if (r2 > r2max) {
-      // Like OctoMap's maxrange: free space up to the range limit, no hit.
-      far_keys_.push_back(pack(key_of(origin + d * (cfg_.max_range / std::sqrt(r2)))));
-      continue;
-    }
-    const VoxelKey k = key_of(p);
-    if (!grid_.contains(k)) {
-      far_keys_.push_back(pack(k));
-      continue;
-    }
-    const uint32_t s = grid_.slot(k);
+  // The box at `lo` (grid_ may still sit elsewhere: follow() comes after).
+  // Slots do not depend on where the box sits, only on the ring masks.
+  const Eigen::Vector3i size = grid_.size();
+  // A point inside the range and the box: its voxel is retained once.
+  auto retain = [&](const VoxelKey& k, uint32_t s) {
     const uint32_t bit = 1u << (s & 31);
-    if (visited[s >> 5] & bit) continue;  // this voxel already retained by an earlier point
-    visited[s >> 5] |= bit;                // the rays must not count it free
+    if (visited[s >> 5] & bit) return;  // this voxel already retained by an earlier point
+    visited[s >> 5] |= bit;             // the rays must not count it free
     hit_slots_.push_back(s);
     hit_keys_.push_back(k);
+  };
+  // The rule for one point.
+  auto bin = [&](size_t i) {
+    const Vec3 p = points[i].cast<double>();
+    const Vec3 d = p - origin;
+    // Summed in this order by bin8_avx512 too.
+    const double r2 = (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
+    if (!(r2 <= r2max)) {
+      // A float coordinate squared stays finite in double: only a NaN or
+      // infinite coordinate gets here with a non-finite r2.
+      if (!std::isfinite(r2))
+        throw std::invalid_argument("voxel_window: point " + std::to_string(i) + " of the scan is not finite " +
+                                    fmt(p));
+      // Like OctoMap's maxrange: free space up to the range limit, no hit.
+      far_keys_.push_back(pack(key_of(origin + d * (cfg_.max_range / std::sqrt(r2)))));
+      return;
+    }
+    const VoxelKey k = key_of(p);
+    if ((static_cast<unsigned>(k.x() - lo.x()) >= static_cast<unsigned>(size.x())) |
+        (static_cast<unsigned>(k.y() - lo.y()) >= static_cast<unsigned>(size.y())) |
+        (static_cast<unsigned>(k.z() - lo.z()) >= static_cast<unsigned>(size.z()))) {
+      far_keys_.push_back(pack(k));
+      return;
+    }
+    retain(k, grid_.slot(k));
+  };
+  size_t i = 0;
+#if KESTREL_VOXEL_WINDOW_AVX512
+  if (avx512_available()) {
+    const BinBox box{origin.x(),
+                     origin.y(),
+                     origin.z(),
+                     r2max,
+                     inv_res_,
+                     lo.x(),
+                     lo.y(),
+                     lo.z(),
+                     static_cast<unsigned>(size.x()),
+                     static_cast<unsigned>(size.y()),
+                     static_cast<unsigned>(size.z()),
+                     grid_.mask().x(),
+                     grid_.mask().y(),
+                     grid_.mask().z(),
+                     __builtin_ctz(static_cast<unsigned>(size.x())) - LocalGrid::kBrickBits,
+                     __builtin_ctz(static_cast<unsigned>(size.y())) - LocalGrid::kBrickBits};
+    alignas(32) int32_t key[3][8];
+    alignas(32) uint32_t slot[8];
+    // Points in order, so the retained voxels come out as from the scalar rule.
+    for (; i + 8 <= points.size(); i += 8) {
+      const unsigned in = bin8_avx512(box, &points[i], key, slot);
+      for (unsigned l = 0; l < 8; ++l) {
+        if ((in >> l) & 1u)
+          retain(VoxelKey(key[0][l], key[1][l], key[2][l]), slot[l]);
+        else
+          bin(i + l);
+      }
+    }
   }
-  // Count the hits in a second pass, fetching ahead.
+#endif
+  for (; i < points.size(); ++i) bin(i);
+  // One ray per distinct target voxel, also for targets beyond the local map.
+  std::sort(far_keys_.begin(), far_keys_.end());
+  far_keys_.erase(std::unique(far_keys_.begin(), far_keys_.end()), far_keys_.end());
+}
+
+void VoxelWindowMap::count_hits() {
+  // Fetching ahead: the retained voxels lie scattered over the grid.
   for (size_t i = 0; i < hit_slots_.size(); ++i) {
     if (i + kPrefetchAhead < hit_slots_.size()) prefetch_slot(hit_slots_[i + kPrefetchAhead]);
     touch(hit_slots_[i], true);
   }
-  // One ray per distinct target voxel, also for targets beyond the local map.
-  std::sort(far_keys_.begin(), far_keys_.end());
-  far_keys_.erase(std::unique(far_keys_.begin(), far_keys_.end()), far_keys_.end());
-  stats_.retained = hit_keys_.size();
 }
 
 void VoxelWindowMap::trace_rays(const Vec3& origin) {
@@ -370,32 +436,38 @@ void VoxelWindowMap::trace_rays(const Vec3& origin) {
 }
 
 void VoxelWindowMap::count_misses(size_t fresh) {
-  // touch(s, false) for each voxel the rays counted free: the walks report
-  // each once and no retained voxel (the visited bitmap saw to that).
+  // touch(s, false) for each voxel the rays counted free. Those are the
+  // bits of the visited bitmap that are not retained voxels (the walks mark
+  // each voxel they report). They are taken from the bitmap in slot order
+  // rather than in the walks' order: the histories and stamps are then read
+  // as a stream, brick after brick, instead of at random over 36 MiB.
+  uint32_t* const visited = visited_.data();
+  for (uint32_t s : hit_slots_) visited[s >> 5] &= ~(1u << (s & 31));
   const unsigned n = history_.window();
   const uint32_t mask = history_.mask();
   const uint8_t now8 = static_cast<uint8_t>(now_);
   std::vector<uint32_t>& due = expiry_[now_ % n];
   VoxelHistory* const hist = hist_.data();
   uint8_t* const stamps = stamps_.data();
-  const uint32_t* const slots = fresh_slots_.data();
   size_t newly_seen = 0;
-  for (size_t i = 0; i < fresh; ++i) {
-    if (i + kPrefetchAhead < fresh) prefetch_slot(slots[i + kPrefetchAhead]);
-    const uint32_t s = slots[i];
-    const uint8_t before = stamps[s];
-    stamps[s] = now8;
-    VoxelHistory h = WindowHistory::aged(hist[s], WindowHistory::age(before, now8), n, mask);
-    if (h.seen != 0)  // observed before (the listed flag implies that)
-      --last_touch_[before];
-    else
-      ++newly_seen;
-    h.seen |= 1u;
-    hist[s] = h;
-    // A miss can unlist a voxel that holds hits, and the expiry of its
-    // measurements can change it again; voxels without hits stay free.
-    if (h.hits != 0) due.push_back(s);
-    if (h.hits != 0 || WindowHistory::listed(h)) decide(s, h);
+  const size_t words = visited_.size();
+  for (size_t w = 0; w < words; ++w) {
+    for (uint32_t bits = visited[w]; bits; bits &= bits - 1) {
+      const uint32_t s = static_cast<uint32_t>(w << 5) | static_cast<uint32_t>(__builtin_ctz(bits));
+      const uint8_t before = stamps[s];
+      stamps[s] = now8;
+      VoxelHistory h = WindowHistory::aged(hist[s], WindowHistory::age(before, now8), n, mask);
+      if (h.seen != 0)  // observed before (the listed flag implies that)
+        --last_touch_[before];
+      else
+        ++newly_seen;
+      h.seen |= 1u;
+      hist[s] = h;
+      // A miss can unlist a voxel that holds hits, and the expiry of its
+      // measurements can change it again; voxels without hits stay free.
+      if (h.hits != 0) due.push_back(s);
+      if (h.hits != 0 || WindowHistory::listed(h)) decide(s, h);
+    }
   }
   observed_ += newly_seen;
   last_touch_[now8] += static_cast<uint32_t>(fresh);

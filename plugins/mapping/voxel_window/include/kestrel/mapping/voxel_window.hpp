@@ -95,13 +95,19 @@ class VoxelWindowMap {
   const VoxelWindowConfig& config() const { return cfg_; }
 
  private:
+  /// The origin and that there are points; bin_points() checks each point.
   void validate_scan(const Vec3& origin, const std::vector<Vec3f>& points) const;
-  void follow(const VoxelKey& vehicle);
+  /// Where the box's lower corner goes for a vehicle in voxel `vehicle` (changes nothing).
+  VoxelKey placement(const VoxelKey& vehicle) const;
+  void follow(const VoxelKey& new_lo);
   void shift_to(const VoxelKey& new_lo);
   void clear_all();
   void expire_oldest();
   void refresh_stale_stamps();
-  void bin_points(const Vec3& origin, const std::vector<Vec3f>& points);
+  /// Bins the scan for a box at `lo` into the scratch lists; throws on a
+  /// non-finite point, before anything of the map has changed.
+  void bin_points(const Vec3& origin, const std::vector<Vec3f>& points, const VoxelKey& lo);
+  void count_hits();
   void trace_rays(const Vec3& origin);
   void count_misses(size_t fresh);
   /// History of slot s aged to the current scan.
