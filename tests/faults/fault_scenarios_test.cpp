@@ -121,15 +121,12 @@ TEST(FaultScenarioGoal, GoalInsideAnObstacleTimesOutWithoutCollision) {
 }
 
 // A wall rising across the planned path is an obstacle, not a fault: the map
-// marks it, a replan goes around it, and the mission finishes untroubled.
-// DISABLED: fails today, and for a real reason (issue 8). On the way out the
-// guard brakes and the replan goes around; on the way back, from 3 m east of
-// the 10 m wall, the LiDAR (+-45 deg) sees it only up to 4.5 m and the 30-scan
-// window has forgotten its top, so the lattice plans over the unseen top; as
-// the climb reveals more wall the guard brakes, and the replans from inside
-// the margin climb along the face and touch it.
-// Run it with --gtest_also_run_disabled_tests.
-TEST(FaultScenarioWall, DISABLED_ReplansAroundAWallThatRisesAcrossThePath) {
+// marks it, a replan goes around it, and the mission finishes untroubled. On
+// the way back, from 3 m east of the 10 m wall, the LiDAR (+-45 deg) sees it
+// only up to 4.5 m: voxel_window remembers the top it saw from afar
+// (remember_unobserved), where the plain 30-scan window forgot it and the
+// lattice planned over the unseen top into the wall.
+TEST(FaultScenarioWall, ReplansAroundAWallThatRisesAcrossThePath) {
   const Flight f = fly("wall_appears");
   const Json& s = f.summary;
   SCOPED_TRACE(s.dump(1).substr(0, 4000));

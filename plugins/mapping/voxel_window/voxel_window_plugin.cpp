@@ -29,7 +29,10 @@ kestrel::ParamSchema voxel_window_schema() {
                   "size of the egocentric local map (x, y, z), rounded up to 2^k voxels")
       .add_int("min_hits", d.min_hits, "", 1, 255, "hits in the window a voxel needs to be occupied")
       .add_double("occupied_ratio", d.occupied_ratio, "", 0.01, 1.0,
-                  "hits / (hits + misses) in the window a voxel needs to be occupied");
+                  "hits / (hits + misses) in the window a voxel needs to be occupied")
+      .add_bool("remember_unobserved", d.remember_unobserved,
+                "an occupied voxel no scan of the window observes stays occupied until a scan sees it again (the "
+                "top of a tall wall above the LiDAR's field of view once close); false: the paper's plain window");
 }
 
 class VoxelWindowPlugin final : public kestrel::Mapping {
@@ -44,6 +47,7 @@ class VoxelWindowPlugin final : public kestrel::Mapping {
     c.extent = kestrel::Vec3(e[0], e[1], e[2]);
     c.min_hits = static_cast<int>(p.get_int("min_hits"));
     c.occupied_ratio = p.get_double("occupied_ratio");
+    c.remember_unobserved = p.get_bool("remember_unobserved");
     c.validate();
     std::lock_guard<std::mutex> lock(mutex_);
     map_ = std::make_unique<VoxelWindowMap>(c);

@@ -255,7 +255,7 @@ void VoxelWindowMap::decide(uint32_t s, VoxelHistory h) {
   const bool occupied = history_.occupied(h);
   if (occupied && !WindowHistory::listed(h))
     list(s);
-  else if (!occupied && WindowHistory::listed(h))
+  else if (!occupied && WindowHistory::listed(h) && !remembered(h))
     unlist(s);
 }
 
@@ -483,7 +483,7 @@ std::vector<Vec3f> VoxelWindowMap::occupied_centres() const {
 Occupancy VoxelWindowMap::state(const VoxelKey& key) const {
   if (!placed_ || !grid_.contains(key)) return Occupancy::Unknown;
   const VoxelHistory h = current(grid_.slot(key));
-  if (WindowHistory::observations(h) == 0) return Occupancy::Unknown;
+  if (WindowHistory::observations(h) == 0) return remembered(h) ? Occupancy::Occupied : Occupancy::Unknown;
   return history_.occupied(h) ? Occupancy::Occupied : Occupancy::Free;
 }
 

@@ -116,6 +116,7 @@ TEST(VoxelWindowReference, CountsEqualThePlainWindowOfDdaWalksScanAfterScan) {
   cfg.extent = Vec3(32, 32, 8);  // small: the flight moves the box several times
   cfg.max_range = 14.0;          // the hall's far walls lie beyond it: clipped beams
   cfg.window_scans = 8;
+  cfg.remember_unobserved = false;  // the reference is the paper's plain window
   VoxelWindowMap map(cfg);
   ReferenceWindow ref(cfg);
   const synth::BoxWorld hall = synth::make_hall();

@@ -122,9 +122,36 @@ TEST(VoxelWindow, MovingObstacleLeavesNoStaleVoxelsAfterNScans) {
   EXPECT_EQ(map.state_at(Vec3(5.1, 3.1, 1.1)), Occupancy::Occupied);
 }
 
+// remember_unobserved: a voxel no scan of the window observes keeps its
+// decision (the top of a tall wall above the field of view once the vehicle is
+// close); the first scan that passes through it frees it.
+TEST(VoxelWindow, UnobservedOccupiedVoxelIsRememberedUntilSeenAgain) {
+  for (bool remember : {true, false}) {
+    VoxelWindowConfig cfg;
+    cfg.remember_unobserved = remember;
+    VoxelWindowMap map(cfg);
+    const Vec3 o(0.1, 0.1, 1.1);
+    const Vec3 top(5.1, 0.1, 1.1);
+    const std::vector<Vec3f> crate = {top.cast<float>()};
+    const std::vector<Vec3f> elsewhere = {Vec3f(-3.1f, 0.1f, 1.1f)};  // behind: never passes the crate
+    map.insert(o, crate);
+    for (int i = 0; i < 2 * cfg.window_scans; ++i) map.insert(o, elsewhere);
+    EXPECT_EQ(map.state_at(top), remember ? Occupancy::Occupied : Occupancy::Unknown) << "remember " << remember;
+    EXPECT_EQ(map.occupied_count(), remember ? 2u : 1u);
+    // A beam through the remembered voxel to a point beyond it: free at once.
+    map.insert(o, {Vec3f(8.1f, 0.1f, 1.1f)});
+    EXPECT_EQ(map.state_at(top), Occupancy::Free);
+    bool listed = false;
+    for (const Vec3f& c : map.occupied_centres()) listed = listed || (c.cast<double>() - top).norm() < 0.2;
+    EXPECT_FALSE(listed) << "a voxel seen free is no obstacle";
+  }
+}
+
 TEST(VoxelWindow, ExpiredScansAreSubtractedExactly) {
-  // The map after 40 scans equals a fresh map fed only the last 30.
+  // The map after 40 scans equals a fresh map fed only the last 30 (the
+  // paper's plain window: nothing remembered beyond it).
   VoxelWindowConfig cfg;
+  cfg.remember_unobserved = false;
   VoxelWindowMap full(cfg), fresh(cfg);
   const BoxWorld hall = synth::make_hall();
   const Vec3 base(0.3, -0.2, 1.4);
@@ -144,8 +171,11 @@ TEST(VoxelWindow, ExpiredScansAreSubtractedExactly) {
 
 TEST(VoxelWindow, StampsDoNotWrapIntoTheCurrentScan) {
   // Stamps keep the low 8 bits of the scan index: a voxel last touched 256
-  // scans ago must still count as new in this scan, and as expired before.
-  VoxelWindowMap map{VoxelWindowConfig()};
+  // scans ago must still count as new in this scan, and as expired before
+  // (the plain window, so that the expired crate reads Unknown).
+  VoxelWindowConfig cfg;
+  cfg.remember_unobserved = false;
+  VoxelWindowMap map{cfg};
   const Vec3 o(0.1, 0.1, 1.1);
   const std::vector<Vec3f> crate = {Vec3f(5.1f, 0.1f, 1.1f)};
   const std::vector<Vec3f> elsewhere = {Vec3f(-3.1f, 0.1f, 1.1f)};

@@ -3,7 +3,10 @@
 // voxels, a 3D DDA ray is traced from the sensor origin to every retained
 // voxel, each voxel passed that is not itself retained counts once towards
 // free and every retained voxel once towards occupied. Only the last N = 30
-// scans count, so drift and moving objects leave no stale voxels.
+// scans count, so drift and moving objects leave no stale voxels. (With
+// remember_unobserved, an occupied voxel that no scan of the window observes
+// keeps its decision until one does: what the LiDAR cannot see, it cannot see
+// change.)
 //
 // The window is kept per voxel as a bit history (window_history.hpp): one
 // bit per scan for "hit" and one for "observed", aged lazily when the voxel
@@ -39,6 +42,13 @@ struct VoxelWindowConfig {
   /// 0.4: occupied once the hits' log-odds outweigh the misses'), which keeps
   /// grazing-incidence floor voxels, hit in only some scans, occupied.
   double occupied_ratio = 0.32;
+  /// An occupied voxel that no scan of the window observes keeps its decision
+  /// until a scan sees it again (one that then passes through it frees it).
+  /// The window is there to forget what the LiDAR sees has changed; a voxel it
+  /// cannot see, such as the top of a 10 m wall once the vehicle is close and
+  /// the top is above the 45° field of view, would otherwise be forgotten and
+  /// planned through. false: the paper's plain window.
+  bool remember_unobserved = true;
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
@@ -121,6 +131,10 @@ class VoxelWindowMap {
   void touch(uint32_t s, bool hit);
   /// Re-decides slot s from its current history and keeps occupied_ in step.
   void decide(uint32_t s, VoxelHistory h);
+  /// Occupied, and no scan of the window has observed it since (remember_unobserved).
+  bool remembered(VoxelHistory h) const {
+    return cfg_.remember_unobserved && WindowHistory::listed(h) && WindowHistory::observations(h) == 0;
+  }
   void list(uint32_t s);
   void unlist(uint32_t s);
 
