@@ -92,7 +92,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Scenario{"planner_fail", {"hold", "nominal"}, "planner_failing", true},
                       Scenario{"planner_overrun", {"hold", "land", "disarm"}, "planner_failing", false},
                       Scenario{"plugin_throw", {"hold", "nominal"}, "mapping", true},
-                      // goal_in_obstacle is below, disabled: it collides today.
+                      // goal_in_obstacle and wall_appears have tests of their own, below.
                       Scenario{"plugin_throw_control", {"hold", "nominal"}, "control", true}),
     [](const auto& info) { return info.param.name; });
 
