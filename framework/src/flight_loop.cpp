@@ -40,7 +40,8 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
     : cfg_(cfg), opts_(opts), p_(p), rec_(rec), clock_(clock), sup_(cfg.supervisor),
       mission_(cfg.mission, p.hardware->initial_pose()),
       odometry_worker_(!p.contexts.at("odometry")->reads_ground_truth()),
-      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth()) {
+      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth()),
+      planning_worker_(!p.contexts.at("planning")->reads_ground_truth()) {
   dt_ = cfg.timing.get_double("step");
   est_ticks_ = ticks_of(cfg.rates.estimator, dt_);
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
@@ -145,6 +146,9 @@ void FlightLoop::deliver_odometry(double t) {
       for (const LidarPoint& lp : scan->points) rs.points.push_back(R * Vec3f(lp.x, lp.y, lp.z) + tr);
       p_.mapping->insert(rs);
       snap = p_.mapping->obstacles();
+      // The guard asks every map for distances: a lazily built index is built
+      // here, off the loop's thread.
+      if (snap) snap->distance(rs.origin);
     }));
     if (opts_.realtime) last_scan_wall_ = po.received_wall;
   }
@@ -218,6 +222,18 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
     async_running_ = true;
     return;
   }
+  if (!measured_) {
+    // Due after the slot's latency whatever it takes (the planner spends the
+    // work its budget stands for, not the clock): it runs on the planning
+    // worker meanwhile. A plan dropped before it is due is still computed
+    // there, as it was on the loop's thread, and its result thrown away.
+    pp.due = t + cfg_.slots.at("planning").latency;
+    pp.out = std::make_shared<PlanResult>();
+    pp.done = std::make_shared<std::future<void>>(
+        planning_worker_.post(t, [out = pp.out, work]() mutable { *out = work().result; }));
+    pending_plan_ = std::move(pp);
+    return;
+  }
   pp = work();
   pp.due = t + charge(cfg_.slots.at("planning").latency, pp.result.stats.plan_time_s);
   pending_plan_ = std::move(pp);
@@ -236,6 +252,15 @@ void FlightLoop::deliver_plan(double t) {
   if (!pending_plan_ || pending_plan_->due > t + 1e-9) return;
   PendingPlan pp = std::move(*pending_plan_);
   pending_plan_.reset();
+  if (pp.done) {
+    if (pp.done->wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+      const auto w0 = Clock::now();
+      pp.done->wait();
+      waited_["planning"] += since(w0);
+    }
+    pp.done->get();  // the planner's throws are caught in the call itself
+    pp.result = std::move(*pp.out);
+  }
   const bool ok = usable(pp.result.status) && !pp.result.trajectory.empty();
   metrics_.plan(pp.result.stats.plan_time_s, ok);
   // A plan for a goal the mission has left behind neither counts nor flies.
@@ -524,6 +549,7 @@ RunResult FlightLoop::run() {
   if (async_running_) async_plan_.wait();
   odometry_worker_.drain();
   mapping_worker_.drain();
+  planning_worker_.drain();
   finish_odometry_calls(t, true);
   observe([&](FlightObserver& o) { o.on_end(t); });  // operator console
   progress(t, true);
@@ -572,7 +598,7 @@ RunResult FlightLoop::run() {
   s["modules"] = mods;
   s["realtime"] = opts_.realtime;
   Json waited = Json::object();
-  for (const char* slot : {"odometry", "mapping"}) waited[slot] = waited_[slot];
+  for (const char* slot : {"odometry", "mapping", "planning"}) waited[slot] = waited_[slot];
   s["loop_waited_s"] = waited;  // wall time the loop spent waiting for each slot's worker
   s["wall_time_s"] = since(wall0_);
   s["real_time_factor"] = s["wall_time_s"].get<double>() > 0 ? t / s["wall_time_s"].get<double>() : 0.0;

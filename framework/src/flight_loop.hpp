@@ -41,6 +41,9 @@ class FlightLoop : public SensorSink {
     PlanResult result;
     bool splice;
     uint64_t generation = 0;  ///< plans of an older generation were overtaken by the guard: dropped
+    // Fixed charge: the plan runs on the planning worker until it is due.
+    std::shared_ptr<std::future<void>> done;
+    std::shared_ptr<PlanResult> out;
   };
 
   void handle_sensors(double t);
@@ -90,7 +93,7 @@ class FlightLoop : public SensorSink {
   std::vector<ImuSample> imus_;
   std::deque<PendingOdometry> pending_odom_;
   std::deque<Call<ObstacleMapPtr>> pending_maps_;
-  SlotWorker odometry_worker_, mapping_worker_;
+  SlotWorker odometry_worker_, mapping_worker_, planning_worker_;
   std::deque<std::future<void>> odometry_imu_calls_;  ///< IMU samples handed to odometry, oldest first
   std::map<std::string, double> waited_;  ///< slot -> wall seconds the loop waited for its results
   std::optional<PendingPlan> pending_plan_;

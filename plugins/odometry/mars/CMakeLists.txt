@@ -31,7 +31,7 @@ if(NOT Ceres_FOUND)
 endif()
 
 add_library(kestrel_mars_core STATIC
-  core/surfel_map.cpp core/mars_config.cpp core/registration.cpp core/mars_odometry.cpp)
+  core/surfel_map.cpp core/mars_config.cpp core/registration.cpp core/spline_costs.cpp core/mars_odometry.cpp)
 target_include_directories(kestrel_mars_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(kestrel_mars_core PUBLIC kestrel_odom_common Ceres::ceres Eigen3::Eigen)
 kestrel_warnings(kestrel_mars_core)
@@ -61,7 +61,8 @@ if(TARGET offline_odometry_test)
 endif()
 
 kestrel_add_gtest(mars_test
-  SOURCES test/test_surfels.cpp test/test_spline.cpp test/test_registration.cpp test/test_mars_odometry.cpp
+  SOURCES test/test_surfels.cpp test/test_spline.cpp test/test_spline_costs.cpp test/test_registration.cpp
+    test/test_mars_odometry.cpp
   LIBS kestrel_mars_core kestrel_odom_synth kestrel_odom_eval)
 
 if(KESTREL_BUILD_BENCH)

@@ -27,6 +27,11 @@ kestrel::ParamSchema mars_schema() {
       .add_double("loss_scale", d.loss_scale, "", 0.1, 100.0, "robust loss scale in Mahalanobis sigmas")
       .add_int("iterations", d.iterations, "", 1, 50, "association and relinearisation rounds per scan")
       .add_int("solver_iterations", d.solver_iterations, "", 1, 100, "Ceres iterations per round")
+      .add_double("convergence_position", d.convergence_position, "m", 0.0, 1.0,
+                  "rounds stop once one moves the newest pose by less than this and convergence_rotation "
+                  "(0: always run all iterations)")
+      .add_double("convergence_rotation", d.convergence_rotation, "rad", 0.0, 1.0,
+                  "rotation part of the rounds' early exit (see convergence_position)")
       .add_double("surfel_noise_floor", d.surfel_noise_floor, "m", 0.001, 1.0, "std added to surfel covariances")
       .add_double("smoothness_position", d.smoothness_position, "m", 1e-4, 10.0,
                   "std of the spline's second difference (motion prior), position")
@@ -58,6 +63,8 @@ class MarsPlugin : public kestrel::Odometry {
     c.loss_scale = p.get_double("loss_scale");
     c.iterations = static_cast<int>(p.get_int("iterations"));
     c.solver_iterations = static_cast<int>(p.get_int("solver_iterations"));
+    c.convergence_position = p.get_double("convergence_position");
+    c.convergence_rotation = p.get_double("convergence_rotation");
     c.surfel_noise_floor = p.get_double("surfel_noise_floor");
     c.smoothness_position = p.get_double("smoothness_position");
     c.smoothness_rotation = p.get_double("smoothness_rotation");

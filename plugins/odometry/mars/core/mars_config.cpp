@@ -24,6 +24,10 @@ void MarsConfig::validate() const {
   require(positive(loss_scale), "loss_scale must be > 0");
   require(iterations >= 1, "iterations must be >= 1");
   require(solver_iterations >= 1, "solver_iterations must be >= 1");
+  require(std::isfinite(convergence_position) && convergence_position >= 0.0,
+          "convergence_position must be >= 0 (0: run every round)");
+  require(std::isfinite(convergence_rotation) && convergence_rotation >= 0.0,
+          "convergence_rotation must be >= 0 (0: run every round)");
   require(positive(surfel_noise_floor), "surfel_noise_floor must be > 0");
   require(positive(smoothness_position) && positive(smoothness_rotation), "smoothness std must be > 0");
   require(std::isfinite(imu_tilt_std) && imu_tilt_std >= 0.0, "imu_tilt_std must be >= 0 (0 disables the IMU prior)");

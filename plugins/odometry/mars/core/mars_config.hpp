@@ -22,6 +22,14 @@ struct MarsConfig {
   double loss_scale = 2.0;        ///< robust loss scale, in Mahalanobis units (sigmas)
   int iterations = 6;             ///< association / relinearisation rounds per scan
   int solver_iterations = 4;      ///< Ceres LM iterations per round
+  /// Early exit of the rounds: stop once a round moved the newest scan's end
+  /// pose by less than both (0 disables: every round runs). Rounds converge
+  /// linearly (IRLS weights), each shrinking the update about tenfold; the
+  /// exit must be this tight, as the pose a keyframe is inserted with stays
+  /// in the map: an exit at 1 mm / 0.2 mrad (two rounds) left a bias that
+  /// doubled the height drift of closed-loop flights.
+  double convergence_position = 2e-4;  ///< m
+  double convergence_rotation = 2e-5;  ///< rad
   double surfel_noise_floor = 0.01;  ///< m, std added to every surfel covariance
   double smoothness_position = 0.005;  ///< m, std of the spline's second difference (motion prior)
   double smoothness_rotation = 0.005;  ///< rad, same for rotation

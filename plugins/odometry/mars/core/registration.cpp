@@ -5,10 +5,9 @@
 #include <cmath>
 #include <memory>
 
-namespace kestrel::mars {
+#include "spline_costs.hpp"
 
-using Mat6d = Eigen::Matrix<double, 6, 6>;
-using Vec6d = Eigen::Matrix<double, 6, 1>;
+namespace kestrel::mars {
 
 void index_segments(WindowScan* w, int segments) {
   w->segment_begin.assign(static_cast<size_t>(segments) + 1, 0);
@@ -30,7 +29,7 @@ namespace {
 double robust_weight(const MarsConfig& cfg, double d2) {
   const double c = cfg.loss_scale;
   switch (cfg.loss) {
-    case RobustLoss::Cauchy: return 1.0 / (1.0 + d2 / (c * c));
+    case RobustLoss::Cauchy: return (c * c) / (c * c + d2);  // 1 / (1 + d2 / c^2), one division
     case RobustLoss::Huber: {
       const double d = std::sqrt(d2);
       return d <= c ? 1.0 : c / d;
@@ -71,17 +70,18 @@ bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineS
     id = map.nearest_id(s.level, out->q);
     w->assoc_at[k] = out->q.cast<float>();
     if (id >= 0) {
+      const LocalSurfelMap::Match& m = map.match(id);
+      w->assoc_mean[k] = m.mean;
       // Rounds turn the surfel by mrad: its combined covariance is kept until it is re-associated.
       const double floor2 = cfg.surfel_noise_floor * cfg.surfel_noise_floor;
       const Eigen::Matrix3d sigma =
-          map.surfel(id).match_cov + R0 * s.match_cov * R0.transpose() + Eigen::Matrix3d::Identity() * (2.0 * floor2);
+          m.match_cov + R0 * s.match_cov * R0.transpose() + Eigen::Matrix3d::Identity() * (2.0 * floor2);
       w->assoc_omega[k] = sigma.inverse();
     }
   }
   if (id < 0) return false;
-  const MapSurfel* m = &map.surfel(id);
   out->omega = w->assoc_omega[k];
-  out->e = out->q - m->mean;
+  out->e = out->q - w->assoc_mean[k];
   out->d2 = out->e.dot(out->omega * out->e);
   out->w = robust_weight(cfg, out->d2);
   return true;
@@ -92,6 +92,7 @@ void prepare_cache(WindowScan* w, const LocalSurfelMap& map) {
   if (w->assoc_version == map.version() && w->assoc_id.size() == w->surfels.size()) return;
   w->assoc_id.assign(w->surfels.size(), -2);  // -2: never associated
   w->assoc_at.assign(w->surfels.size(), Eigen::Vector3f::Zero());
+  w->assoc_mean.resize(w->surfels.size());
   w->assoc_omega.resize(w->surfels.size());
   w->assoc_version = map.version();
 }
@@ -103,45 +104,33 @@ SegmentLinearisation linearise_segment(const UniformSpline& spline, WindowScan* 
   L.index = spline.locate(tau, &L.u);
   L.at = spline.sample(tau);
   const Eigen::Matrix3d R0 = L.at.q.toRotationMatrix();
-  Eigen::Matrix<double, 3, 6> D;
+  // H = sum D^T W D, g = sum D^T W e with D = [-hat(a0), I] and W = w Omega
+  // (symmetric), by 3x3 blocks: with B = hat(a0) W (= D_rot^T W),
+  // H_rr = -B hat(a0), H_rp = B, H_pp = W, g_r = B e, g_p = W e.
+  Eigen::Matrix3d Hrr = Eigen::Matrix3d::Zero(), Hrp = Eigen::Matrix3d::Zero(), Hpp = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d gr = Eigen::Vector3d::Zero(), gp = Eigen::Vector3d::Zero();
   for (int k = w->segment_begin[seg]; k < w->segment_begin[seg + 1]; ++k) {
     const ScanSurfel& s = w->surfels[static_cast<size_t>(k)];
     const double dts = w->stamp + s.time - tau;
     Association a;
     Eigen::Vector3d a0;
     if (!associate(w, static_cast<size_t>(k), R0, L.at, dts, map, cfg, &a, &a0)) continue;
-    D.block<3, 3>(0, 0) = -hat<double>(a0);
-    D.block<3, 3>(0, 3).setIdentity();
-    const Eigen::Matrix<double, 6, 3> DtW = D.transpose().lazyProduct(a.w * a.omega);
-    L.H.noalias() += DtW.lazyProduct(D);
-    L.g.noalias() += DtW * a.e;
+    const Eigen::Matrix3d W = a.w * a.omega;
+    const Eigen::Matrix3d ha = hat<double>(a0);
+    const Eigen::Matrix3d B = ha.lazyProduct(W);
+    const Eigen::Vector3d We = W * a.e;
+    Hrr.noalias() -= B.lazyProduct(ha);
+    Hrp += B;
+    Hpp += W;
+    gr.noalias() += ha * We;  // = B e
+    gp += We;
     L.cost += a.w * a.d2;
     ++L.residuals;
   }
+  L.H << Hrr, Hrp, Hrp.transpose(), Hpp;
+  L.g << gr, gp;
   return L;
 }
-
-/// Ceres residual of one segment: the linearised surfel residuals, compressed
-/// to 6 rows (r = U x + y with H = U^T U, U^T y = g), evaluated through the
-/// exact spline at the segment's time.
-struct SegmentCost {
-  double u, dt;
-  Mat6d U;
-  Vec6d y;
-  SplineSample<double> at;
-
-  template <typename T>
-  bool operator()(const T* q0, const T* p0, const T* q1, const T* p1, const T* q2, const T* p2, const T* q3,
-                  const T* p3, T* res) const {
-    const SplineSample<T> s = eval_segment_blocks<T>(q0, p0, q1, p1, q2, p2, q3, p3, T(u), dt);
-    Eigen::Matrix<T, 6, 1> x;
-    x.template segment<3>(0) = so3_log<T>(s.q * at.q.cast<T>().conjugate());
-    x.template segment<3>(3) = s.p - at.p.cast<T>();
-    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(res);
-    r = U.cast<T>() * x + y.cast<T>();
-    return true;
-  }
-};
 
 /// Motion prior: the spline's second difference of consecutive control points.
 struct SmoothnessCost {
@@ -204,11 +193,11 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
         H.diagonal().array() += 1e-6 * H.trace() / 6.0 + 1e-9;
         Eigen::LLT<Mat6d> llt(H);
         if (llt.info() != Eigen::Success) continue;
-        auto* cost = new SegmentCost{L.u, spline->dt(), llt.matrixU(), llt.matrixL().solve(L.g), L.at};
+        auto* cost =
+            new SegmentCost(SegmentResidual{L.u, spline->dt(), llt.matrixU(), llt.matrixL().solve(L.g), L.at});
         double* b[8];
         segment_blocks(L.index, b);
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SegmentCost, 6, 4, 3, 4, 3, 4, 3, 4, 3>(cost),
-                                 nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
+        problem.AddResidualBlock(cost, nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
         ++residual_blocks;
       }
     }
@@ -219,11 +208,11 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
           double u;
           const long i = spline->locate(o.time, &u);
           if (i + 3 < first_free) continue;  // the prior would only act on fixed control points
-          auto* cost = new TiltPriorCost{u, spline->dt(), o.weight / cfg.imu_tilt_std, o.up_lidar};
+          auto* cost =
+              new TiltPriorAnalyticCost(TiltPriorCost{u, spline->dt(), o.weight / cfg.imu_tilt_std, o.up_lidar});
           double* b[8];
           segment_blocks(i, b);
-          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TiltPriorCost, 3, 4, 3, 4, 3, 4, 3, 4, 3>(cost),
-                                   nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
+          problem.AddResidualBlock(cost, nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
         }
       }
     }
@@ -249,7 +238,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
     const SplineSample<double> after = spline->sample(t_end);
     const double dp = (after.p - before.p).norm();
     const double dr = so3_log<double>(after.q * before.q.conjugate()).norm();
-    if (dp < 2e-4 && dr < 2e-5) break;
+    if (dp < cfg.convergence_position && dr < cfg.convergence_rotation) break;
   }
 
   // Information of the newest scan's end pose (left perturbation about the

@@ -10,7 +10,8 @@
 // moved by the spline's current twist). Ceres then solves for the control
 // points through the exact spline pose at each segment's time, with a
 // second-difference motion prior and, where the IMU gave one, a roll/pitch
-// prior; rounds repeat until the newest pose settles.
+// prior; rounds repeat until the newest pose settles (MarsConfig::
+// convergence_position / _rotation) or cfg.iterations rounds ran.
 #include <vector>
 
 #include "mars_config.hpp"
@@ -32,6 +33,7 @@ struct WindowScan {
   // fraction of its cell or the map changes (rounds mostly move surfels by mm).
   std::vector<int32_t> assoc_id;
   std::vector<Eigen::Vector3f> assoc_at;
+  std::vector<Eigen::Vector3d> assoc_mean;   ///< the partner's mean (saves a cache miss on the map per round)
   std::vector<Eigen::Matrix3d> assoc_omega;  ///< (Sigma_m + R Sigma_s R^T)^-1 at association
   uint64_t assoc_version = ~uint64_t{0};
 };

@@ -54,4 +54,31 @@ Eigen::Matrix<T, 3, 3> hat(const Vec3T<T>& v) {
   return m;
 }
 
+/// Left Jacobian of SO(3): exp(phi + d) ~ exp(J_l(phi) d) exp(phi). The
+/// closed forms lose digits near 0, where the series to second order is exact
+/// to ~1e-15; the right Jacobian is J_r(phi) = J_l(-phi).
+inline Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& phi) {
+  const double theta2 = phi.squaredNorm();
+  const Eigen::Matrix3d W = hat<double>(phi);
+  if (theta2 < 1e-10) return Eigen::Matrix3d::Identity() + 0.5 * W + (1.0 / 6.0) * W * W;
+  const double theta = std::sqrt(theta2);
+  return Eigen::Matrix3d::Identity() + ((1.0 - std::cos(theta)) / theta2) * W +
+         ((theta - std::sin(theta)) / (theta2 * theta)) * W * W;
+}
+
+/// Inverse of the left Jacobian: log(exp(d) exp(phi)) ~ phi + J_l^-1(phi) d.
+inline Eigen::Matrix3d so3_left_jacobian_inverse(const Eigen::Vector3d& phi) {
+  const double theta2 = phi.squaredNorm();
+  const Eigen::Matrix3d W = hat<double>(phi);
+  if (theta2 < 1e-10) return Eigen::Matrix3d::Identity() - 0.5 * W + (1.0 / 12.0) * W * W;
+  const double theta = std::sqrt(theta2);
+  const double c = 1.0 / theta2 - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+  return Eigen::Matrix3d::Identity() - 0.5 * W + c * W * W;
+}
+
+inline Eigen::Matrix3d so3_right_jacobian(const Eigen::Vector3d& phi) { return so3_left_jacobian(-phi); }
+inline Eigen::Matrix3d so3_right_jacobian_inverse(const Eigen::Vector3d& phi) {
+  return so3_left_jacobian_inverse(-phi);
+}
+
 }  // namespace kestrel::mars

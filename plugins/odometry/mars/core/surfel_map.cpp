@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -27,21 +28,49 @@ Eigen::Matrix3d plane_covariance(const Eigen::Matrix3d& cov, double inplane_var)
 }
 
 namespace {
-// Flat index of a point's cell at one level, or -1 outside the level's region.
-inline int64_t flat_cell(const GridSpec& s, int level, const Eigen::Vector3d& rel) {
+// Cells nest (each level halves the cell size), so a point's integer cell
+// coordinates at the finest level, shifted right by the number of levels in
+// between (a floor division by a power of two), are its coordinates at every
+// coarser level: one floor per axis serves all levels, exactly as floor(x /
+// cell_size(l)) would.
+struct FinestCell {
+  int c[3];
+  bool ok;  ///< false: too far out for any level (and for int arithmetic)
+};
+
+inline FinestCell finest_cell(double inv_finest, const Eigen::Vector3d& rel) {
+  FinestCell f{{0, 0, 0}, true};
+  for (int a = 0; a < 3; ++a) {
+    const double v = rel[a] * inv_finest;
+    if (!(std::abs(v) < 1e6)) {  // the coarsest level spans at most 256 * 128 finest cells each way
+      f.ok = false;
+      return f;
+    }
+    const int i = static_cast<int>(v);           // truncation ...
+    f.c[a] = i - (static_cast<double>(i) > v);   // ... made a floor
+  }
+  return f;
+}
+
+// Flat index of the cell with signed coordinates (0: the cell just above the
+// centre) at `level`, or -1 outside the level's region.
+inline int64_t flat_at(const GridSpec& s, int level, int cx, int cy, int cz) {
   const int n = s.cells_per_axis;
-  const double inv = 1.0 / s.cell_size(level);
-  const int ix = static_cast<int>(std::floor(rel.x() * inv)) + n / 2;
-  const int iy = static_cast<int>(std::floor(rel.y() * inv)) + n / 2;
-  const int iz = static_cast<int>(std::floor(rel.z() * inv)) + n / 2;
+  const int ix = cx + n / 2, iy = cy + n / 2, iz = cz + n / 2;
   if (ix < 0 || iy < 0 || iz < 0 || ix >= n || iy >= n || iz >= n) return -1;
-  const int64_t n64 = n;
-  return ((static_cast<int64_t>(level) * n64 + ix) * n64 + iy) * n64 + iz;
+  return s.slot(level, ix, iy, iz);
+}
+
+// Flat index of a finest-level cell's parent at `level`, or -1 outside the level's region.
+inline int64_t flat_cell(const GridSpec& s, int level, const FinestCell& f) {
+  const int shift = s.levels - 1 - level;  // arithmetic shifts: floor divisions
+  return flat_at(s, level, f.c[0] >> shift, f.c[1] >> shift, f.c[2] >> shift);
 }
 }  // namespace
 
 ScanSurfelBuilder::ScanSurfelBuilder(const GridSpec& spec) : spec_(spec) {
   spec_.validate();
+  level_cells_.resize(static_cast<size_t>(spec_.levels));
   const int64_t n = spec_.cells_per_axis;
   index_.assign(static_cast<size_t>(spec_.levels * n * n * n), -1);
 }
@@ -65,36 +94,57 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
     for (size_t k = 0; k < scan.points.size(); ++k) order[fill[seg_of[k]]++] = static_cast<int>(k);
   }
 
+  const double inv_finest = 1.0 / spec_.cell_size(spec_.levels - 1);
+  const int L = spec_.levels;
   std::vector<ScanSurfel> out;
-  out.reserve(scan.points.size() / 16);
+  out.reserve(scan.points.size() / 8);
   for (int s = 0; s < segments; ++s) {
-    stats_.clear();
-    stats_level_.clear();
+    cells_.clear();
+    for (auto& ids : level_cells_) ids.clear();
     touched_.clear();
+    // The cell of (level, signed coordinates), created empty when new.
+    auto cell_at = [&](int level, int cx, int cy, int cz) -> int32_t {
+      const int64_t f = flat_at(spec_, level, cx, cy, cz);
+      int32_t& id = index_[static_cast<size_t>(f)];
+      if (id < 0) {
+        id = static_cast<int32_t>(cells_.size());
+        cells_.push_back(BuilderCell{SurfelStats(), level, {cx, cy, cz}});
+        level_cells_[static_cast<size_t>(level)].push_back(id);
+        touched_.push_back(f);
+      }
+      return id;
+    };
+    // Each point goes into the finest cell that holds it only ...
     for (int k = start[s]; k < start[s + 1]; ++k) {
       const LidarPoint& lp = scan.points[order[k]];
       const Eigen::Vector3d x(lp.x, lp.y, lp.z);
-      for (int l = 0; l < spec_.levels; ++l) {
-        const int64_t f = flat_cell(spec_, l, x);
-        if (f < 0) break;  // finer levels cover a nested, smaller region
-        int32_t& id = index_[static_cast<size_t>(f)];
-        if (id < 0) {
-          id = static_cast<int32_t>(stats_.size());
-          stats_.emplace_back();
-          stats_level_.push_back(l);
-          touched_.push_back(f);
-        }
-        stats_[static_cast<size_t>(id)].add(x, lp.time);
+      const FinestCell fc = finest_cell(inv_finest, x);
+      if (!fc.ok) continue;
+      for (int l = L - 1; l >= 0; --l) {
+        const int shift = L - 1 - l;
+        const int cx = fc.c[0] >> shift, cy = fc.c[1] >> shift, cz = fc.c[2] >> shift;
+        if (flat_at(spec_, l, cx, cy, cz) < 0) continue;  // outside this level's (smaller) region
+        cells_[static_cast<size_t>(cell_at(l, cx, cy, cz))].stats.add(x, lp.time);
+        break;
       }
     }
-    for (size_t id = 0; id < stats_.size(); ++id) {
-      const SurfelStats& st = stats_[id];
+    // ... and the sums are then passed up to the parents, finest level first
+    // (a parent's region contains its children's, and the sums are additive).
+    for (int l = L - 1; l >= 1; --l) {
+      for (const int32_t id : level_cells_[static_cast<size_t>(l)]) {
+        const BuilderCell child = cells_[static_cast<size_t>(id)];
+        const int32_t parent = cell_at(l - 1, child.c[0] >> 1, child.c[1] >> 1, child.c[2] >> 1);
+        cells_[static_cast<size_t>(parent)].stats.merge(child.stats);
+      }
+    }
+    for (const BuilderCell& cell : cells_) {
+      const SurfelStats& st = cell.stats;
       if (st.count >= min_points) {
         ScanSurfel sf;
         sf.mean = st.mean();
         sf.cov = st.covariance();
         sf.time = st.time_sum / st.count;
-        sf.level = stats_level_[id];
+        sf.level = cell.level;
         sf.count = static_cast<int>(st.count);
         sf.segment = s;
         const double c = spec_.cell_size(sf.level);
@@ -116,16 +166,21 @@ LocalSurfelMap::LocalSurfelMap(const GridSpec& spec, int max_keyframes, int min_
 }
 
 void LocalSurfelMap::insert(const std::vector<Eigen::Vector3f>& pts, double sign) {
+  const double inv_finest = 1.0 / spec_.cell_size(spec_.levels - 1);
   for (const Eigen::Vector3f& pf : pts) {
     const Eigen::Vector3d rel = pf.cast<double>() - center_;
+    const FinestCell fc = finest_cell(inv_finest, rel);
+    if (!fc.ok) continue;
     for (int l = 0; l < spec_.levels; ++l) {
-      const int64_t f = flat_cell(spec_, l, rel);
+      const int64_t f = flat_cell(spec_, l, fc);
       if (f < 0) break;
       int32_t& id = index_[static_cast<size_t>(f)];
       if (id < 0) {
         if (sign < 0) continue;  // removing what was never added (cannot happen after a rebuild)
         id = static_cast<int32_t>(surfels_.size());
         surfels_.emplace_back();
+        match_.push_back(Match{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                               Eigen::Matrix3d::Zero()});
         touched_flag_.push_back(0);
         level_cell_.push_back(spec_.cell_size(l));
       }
@@ -152,6 +207,9 @@ void LocalSurfelMap::finalize_touched() {
       m.cov = m.stats.covariance();
       m.match_cov = plane_covariance(m.cov, level_cell_[static_cast<size_t>(id)] * level_cell_[static_cast<size_t>(id)]);
     }
+    Match& mt = match_[static_cast<size_t>(id)];
+    mt.mean = m.valid ? m.mean : Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    mt.match_cov = m.match_cov;
   }
   touched_.clear();
 }
@@ -160,6 +218,7 @@ void LocalSurfelMap::rebuild(const Eigen::Vector3d& new_center) {
   center_ = new_center;
   std::fill(index_.begin(), index_.end(), -1);
   surfels_.clear();
+  match_.clear();
   touched_flag_.clear();
   level_cell_.clear();
   touched_.clear();
@@ -208,13 +267,9 @@ int32_t LocalSurfelMap::nearest_id(int level, const Eigen::Vector3d& q) const {
     const int iy = base[1] + ((c & 2) ? step[1] : 0);
     const int iz = base[2] + ((c & 4) ? step[2] : 0);
     if (ix < 0 || iy < 0 || iz < 0 || ix >= n || iy >= n || iz >= n) continue;
-    const int64_t n64 = n;
-    const int64_t flat = ((static_cast<int64_t>(level) * n64 + ix) * n64 + iy) * n64 + iz;
-    const int32_t id = index_[static_cast<size_t>(flat)];
+    const int32_t id = index_[static_cast<size_t>(spec_.slot(level, ix, iy, iz))];
     if (id < 0) continue;
-    const MapSurfel& m = surfels_[static_cast<size_t>(id)];
-    if (!m.valid) continue;
-    const double d2 = (m.mean - q).squaredNorm();
+    const double d2 = (match_[static_cast<size_t>(id)].mean - q).squaredNorm();  // infinite if invalid
     if (d2 < best_d2) {
       best_d2 = d2;
       best = id;

@@ -22,6 +22,15 @@ struct GridSpec {
   int cells_per_axis = 64;    ///< cells per axis on every level (even)
 
   double cell_size(int level) const { return coarsest_cell / static_cast<double>(1 << level); }
+  /// Slot of cell (ix, iy, iz) of `level` (each in [0, cells_per_axis)) in a
+  /// dense array of levels * cells_per_axis^3. Cells are stored in 2x2x2
+  /// bricks: the cells around a point (association) and the cells a scan
+  /// line crosses (floors as well as walls) share cache lines.
+  int64_t slot(int level, int ix, int iy, int iz) const {
+    const int64_t h = cells_per_axis / 2;  // bricks per axis
+    const int64_t brick = ((static_cast<int64_t>(level) * h + (ix >> 1)) * h + (iy >> 1)) * h + (iz >> 1);
+    return brick * 8 + ((ix & 1) << 2) + ((iy & 1) << 1) + (iz & 1);
+  }
   double side(int level) const { return cell_size(level) * cells_per_axis; }
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -42,6 +51,12 @@ struct SurfelStats {
   double count = 0.0;
   double time_sum = 0.0;  ///< scans only: sum of point times
 
+  void merge(const SurfelStats& o) {
+    sum += o.sum;
+    sum_sq += o.sum_sq;
+    count += o.count;
+    time_sum += o.time_sum;
+  }
   void add(const Eigen::Vector3d& x, double t = 0.0) {
     sum += x;
     sum_sq.noalias() += x * x.transpose();
@@ -70,6 +85,9 @@ struct ScanSurfel {
 /// Builds the surfels of one scan in the sensor frame. The sweep is split
 /// into `segments` time slices with their own surfels, so that every surfel
 /// spans only a short time and can be placed on the spline at its own time.
+/// A point is summed into the finest cell that holds it only; coarser cells
+/// then receive their children's sums (exact: the statistics are additive),
+/// so each point costs one cell update instead of one per level.
 class ScanSurfelBuilder {
  public:
   explicit ScanSurfelBuilder(const GridSpec& spec);
@@ -77,10 +95,15 @@ class ScanSurfelBuilder {
   std::vector<ScanSurfel> build(const Scan& scan, int segments, int min_points);
 
  private:
+  struct BuilderCell {
+    SurfelStats stats;
+    int level;
+    int c[3];  ///< signed cell coordinates at its level (0: the cell just above the centre)
+  };
   GridSpec spec_;
   std::vector<int32_t> index_;  // per level, N^3 entries, -1 = empty
-  std::vector<SurfelStats> stats_;
-  std::vector<int> stats_level_;
+  std::vector<BuilderCell> cells_;                 // of the segment being built
+  std::vector<std::vector<int32_t>> level_cells_;  // cells_ ids by level
   std::vector<int64_t> touched_;
 };
 
@@ -111,6 +134,14 @@ class LocalSurfelMap {
   /// Same as an index for surfel(), or -1. Indices stay valid until version() changes.
   int32_t nearest_id(int level, const Eigen::Vector3d& q) const;
   const MapSurfel& surfel(int32_t id) const { return surfels_[static_cast<size_t>(id)]; }
+  /// What association needs of a valid surfel, side by side: nearest_id has
+  /// just read the mean, so the match covariance is (nearly) in cache too,
+  /// where the full MapSurfel would cost two more cache misses.
+  struct Match {
+    Eigen::Vector3d mean;       ///< infinity if the surfel is not valid (never nearest)
+    Eigen::Matrix3d match_cov;
+  };
+  const Match& match(int32_t id) const { return match_[static_cast<size_t>(id)]; }
   /// Changes whenever a keyframe is added (surfels moved, indices reassigned).
   uint64_t version() const { return version_; }
 
@@ -130,6 +161,7 @@ class LocalSurfelMap {
   bool have_center_ = false;
   std::vector<int32_t> index_;  // levels * N^3
   std::vector<MapSurfel> surfels_;
+  std::vector<Match> match_;  ///< per surfel, what nearest_id and association read
   std::vector<int32_t> touched_;
   std::vector<uint8_t> touched_flag_;
   std::vector<double> level_cell_;  // cell size of each surfel's level

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -17,16 +18,34 @@ struct FlightRun {
   int degenerate = 0;
 };
 
+Iso3 mount() {
+  // LiDAR 12 cm below and 5 cm ahead of the base, yawed by 45 degrees.
+  Iso3 T = Iso3::Identity();
+  T.translation() = Vec3(0.05, 0.0, -0.12);
+  T.linear() = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+// The true attitude at the start of a sweep, as a (gravity-aligned) IMU sample.
+ImuSample attitude_at(const synth::Recorder& rec, const Scan& s) {
+  ImuSample i;
+  i.t = s.stamp;
+  i.orientation = Quat(rec.flight.base(s.stamp).rotation());
+  return i;
+}
+
+// The room flight at 1 m/s with 0.8 rad/s of yaw, LiDAR on the mount.
+synth::Flight fast_room_flight() {
+  synth::Flight f = synth::lissajous(Vec3(0, 0, 2.0), 5.0, 3.0, 0.5, 1.0, 0.8);
+  f.T_base_lidar = mount();
+  return f;
+}
+
 FlightRun fly(MarsOdometry* odo, synth::Recorder* rec, int scans, bool imu = true) {
   FlightRun run;
   for (int k = 0; k < scans; ++k) {
     const Scan s = rec->scan(k);
-    if (imu) {
-      ImuSample i;
-      i.t = s.stamp;
-      i.orientation = Quat(rec->flight.base(s.stamp).rotation());
-      odo->add_imu(i);
-    }
+    if (imu) odo->add_imu(attitude_at(*rec, s));
     const OdometryEstimate e = odo->process(s);
     run.estimates.push_back(e);
     run.est.push_back({e.t, e.pose});
@@ -36,13 +55,6 @@ FlightRun fly(MarsOdometry* odo, synth::Recorder* rec, int scans, bool imu = tru
   return run;
 }
 
-Iso3 mount() {
-  // LiDAR 12 cm below and 5 cm ahead of the base, yawed by 45 degrees.
-  Iso3 T = Iso3::Identity();
-  T.translation() = Vec3(0.05, 0.0, -0.12);
-  T.linear() = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
-  return T;
-}
 }  // namespace
 
 // A sweep distorted by fast motion (1 m/s, 0.8 rad/s yaw) is deskewed by the
@@ -76,8 +88,7 @@ TEST(MarsOdometry, DeskewedWallIsFlat) {
 
 TEST(MarsOdometry, TracksShortFlightInRoom) {
   const synth::BoxWorld world = synth::box_room();
-  synth::Flight f = synth::lissajous(Vec3(0, 0, 2.0), 5.0, 3.0, 0.5, 1.0, 0.8);
-  f.T_base_lidar = mount();
+  const synth::Flight f = fast_room_flight();
   synth::Recorder rec{&world, {}, f};
   MarsConfig cfg;
   cfg.max_keyframes = 5;
@@ -95,6 +106,38 @@ TEST(MarsOdometry, TracksShortFlightInRoom) {
   EXPECT_EQ(run.degenerate, 0);
   EXPECT_LE(odo.local_map().keyframes(), 5);  // memory bound
   EXPECT_GT(odo.keyframes_added(), 5);
+}
+
+// The rounds' early exit stops well before cfg.iterations on a fast flight
+// (1 m/s, 0.8 rad/s yaw) and ends where running every round ends: the update
+// it skips is below its own thresholds (a tenth of them, typically).
+TEST(MarsOdometry, EarlyExitReachesThePoseOfAllRounds) {
+  const synth::BoxWorld world = synth::box_room();
+  const synth::Flight f = fast_room_flight();
+  synth::Recorder rec{&world, {}, f};
+  MarsConfig all_rounds;
+  all_rounds.convergence_position = all_rounds.convergence_rotation = 0.0;
+  MarsOdometry early(MarsConfig{}, f.T_base_lidar), full(all_rounds, f.T_base_lidar);
+  int early_rounds = 0, full_rounds = 0, registered = 0;
+  double max_dp = 0.0, max_dr = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const Scan s = rec.scan(k);
+    early.add_imu(attitude_at(rec, s));
+    full.add_imu(attitude_at(rec, s));
+    const OdometryEstimate a = early.process(s), b = full.process(s);
+    if (k == 0) continue;
+    ++registered;
+    early_rounds += early.last_registration().rounds;
+    full_rounds += full.last_registration().rounds;
+    max_dp = std::max(max_dp, (a.pose.position - b.pose.position).norm());
+    max_dr = std::max(max_dr, a.pose.orientation.angularDistance(b.pose.orientation));
+  }
+  std::printf("early exit: %.2f rounds per scan (all: %.2f), pose differs by <= %.2e m, %.2e rad\n",
+              double(early_rounds) / registered, double(full_rounds) / registered, max_dp, max_dr);
+  EXPECT_EQ(full_rounds, registered * all_rounds.iterations);
+  EXPECT_LT(early_rounds, registered * all_rounds.iterations * 2 / 3);
+  EXPECT_LT(max_dp, MarsConfig{}.convergence_position);
+  EXPECT_LT(max_dr, MarsConfig{}.convergence_rotation);
 }
 
 // The estimate starts at identity (the slot's contract) even when the IMU
@@ -213,6 +256,9 @@ TEST(MarsOdometry, RejectsInvalidConfig) {
   EXPECT_THROW(MarsOdometry(c, Iso3::Identity()), std::invalid_argument);
   c = MarsConfig{};
   c.imu_tilt_std = -0.01;
+  EXPECT_THROW(MarsOdometry(c, Iso3::Identity()), std::invalid_argument);
+  c = MarsConfig{};
+  c.convergence_rotation = -1e-4;
   EXPECT_THROW(MarsOdometry(c, Iso3::Identity()), std::invalid_argument);
   EXPECT_THROW(parse_robust_loss("tukey"), std::invalid_argument);
 }
