@@ -276,11 +276,12 @@ TEST_P(Generated, GoalIsReachableFromTheStartForTheBody) {
 }
 
 // What the campaigns need: a way the paper's planner can take, which keeps
-// d_min = 1 m from everything (doors, gaps between furniture and trunks).
-// (In the hall the planner may also climb over the crates and racks, so a
-// horizontal search at one height says nothing there.)
-TEST_P(Generated, GoalIsReachableKeepingThePlannersSafetyDistance) {
-  if (GetParam() == WorldKind::ClutteredHall) GTEST_SKIP() << "the hall's clutter can be overflown";
+// d_min = 1 m from everything (doors, gaps between trunks). Not for the hall:
+// the planner may climb over its crates and racks, so a horizontal search at
+// one height says nothing there.
+class NotOverflown : public ::testing::TestWithParam<WorldKind> {};
+
+TEST_P(NotOverflown, GoalIsReachableKeepingThePlannersSafetyDistance) {
   constexpr double kDMin = 1.0;
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     const WorldSpec s = generate_world(GetParam(), seed);
@@ -288,6 +289,11 @@ TEST_P(Generated, GoalIsReachableKeepingThePlannersSafetyDistance) {
     EXPECT_TRUE(reachable(w, s.start.position, s.poses.at("goal").position, 1.5, kDMin + 0.1)) << "seed " << seed;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Kinds, NotOverflown, ::testing::Values(WorldKind::PillarForest, WorldKind::Rooms),
+                         [](const ::testing::TestParamInfo<WorldKind>& i) {
+                           return std::string(i.param == WorldKind::PillarForest ? "PillarForest" : "Rooms");
+                         });
 
 TEST(PaperWorlds, NamedPosesAreReachableFromTheStart) {
   struct Case {
