@@ -45,6 +45,37 @@ void add_closed_walls(WorldSpec* w, double x0, double y0, double x1, double y1, 
   w->walls.push_back({{x1, y1}, {x0, y1}, 0.0, h, t, {}});
 }
 
+/// The yard in front of the hall: containers, parked vans and pallet stacks on
+/// both sides of the approach to the gate. Without them the take-off sees only
+/// the ground and the hall's front wall, and LiDAR odometry cannot tell where
+/// along the wall it is (MARS reports the translation along y as degenerate
+/// for the whole take-off, and wind then carries the estimate away). A real
+/// yard has such things; indoor_gate's has too.
+void add_yard(Rng& rng, WorldSpec* w, const GeneratorParams& p, double x_min) {
+  const double cy = p.width / 2;
+  const double y_reach = cy + 4.5;  // the site's bounds, from the approach's centre line
+  KeepOut keep;  // the start and the corridor to the gate, planner clearance wide
+  for (double x = w->start.position.x(); x <= 0.0; x += 0.5) keep.add(x, cy, p.keep_free + kPlannerClearance);
+  keep.add(0, cy, p.gate_width / 2 + p.keep_free);
+  for (const double side : {-1.0, 1.0}) {  // each side of the approach gets some
+    const int n = 3 + int(uni(rng, 0, 2));
+    for (int i = 0, tries = 0; i < n && tries < 100; ++tries) {
+      const int kind = int(uni(rng, 0, 3));
+      const Vec3 size = kind == 0 ? Vec3(6.06, 2.44, 2.59)                                     // 20 ft container
+                  : kind == 1 ? Vec3(5.0, 2.0, uni(rng, 2.0, 2.6))                       // van
+                              : Vec3(1.2, 1.0, 0.15 * std::round(uni(rng, 4, 12)));     // pallet stack
+      const double yaw = kind == 0 ? (uni(rng, 0, 1) < 0.5 ? 0.0 : M_PI / 2) : uni(rng, -M_PI / 2, M_PI / 2);
+      const double r = 0.5 * std::hypot(size.x(), size.y());
+      if (y_reach - r < 3.0 || x_min + r > -0.5 - r) continue;  // does not fit this site
+      const double x = uni(rng, x_min + r, -0.5 - r), y = cy + side * uni(rng, 3.0, y_reach - r);
+      if (!keep.clear(x, y, r)) continue;
+      w->boxes.push_back({Vec3(x, y, size.z() / 2), size, yaw});
+      keep.add(x, y, r);
+      ++i;
+    }
+  }
+}
+
 WorldSpec cluttered_hall(Rng& rng, const GeneratorParams& p) {
   WorldSpec w;
   w.name = "cluttered_hall";
@@ -67,7 +98,7 @@ WorldSpec cluttered_hall(Rng& rng, const GeneratorParams& p) {
     const double x = uni(rng, 1.5, L - 1.5), y = uni(rng, 1.5, W - 1.5);
     if (kind == 0) {  // shelf rack along x or y
       const double len = uni(rng, 2, 6), depth = uni(rng, 0.5, 1.0), hh = uni(rng, 2, std::min(5.0, H - 1));
-      const double yaw = uni(rng, 0, 1) < 0.5 ? 0.0 : M_PI / 2;
+      const double yaw = kind == 0 ? (uni(rng, 0, 1) < 0.5 ? 0.0 : M_PI / 2) : uni(rng, -M_PI / 2, M_PI / 2);
       if (!keep.clear(x, y, 0.5 * len + 0.8)) continue;
       w.boxes.push_back({Vec3(x, y, hh / 2), Vec3(len, depth, hh), yaw});
       keep.add(x, y, 0.5 * len);
@@ -84,6 +115,7 @@ WorldSpec cluttered_hall(Rng& rng, const GeneratorParams& p) {
     }
     ++i;
   }
+  add_yard(rng, &w, p, w.bounds.min.x() + 0.5);  // drawn last: the hall's inside is as before for a seed
   return w;
 }
 

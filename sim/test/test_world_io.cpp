@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <Eigen/Eigenvalues>
+
 #include "kestrel/sim/world.hpp"
 #include "kestrel/sim/world_generator.hpp"
 #include "kestrel/sim/world_io.hpp"
@@ -305,5 +307,41 @@ TEST(PaperWorlds, NamedPosesAreReachableFromTheStart) {
                         Case{"indoor_gate", "observation", 2.5}}) {
     const auto w = World::load(kWorlds + c.world + ".yaml");
     EXPECT_TRUE(reachable(*w, w->start().position, w->spec().poses.at(c.pose).position, c.z, kBody)) << c.world << " " << c.pose;
+  }
+}
+
+namespace {
+
+/// How well a LiDAR at `at` fixes the horizontal position: the smaller over
+/// the larger eigenvalue of the point-to-plane information sum(n n^T) of the
+/// vertical surfaces it sees (n their horizontal normals). 0 means that a
+/// slide along some horizontal direction leaves every range the same.
+double horizontal_observability(const World& w, const Vec3& at) {
+  Eigen::Matrix2d info = Eigen::Matrix2d::Zero();
+  for (int e = 0; e < 32; ++e) {
+    const double el = (-45.0 + 90.0 * e / 31) * M_PI / 180;  // the 128-beam sensor's field, every fourth beam
+    for (int a = 0; a < 360; ++a) {
+      const double az = a * M_PI / 180;
+      const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const auto hit = w.raycast(at, dir, 40.0, 0.0);
+      if (!hit || std::abs(hit->normal.z()) > 0.5) continue;  // no return, or the ground / a roof
+      const Eigen::Vector2d n = hit->normal.head<2>().normalized();
+      info += n * n.transpose();
+    }
+  }
+  const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info).eigenvalues();
+  return ev(1) > 0 ? ev(0) / ev(1) : 0.0;
+}
+
+}  // namespace
+
+TEST(Generator, HallYardFixesTheTakeOffPosition) {
+  // Without the yard's objects this is 0.025 to 0.055 (only the front wall
+  // and the gate's edges); indoor_gate's yard, where MARS is never
+  // degenerate, gives 0.21. Every campaign seed must be well clear of the bare
+  // hall.
+  for (uint64_t seed = 1; seed <= 100; ++seed) {
+    const WorldSpec s = generate_world(WorldKind::ClutteredHall, seed);
+    EXPECT_GT(horizontal_observability(World(s), s.start.position + Vec3(0, 0, 1.0)), 0.1) << "seed " << seed;
   }
 }
