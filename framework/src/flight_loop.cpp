@@ -33,6 +33,10 @@ AttitudeCommand hover_command(double t) {
 
 constexpr double kLandedHeight = 0.15;  // m above the start height that counts as on the ground
 constexpr double kLandedTime = 1.0;     // s it must stay there, slow
+// Mapping's and planning's results are due 0.1 s and 1 s after their calls,
+// odometry's in 0.05 s, and the controller waits for it: on two cores the
+// odometry worker and the loop get the CPU first.
+constexpr int kBackgroundNice = 5;
 
 }  // namespace
 
@@ -40,8 +44,8 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
     : cfg_(cfg), opts_(opts), p_(p), rec_(rec), clock_(clock), sup_(cfg.supervisor),
       mission_(cfg.mission, p.hardware->initial_pose()),
       odometry_worker_(!p.contexts.at("odometry")->reads_ground_truth()),
-      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth()),
-      planning_worker_(!p.contexts.at("planning")->reads_ground_truth()) {
+      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth(), kBackgroundNice),
+      planning_worker_(!p.contexts.at("planning")->reads_ground_truth(), kBackgroundNice) {
   dt_ = cfg.timing.get_double("step");
   est_ticks_ = ticks_of(cfg.rates.estimator, dt_);
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
@@ -77,12 +81,14 @@ void FlightLoop::handle_sensors(double t) {
   imus_.clear();
   finish_odometry_calls(t, false);
   for (ScanPtr& scan : scans_) {
-    if (rec_) rec_->write_scan(*scan);
-    observe([&](FlightObserver& o) { o.on_scan(t, scan); });  // operator console
+    // Odometry first: it is what the controller waits for; recording and the
+    // console take the scan while it runs.
     PendingOdometry po{post<std::optional<OdometryEstimate>>(
                            odometry_worker_, t, [this, scan](std::optional<OdometryEstimate>& est) { est = p_.odometry->on_scan(*scan); }),
                        scan, since(wall0_)};
     pending_odom_.push_back(std::move(po));
+    if (rec_) rec_->write_scan(*scan);
+    observe([&](FlightObserver& o) { o.on_scan(t, scan); });  // operator console
   }
   scans_.clear();
 }

@@ -1,5 +1,12 @@
 #include "slot_worker.hpp"
 
+#include <algorithm>
+#include <cerrno>
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 namespace kestrel {
 namespace {
 thread_local const double* tl_pinned = nullptr;
@@ -8,8 +15,20 @@ thread_local const double* tl_pinned = nullptr;
 const double* pinned_clock() { return tl_pinned; }
 void pin_clock(const double* t) { tl_pinned = t; }
 
-SlotWorker::SlotWorker(bool threaded) {
-  if (threaded) thread_ = std::thread([this] { serve(); });
+SlotWorker::SlotWorker(bool threaded, int nice) {
+  if (!threaded) return;
+  thread_ = std::thread([this, nice] {
+    // Linux's nice value is per thread. Raising it needs no privilege; if it
+    // fails the worker simply competes on equal terms.
+    // Relative to the process's own (a campaign may run the flight niced).
+    if (nice != 0) {
+      const auto tid = id_t(syscall(SYS_gettid));
+      errno = 0;
+      const int base = getpriority(PRIO_PROCESS, tid);
+      if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, base + nice));
+    }
+    serve();
+  });
 }
 
 SlotWorker::~SlotWorker() {

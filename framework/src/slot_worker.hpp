@@ -22,7 +22,10 @@ class SlotWorker {
   /// `threaded == false`: every call runs at once on the caller's thread
   /// (for a plugin that reads the simulator's ground truth, which is only
   /// consistent on the loop's thread).
-  explicit SlotWorker(bool threaded);
+  /// `nice` > 0 yields the CPU to the loop and the other workers: for a slot
+  /// whose result is due long after its call (mapping, planning), so that on
+  /// two cores it does not slow the odometry the controller waits for.
+  explicit SlotWorker(bool threaded, int nice = 0);
   ~SlotWorker();  ///< finishes the queued calls, then joins
   SlotWorker(const SlotWorker&) = delete;
   SlotWorker& operator=(const SlotWorker&) = delete;

@@ -5,60 +5,6 @@
 #include <string>
 
 namespace kestrel::sim {
-namespace {
-
-/// Per-point noise for one sweep. A sweep needs ~250k random numbers; drawn
-/// through std::mt19937_64 and std::normal_distribution they cost more than
-/// the ray casting itself. xoshiro256** (seeded once per sweep from the
-/// caller's generator, so runs stay reproducible) with paired Box-Muller
-/// normals is several times cheaper and statistically more than enough.
-class NoiseStream {
- public:
-  explicit NoiseStream(uint64_t seed) {
-    for (uint64_t& w : s_) {  // SplitMix64 expands the seed into the state
-      seed += 0x9E3779B97F4A7C15ull;
-      uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      w = z ^ (z >> 31);
-    }
-  }
-  /// Uniform in [0, 1).
-  float uniform() { return float(next() >> 40) * 0x1.0p-24f; }
-  /// Standard normal.
-  float normal() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const float u1 = 1.0f - uniform();  // (0, 1]: log stays finite
-    const float u2 = uniform();
-    const float r = std::sqrt(-2.0f * std::log(u1));
-    const float a = 2.0f * float(M_PI) * u2;
-    spare_ = r * std::sin(a);
-    has_spare_ = true;
-    return r * std::cos(a);
-  }
-
- private:
-  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  uint64_t next() {
-    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  uint64_t s_[4];
-  float spare_ = 0.f;
-  bool has_spare_ = false;
-};
-
-}  // namespace
 
 void LidarConfig::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("LiDAR config: " + what); };
@@ -125,63 +71,92 @@ bool LidarModel::masked(int ring, int column) const {
 Scan LidarModel::sweep(const World& world, const PoseFn& lidar_pose_at, double t_start, Rng& rng, uint64_t seq) const {
   if (!lidar_pose_at) throw std::invalid_argument("LidarModel::sweep: no pose function");
   if (!std::isfinite(t_start)) throw std::invalid_argument("LidarModel::sweep: t_start is not finite");
-  const int R = config_.rings, C = config_.columns;
-  Scan scan;
-  scan.seq = seq;
-  scan.stamp = t_start;
-  scan.period = config_.period();
-  scan.points.reserve(size_t(R) * C);
+  return SweepInProgress(*this, t_start, rng, seq).finish(world, lidar_pose_at);
+}
 
-  std::vector<Vec3f> world_dirs(R);
-  std::vector<int> ring_of(R);
-  std::vector<float> ranges(R), cosi(R);
-  NoiseStream noise(rng());
+LidarModel::SweepInProgress::SweepInProgress(const LidarModel& model, double t_start, Rng& rng, uint64_t seq)
+    : model_(&model), noise_(rng()) {
+  if (!std::isfinite(t_start)) throw std::invalid_argument("LidarModel::sweep: t_start is not finite");
+  scan_.seq = seq;
+  scan_.stamp = t_start;
+  scan_.period = model.config_.period();
+  scan_.points.reserve(size_t(model.config_.rings) * model.config_.columns);
+}
+
+void LidarModel::SweepInProgress::cast_before(const World& world, const PoseFn& lidar_pose_at, double t) {
+  if (!lidar_pose_at) throw std::invalid_argument("LidarModel::sweep: no pose function");
+  const int C = model_->config_.columns;
+  for (; next_column_ < C; ++next_column_) {
+    // The firing instant exactly as sweep() has always computed it.
+    const double t_fire = scan_.stamp + double(float(model_->column_time(next_column_)));
+    if (!(t_fire < t)) break;
+    const Iso3 T = lidar_pose_at(t_fire);
+    if (!T.matrix().allFinite()) throw std::invalid_argument("LidarModel::sweep: pose function returned a non-finite pose");
+    model_->fire_column(next_column_, world, T, scan_.stamp, noise_, scan_);
+  }
+}
+
+Scan LidarModel::SweepInProgress::finish(const World& world, const PoseFn& lidar_pose_at) {
+  cast_before(world, lidar_pose_at, INFINITY);
+  return std::move(scan_);
+}
+
+void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise, Scan& scan) const {
+  const int R = config_.rings;
+  // Per-column scratch, on the stack for the usual ring counts.
+  constexpr int kStack = 256;
+  Vec3f dirs_stack[kStack];
+  int ring_stack[kStack];
+  float range_stack[kStack], cos_stack[kStack];
+  std::vector<Vec3f> dirs_heap;
+  std::vector<int> ring_heap;
+  std::vector<float> range_heap, cos_heap;
+  Vec3f* world_dirs = dirs_stack;
+  int* ring_of = ring_stack;
+  float *ranges = range_stack, *cosi = cos_stack;
+  if (R > kStack) {
+    dirs_heap.resize(R), ring_heap.resize(R), range_heap.resize(R), cos_heap.resize(R);
+    world_dirs = dirs_heap.data(), ring_of = ring_heap.data(), ranges = range_heap.data(), cosi = cos_heap.data();
+  }
   const float sigma = float(config_.range_noise);
   const float min_r = float(config_.min_range), max_r = float(config_.max_range);
   const float grazing = float(config_.grazing_cos), drop = float(config_.dropout);
-
-  for (int c = 0; c < C; ++c) {
-    const float tc = float(column_time(c));
-    const Iso3 T = lidar_pose_at(t_start + tc);
-    if (!T.matrix().allFinite()) throw std::invalid_argument("LidarModel::sweep: pose function returned a non-finite pose");
-    const Eigen::Matrix3f Rw = T.linear().cast<float>();
-    int n = 0;
-    for (int r = 0; r < R; ++r) {
-      const size_t i = size_t(c) * R + r;
-      if (masked_[i]) continue;
-      world_dirs[n] = Rw * dirs_[i];
-      ring_of[n++] = r;
-    }
-    if (n == 0) continue;
-    // Cast a little past max_range so that noise can push a return either way.
-    world.raycast_fan(T.translation(), world_dirs.data(), n, 0.0f, max_r + 0.1f, t_start + tc, ranges.data(),
-                      cosi.data());
-    for (int k = 0; k < n; ++k) {
-      if (!std::isfinite(ranges[k])) continue;
-      // Draw both numbers for every hit, so that changing one parameter does
-      // not shift the random stream of all later points.
-      const float u = noise.uniform();
-      const float e = sigma * noise.normal();
-      float p_drop = drop;
-      if (cosi[k] < grazing) p_drop += (1.f - drop) * (1.f - cosi[k] / grazing);
-      if (u < p_drop) continue;
-      const float range = ranges[k] + e;
-      if (range < min_r || range > max_r) continue;
-      const int r = ring_of[k];
-      const Vec3f p = range * dirs_[size_t(c) * R + r];
-      LidarPoint lp;
-      lp.x = p.x();
-      lp.y = p.y();
-      lp.z = p.z();
-      lp.time = tc;
-      // Lambertian return over range squared, in the sensor's 16-bit scale.
-      lp.intensity = std::min(65535.f, 2000.f * cosi[k] / std::max(1.f, range * range) * 100.f);
-      lp.ring = uint16_t(r);
-      lp.column = uint16_t(c);
-      scan.points.push_back(lp);
-    }
+  const float tc = float(column_time(c));
+  const Eigen::Matrix3f Rw = T.linear().cast<float>();
+  int n = 0;
+  for (int r = 0; r < R; ++r) {
+    const size_t i = size_t(c) * R + r;
+    if (masked_[i]) continue;
+    world_dirs[n] = Rw * dirs_[i];
+    ring_of[n++] = r;
   }
-  return scan;
+  if (n == 0) return;
+  // Cast a little past max_range so that noise can push a return either way.
+  world.raycast_fan(T.translation(), world_dirs, n, 0.0f, max_r + 0.1f, t_start + tc, ranges, cosi);
+  for (int k = 0; k < n; ++k) {
+    if (!std::isfinite(ranges[k])) continue;
+    // Draw both numbers for every hit, so that changing one parameter does
+    // not shift the random stream of all later points.
+    const float u = noise.uniform();
+    const float e = sigma * noise.normal();
+    float p_drop = drop;
+    if (cosi[k] < grazing) p_drop += (1.f - drop) * (1.f - cosi[k] / grazing);
+    if (u < p_drop) continue;
+    const float range = ranges[k] + e;
+    if (range < min_r || range > max_r) continue;
+    const int r = ring_of[k];
+    const Vec3f p = range * dirs_[size_t(c) * R + r];
+    LidarPoint lp;
+    lp.x = p.x();
+    lp.y = p.y();
+    lp.z = p.z();
+    lp.time = tc;
+    // Lambertian return over range squared, in the sensor's 16-bit scale.
+    lp.intensity = std::min(65535.f, 2000.f * cosi[k] / std::max(1.f, range * range) * 100.f);
+    lp.ring = uint16_t(r);
+    lp.column = uint16_t(c);
+    scan.points.push_back(lp);
+  }
 }
 
 }  // namespace kestrel::sim

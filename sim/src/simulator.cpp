@@ -155,6 +155,7 @@ void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu
                                 std::to_string(t_));
   const double dt = physics_dt();
   const double period = config_.lidar.period();
+  const LidarModel::PoseFn pose_fn = [this](double t) { return lidar_pose_at(t); };
   for (;;) {
     // The next sensor event in time order; ties go IMU, GNSS, then LiDAR.
     const double t_imu = (imu_count_ + 1) / config_.imu.rate_hz;
@@ -163,6 +164,10 @@ void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu
     const double t_next = std::min({t_imu, t_gnss, t_scan});
     const double until = std::min(t_next, t_end);
     while (step_count_ * dt < until - kEps) physics_step();
+    if (on_scan) {  // fire the columns whose instants the path now covers
+      if (!sweep_) sweep_.emplace(lidar_, t_scan - period, lidar_rng_, scan_seq_);
+      sweep_->cast_before(*world_, pose_fn, history_.back().t);
+    }
     if (t_next > t_end + kEps) break;
     if (t_imu <= t_next + kEps) {
       TruthState s = motion_ ? kinematic_truth(t_imu) : truth_at(t_imu);
@@ -182,14 +187,16 @@ void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu
       ++gnss_count_;
       if (fix && on_gnss) on_gnss(*fix);
     } else if (on_scan) {
-      auto scan = std::make_shared<Scan>(
-          lidar_.sweep(*world_, [this](double t) { return lidar_pose_at(t); }, t_scan - period, lidar_rng_, scan_seq_));
+      auto scan = std::make_shared<Scan>(sweep_->finish(*world_, pose_fn));
+      sweep_.reset();
       ++scan_seq_;
       on_scan(std::move(scan));
     } else {
-      // Nobody listens: skip the ray casting but consume the sweep's one draw,
-      // so that later scans are the same as in a run that kept them all.
-      lidar_rng_();
+      // Nobody listens: skip the ray casting but consume the sweep's one draw
+      // (if a listener did not start it), so that later scans are the same as
+      // in a run that kept them all.
+      if (!sweep_) lidar_rng_();
+      sweep_.reset();
       ++scan_seq_;
     }
   }

@@ -248,3 +248,39 @@ TEST(LidarActor, PersonAppearsInTheScanWhereItIs) {
     if (std::hypot(p.x - 4.0, double(p.y)) < 0.31 && p.z > -1.49) ++on_person;
   EXPECT_GT(on_person, 50);
 }
+
+// Cast column by column as time passes, a sweep has exactly the points of
+// one cast at its end, and never fires a column before its instant.
+TEST(LidarIncremental, ColumnByColumnGivesTheSweepsPoints) {
+  const auto world = closed_room();
+  LidarModel m{LidarConfig{}};
+  const LidarModel::PoseFn moving = [](double t) {
+    Iso3 T = Iso3::Identity();
+    T.translation() = Vec3(0.8 * t, -0.3 * t, 0.2 * t);
+    T.linear() = Eigen::AngleAxisd(0.5 * t, Vec3::UnitZ()).toRotationMatrix();
+    return T;
+  };
+  Rng r1(5), r2(5);
+  const Scan whole = m.sweep(*world, moving, 2.0, r1, 3);
+  LidarModel::SweepInProgress part(m, 2.0, r2, 3);
+  for (double t = 2.0; t < 2.1; t += 0.0173) {
+    part.cast_before(*world, moving, t);
+    EXPECT_FALSE(part.complete());
+  }
+  part.cast_before(*world, moving, 2.1);  // the last column fires before the sweep's end
+  EXPECT_TRUE(part.complete());
+  const Scan pieced = part.finish(*world, moving);
+  EXPECT_EQ(pieced.seq, 3u);
+  EXPECT_EQ(pieced.stamp, 2.0);
+  ASSERT_EQ(whole.points.size(), pieced.points.size());
+  EXPECT_EQ(0, std::memcmp(whole.points.data(), pieced.points.data(), whole.points.size() * sizeof(LidarPoint)));
+
+  Rng r3(5);
+  LidarModel::SweepInProgress early(m, 2.0, r3, 3);
+  early.cast_before(*world, moving, 2.04);
+  const Scan first = early.finish(*world, [](double t) -> Iso3 {
+    if (t < 2.04) throw std::logic_error("column fired twice");
+    return Iso3::Identity();
+  });
+  EXPECT_GT(first.points.size(), whole.points.size() / 4);
+}

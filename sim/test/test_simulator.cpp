@@ -28,7 +28,9 @@ struct Recording {
   std::vector<ImuSample> imu;
 };
 
-Recording fly(Simulator& sim, double until, double step = 0.02) {
+/// Climbs, pitches and turns, with a command every `step`; each step's
+/// advance is split into `pieces` calls (the sweep is cast piece by piece).
+Recording fly(Simulator& sim, double until, double step = 0.02, int pieces = 1) {
   Recording r;
   for (double t = step; t <= until + 1e-9; t += step) {
     AttitudeCommand c;
@@ -37,7 +39,9 @@ Recording fly(Simulator& sim, double until, double step = 0.02) {
     c.pitch = t > 2 ? 0.05 : 0.0;
     c.yaw_rate = t > 2.5 ? 0.3 : 0.0;
     sim.command(c);
-    sim.advance(t, [&](ScanPtr s) { r.scans.push_back(s); }, [&](const ImuSample& m) { r.imu.push_back(m); });
+    for (int j = 1; j <= pieces; ++j)
+      sim.advance(j == pieces ? t : t - step + step * (j * j) / (pieces * pieces),  // uneven pieces
+                  [&](ScanPtr s) { r.scans.push_back(s); }, [&](const ImuSample& m) { r.imu.push_back(m); });
   }
   return r;
 }
@@ -269,4 +273,42 @@ TEST(Simulator, ScansAreTheSameWhetherOrNotEarlierOnesWereKept) {
   ASSERT_EQ(sa[7]->points.size(), sb[2]->points.size());
   EXPECT_EQ(0, std::memcmp(sa[7]->points.data(), sb[2]->points.data(), sa[7]->points.size() * sizeof(LidarPoint)));
   EXPECT_EQ(a.physics_steps(), 400u);
+}
+
+// The simulator casts a sweep's columns as soon as the path up to them is
+// known (so that the flight loop overlaps the casting with odometry): how the
+// flight is cut into advance() calls must not change a single point.
+TEST(Simulator, ScansDoNotDependOnHowFinelyTheFlightIsAdvanced) {
+  auto world = World::load(kWorlds + "indoor_gate.yaml");
+  SimConfig cfg;
+  cfg.wind.gust_sigma = 0.5;
+  Simulator a(world, cfg), b(world, cfg);
+  const Recording ra = fly(a, 3.0), rb = fly(b, 3.0, 0.02, 7);
+  ASSERT_EQ(ra.scans.size(), 30u);
+  ASSERT_EQ(rb.scans.size(), 30u);
+  for (size_t i = 0; i < ra.scans.size(); ++i) {
+    ASSERT_EQ(ra.scans[i]->points.size(), rb.scans[i]->points.size()) << "scan " << i;
+    ASSERT_EQ(0, std::memcmp(ra.scans[i]->points.data(), rb.scans[i]->points.data(),
+                             ra.scans[i]->points.size() * sizeof(LidarPoint))) << "scan " << i;
+  }
+  EXPECT_EQ(a.truth().pose.position, b.truth().pose.position);
+}
+
+// A sweep begun while someone listened and ended while nobody did is dropped;
+// the scans after it are those of a run that kept them all.
+TEST(Simulator, ASweepLeftUnheardMidwayLeavesLaterScansUnchanged) {
+  auto world = wall_world();
+  Simulator a(world, SimConfig{}), b(world, SimConfig{});
+  std::vector<ScanPtr> sa, sb;
+  a.advance(1.0, [&](ScanPtr s) { sa.push_back(s); }, {});
+  b.advance(0.35, [&](ScanPtr s) { sb.push_back(s); }, {});  // the fourth sweep is half cast
+  b.advance(0.55, {}, {});                                    // and ends unheard, as does the fifth
+  b.advance(1.0, [&](ScanPtr s) { sb.push_back(s); }, {});
+  ASSERT_EQ(sa.size(), 10u);
+  ASSERT_EQ(sb.size(), 3u + 5u);
+  EXPECT_EQ(sb[3]->seq, 5u);
+  for (size_t i = 3; i < sb.size(); ++i) {
+    ASSERT_EQ(sa[i + 2]->points.size(), sb[i]->points.size());
+    EXPECT_EQ(0, std::memcmp(sa[i + 2]->points.data(), sb[i]->points.data(), sb[i]->points.size() * sizeof(LidarPoint)));
+  }
 }

@@ -3,6 +3,11 @@
 // a throw comes back through the call's future.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -62,4 +67,16 @@ TEST(SlotWorker, UnthreadedRunsAtOnceOnTheCallersThread) {
   EXPECT_EQ(ran_on, std::this_thread::get_id());
   EXPECT_DOUBLE_EQ(at, 2.5);
   EXPECT_EQ(pinned_clock(), nullptr);
+}
+
+// Mapping and planning workers yield the CPU to odometry and the loop: their
+// nice value is the process's plus the one asked for.
+TEST(SlotWorker, ABackgroundWorkerRunsAtAHigherNiceThanItsProcess) {
+  const int base = getpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid)));
+  kestrel::SlotWorker background(true, 5), normal(true);
+  int nice_bg = 99, nice_normal = 99;
+  background.post(0.0, [&] { nice_bg = getpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid))); }).get();
+  normal.post(0.0, [&] { nice_normal = getpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid))); }).get();
+  EXPECT_EQ(nice_bg, std::min(19, base + 5));  // 19 is the lowest priority there is
+  EXPECT_EQ(nice_normal, base);
 }

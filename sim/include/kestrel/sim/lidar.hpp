@@ -5,6 +5,7 @@
 #include <functional>
 #include <random>
 
+#include "kestrel/sim/noise_stream.hpp"
 #include "kestrel/sim/world.hpp"
 
 namespace kestrel::sim {
@@ -60,7 +61,34 @@ class LidarModel {
   Scan sweep(const World& world, const PoseFn& lidar_pose_at, double t_start, Rng& rng,
              uint64_t seq = 0) const;
 
+  /// A sweep cast column by column as its firing times pass, as the head fires
+  /// them. A simulator casts each step's columns as soon as the vehicle's
+  /// path up to them is known, so the casting overlaps with whatever the
+  /// flight loop runs beside it (the odometry of the previous sweep), instead
+  /// of all of it falling at the end of the sweep. The points are exactly
+  /// those of sweep() with the same arguments.
+  class SweepInProgress {
+   public:
+    /// Takes the sweep's one draw from rng, as sweep() does.
+    SweepInProgress(const LidarModel& model, double t_start, Rng& rng, uint64_t seq);
+    /// Fires every column not yet fired whose firing time is before t: the
+    /// pose function must already give its final answer there.
+    void cast_before(const World& world, const PoseFn& lidar_pose_at, double t);
+    bool complete() const { return next_column_ == model_->config_.columns; }
+    /// The finished scan; fires what is left first.
+    Scan finish(const World& world, const PoseFn& lidar_pose_at);
+
+   private:
+    const LidarModel* model_;
+    Scan scan_;
+    NoiseStream noise_;
+    int next_column_ = 0;
+  };
+
  private:
+  /// Casts column c of a sweep into scan.
+  void fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise, Scan& scan) const;
+
   LidarConfig config_;
   std::vector<Vec3f> dirs_;      ///< unit beam directions, column-major
   std::vector<uint8_t> masked_;  ///< per beam, column-major

@@ -8,6 +8,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "kestrel/ground_truth.hpp"
@@ -49,6 +50,8 @@ class Simulator : public GroundTruthSource {
 
   /// Starts at time 0, landed at the world's start pose, motors armed but idle.
   Simulator(WorldPtr world, const SimConfig& config);
+  Simulator(const Simulator&) = delete;  // a sweep in progress points at its LiDAR model
+  Simulator& operator=(const Simulator&) = delete;
 
   /// Kinematic mode: from now on base_link follows `motion` (velocity,
   /// acceleration and angular rate by central differences); commands are
@@ -111,6 +114,9 @@ class Simulator : public GroundTruthSource {
   double t_ = 0.0;
   uint64_t step_count_ = 0;
   uint64_t scan_seq_ = 0;
+  /// The sweep of scan_seq_ + 1, cast as far as the vehicle's path is known
+  /// while someone listens for scans.
+  std::optional<LidarModel::SweepInProgress> sweep_;
   uint64_t imu_count_ = 0;
   Vec3 imu_last_velocity_ = Vec3::Zero();  ///< truth velocity at the previous IMU sample (dynamic mode)
   uint64_t gnss_count_ = 0;
