@@ -27,7 +27,10 @@ endfunction()
 # kestrel_add_gtest(NAME SOURCES src... [LIBS lib...])
 # One GoogleTest executable; every TEST becomes its own ctest entry.
 function(kestrel_add_gtest name)
-  cmake_parse_arguments(KT "" "" "SOURCES;LIBS" ${ARGN})
+  # ONE_PROCESS: one ctest entry for the whole binary instead of one per test
+  # (a mission test's tests share one flight, which would otherwise be flown
+  # again in every test's process).
+  cmake_parse_arguments(KT "ONE_PROCESS" "" "SOURCES;LIBS" ${ARGN})
   if(NOT KESTREL_BUILD_TESTS)
     return()
   endif()
@@ -39,6 +42,11 @@ function(kestrel_add_gtest name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   if(COMMAND kestrel_warnings)
     kestrel_warnings(${name})
+  endif()
+  if(KT_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+    return()
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}

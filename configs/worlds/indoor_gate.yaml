@@ -51,15 +51,16 @@ objects:
 actors:
   # Walks 6.40 m from beside the gate inside into the doorway in 5.34 s
   # (1.2 m/s), stands there for 13.66 s, then walks 6.40 m away. As in the
-  # paper, the person is in the doorway while the MAV approaches it (about 5 m
-  # out), so the map marks them and the plan changes; a person stepping in
-  # front of the MAV at the last moment is the trajectory guard's case
+  # paper, the person is in the doorway soon after take-off (3.5 s), while
+  # the MAV is still about 7 m out: the map marks them and the 1 Hz replan
+  # changes the plan beyond the committed part. A person stepping in front of
+  # the MAV at the last moment is the trajectory guard's case
   # (configs/faults/wall_appears.yaml), not this experiment.
   - name: person
     radius: 0.3
     height: 1.8
     waypoints:
-      - {t: 4.0, position: [4, 15, 0]}
-      - {t: 9.34, position: [0, 10, 0]}
-      - {t: 23.0, position: [0, 10, 0]}
-      - {t: 28.34, position: [4, 5, 0]}
+      - {t: 0.0, position: [4, 15, 0]}
+      - {t: 5.34, position: [0, 10, 0]}
+      - {t: 19.0, position: [0, 10, 0]}
+      - {t: 24.34, position: [4, 5, 0]}

@@ -2,7 +2,9 @@
 // and each plan as it arrives, is checked against the trajectory ahead. An
 // obstacle far enough ahead gets an immediate replan (the next 1 Hz tick may be
 // too late); one closer than the committed part plus a stopping distance makes
-// the vehicle brake to a stop at once and replan from rest.
+// the vehicle brake to a stop at once and replan from rest, unless a plan
+// already under way knows the obstacle and comes in time.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -24,6 +26,16 @@ void FlightLoop::guard_trajectory(double t) {
   if (!hit) return;
 
   const double a_brake = cfg_.supervisor.get_double("brake_acceleration");
+  // A plan under way that was made on a map already showing this obstacle
+  // avoids it. If it splices in early enough for the vehicle to stop after
+  // the splice, wait for it: braking now would throw it away, and with it
+  // the committed part of the trajectory, for a plan from rest a second later.
+  if (pending_plan_ && pending_plan_->generation == plan_generation_ && pending_plan_->request.map) {
+    const PlanRequest& rq = pending_plan_->request;
+    const std::optional<GuardHit> known = first_blocked(trajectory_, from, to, *rq.map, clearance);
+    const double t_in = std::max(rq.start_time, pending_plan_->due);  // it changes nothing before either
+    if (known && known->t <= hit->t + 1e-6 && hit->t > t_in + rq.start.v.norm() / a_brake + dt_) return;
+  }
   // A replan keeps the trajectory up to t_plan ahead of the waypoint: if the
   // vehicle can still stop after that, a new plan in time is enough.
   const double t_splice = track_.trajectory_time + std::max(cfg_.slots.at("planning").latency, dt_);

@@ -150,11 +150,11 @@ TEST(IndoorGate, PersonWalksIntoDoorwayAndLeaves) {
   const ActorSpec& p = w->spec().actors[0];
   EXPECT_DOUBLE_EQ(p.radius, 0.3);
   EXPECT_DOUBLE_EQ(p.height, 1.8);
-  const double speed = (p.position_at(7.0) - p.position_at(6.0)).norm();
+  const double speed = (p.position_at(3.0) - p.position_at(2.0)).norm();
   EXPECT_NEAR(speed, 1.2, 0.01);
   const Vec3 doorway(0, 10, 1);
   EXPECT_GT(w->distance(doorway, 0.0, DistanceTo::NotGround), 1.5);   // not there at take-off
-  EXPECT_LT(w->distance(doorway, 20.0, DistanceTo::NotGround), 0.01);  // standing in it
+  EXPECT_LT(w->distance(doorway, 12.0, DistanceTo::NotGround), 0.01);  // standing in it
   EXPECT_GT(w->distance(doorway, 40.0, DistanceTo::NotGround), 1.5);  // gone again
 }
 

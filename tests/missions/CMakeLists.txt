@@ -1,6 +1,6 @@
 # Mission-level tests: a config of configs/ flown through the executive on the
 # real plugins, its recording read back and held to the paper's figures.
-set(_mission_plugins kestrel_hardware_sim kestrel_odometry_ground_truth kestrel_mapping_voxel_window
+set(_mission_plugins kestrel_hardware_sim kestrel_odometry_ground_truth kestrel_odometry_mars kestrel_mapping_voxel_window
   kestrel_estimation_ekf kestrel_planning_lattice kestrel_tracking_waypoint_sampler kestrel_control_time_optimal)
 set(_have_all TRUE)
 foreach(p ${_mission_plugins})
@@ -10,8 +10,11 @@ foreach(p ${_mission_plugins})
 endforeach()
 # KESTREL_ONLY_PLUGINS may leave some out: then there is nothing to fly.
 if(_have_all)
-  kestrel_add_gtest(control_test_flight_test SOURCES control_test_flight_test.cpp LIBS Kestrel::framework)
-  if(TARGET control_test_flight_test)
-    add_dependencies(control_test_flight_test ${_mission_plugins})
-  endif()
+  kestrel_add_gtest(control_test_flight_test ONE_PROCESS SOURCES control_test_flight_test.cpp LIBS Kestrel::framework)
+  kestrel_add_gtest(indoor_gate_flight_test ONE_PROCESS SOURCES indoor_gate_flight_test.cpp LIBS Kestrel::framework)
+  foreach(t control_test_flight_test indoor_gate_flight_test)
+    if(TARGET ${t})
+      add_dependencies(${t} ${_mission_plugins})
+    endif()
+  endforeach()
 endif()

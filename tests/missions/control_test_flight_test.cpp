@@ -19,6 +19,7 @@
 
 #include "kestrel/config.hpp"
 #include "kestrel/executive.hpp"
+#include "temp_dir.hpp"
 
 using namespace kestrel;
 
@@ -78,25 +79,6 @@ int sign_changes(const std::vector<double>& x, double deadband) {
   }
   return n;
 }
-
-/// A fresh folder for the recording, removed at exit. (tests/framework's
-/// test_util.hpp has one too, but it needs the framework tests' plugin folder.)
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("kestrel-mission-" + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string path() const { return path_.string(); }
-
- private:
-  std::filesystem::path path_;
-};
 
 /// The config flown: KESTREL_MISSION_CONFIG (relative to the source tree, or absolute)
 /// flies another variant through the same checks, e.g. configs/control_test.yaml

@@ -116,8 +116,8 @@ TEST(MappingOnPaperWorlds, ControlYardAgreesWithPerPointOctoMap) {
 }
 
 TEST(MappingOnPaperWorlds, PersonLeavingTheDoorwayLeavesNoStaleObstacle) {
-  // indoor_gate: the person stands in the gate (0, 10) from t = 9.34 s to
-  // 23 s, then walks away. The MAV hovers inside the hall facing the gate.
+  // indoor_gate: the person stands in the gate (0, 10) from t = 5.34 s to
+  // 19 s, then walks away. The MAV hovers inside the hall facing the gate.
   const sim::WorldPtr world = sim::World::load(world_path("indoor_gate"));
   const sim::LidarModel lidar{sim::LidarConfig()};
   sim::Rng rng(5);
@@ -130,14 +130,14 @@ TEST(MappingOnPaperWorlds, PersonLeavingTheDoorwayLeavesNoStaleObstacle) {
       if (Eigen::Vector2f(c.x() - 0.0f, c.y() - 10.0f).norm() < 0.45f && c.z() > 0.4f && c.z() < 1.7f) ++n;
     return n;
   };
-  double t = 16.0;
-  for (; t < 23.0; t += 0.1) {
+  double t = 12.0;
+  for (; t < 19.0; t += 0.1) {
     const RegisteredScan s = hover_scan(*world, lidar, hover, t, rng);
     map.insert(s.origin, s.points);
   }
   EXPECT_GT(obstacles_at_person(), 10u) << "the person in the doorway is an obstacle";
-  // She is gone from the doorway 0.5 s after t = 23 (radius 0.3 m at 1.2 m/s).
-  const double gone = 23.6;
+  // She is gone from the doorway 0.5 s after t = 19 (radius 0.3 m at 1.2 m/s).
+  const double gone = 19.6;
   for (; t < gone; t += 0.1) {
     const RegisteredScan s = hover_scan(*world, lidar, hover, t, rng);
     map.insert(s.origin, s.points);
