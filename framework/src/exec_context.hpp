@@ -1,12 +1,16 @@
 #pragma once
 // The Context each plugin gets from the executive.
+#include <cmath>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <iostream>
 #include <map>
+#include <mutex>
 
 #include "kestrel/context.hpp"
 #include "kestrel/recorder.hpp"
+#include "slot_worker.hpp"
 
 namespace kestrel {
 
@@ -19,17 +23,28 @@ class ExecContext final : public Context {
 
   double now() const override { return clock_(); }
   void log(LogLevel level, const std::string& msg) override {
-    // The terminal gets a plugin's repeated message at most every kQuiet
-    // seconds (a 10 Hz warning would drown the progress line); the recorder gets all.
-    constexpr double kQuiet = 5.0;
-    const std::string key = msg.substr(0, 24);
     const double t = now();
-    auto it = last_print_.find(key);
-    const bool print = it == last_print_.end() || t - it->second >= kQuiet;
-    if (print) last_print_[key] = t;
-    if (level >= LogLevel::Info && print)
-      std::cerr << "[" << to_string(level) << "] " << who_ << ": " << msg << "\n";
-    if (rec_ && level >= LogLevel::Warn) rec_->write("log", now(), {{"level", to_string(level)}, {"source", who_}, {"msg", msg}});
+    if (pinned_clock()) {
+      // A call on a slot's worker (or the planner's thread): its lines are
+      // written when the loop takes the call's result, so where they fall in
+      // the recording does not depend on how the threads ran.
+      std::lock_guard<std::mutex> lock(deferred_mu_);
+      deferred_.push_back({t, level, msg});
+      return;
+    }
+    emit(t, level, msg);
+  }
+  /// Writes the deferred lines of calls made at or before `upto`, in call order.
+  void flush_deferred_logs(double upto = INFINITY) {
+    std::deque<Deferred> due;
+    {
+      std::lock_guard<std::mutex> lock(deferred_mu_);
+      while (!deferred_.empty() && deferred_.front().t <= upto + 1e-9) {
+        due.push_back(std::move(deferred_.front()));
+        deferred_.pop_front();
+      }
+    }
+    for (const Deferred& d : due) emit(d.t, d.level, d.msg);
   }
   uint64_t seed() const override { return seed_; }
   bool simulated() const override { return simulated_; }
@@ -52,6 +67,24 @@ class ExecContext final : public Context {
   void set_extrinsic(const Iso3& T) { extrinsic_ = T; }
 
  private:
+  struct Deferred {
+    double t;
+    LogLevel level;
+    std::string msg;
+  };
+  void emit(double t, LogLevel level, const std::string& msg) {
+    // The terminal gets a plugin's repeated message at most every kQuiet
+    // seconds (a 10 Hz warning would drown the progress line); the recorder gets all.
+    constexpr double kQuiet = 5.0;
+    const std::string key = msg.substr(0, 24);
+    auto it = last_print_.find(key);
+    const bool print = it == last_print_.end() || t - it->second >= kQuiet;
+    if (print) last_print_[key] = t;
+    if (level >= LogLevel::Info && print)
+      std::cerr << "[" << to_string(level) << "] " << who_ << ": " << msg << "\n";
+    if (rec_ && level >= LogLevel::Warn) rec_->write("log", t, {{"level", to_string(level)}, {"source", who_}, {"msg", msg}});
+  }
+
   std::string who_;
   std::function<double()> clock_;
   uint64_t seed_;
@@ -61,6 +94,8 @@ class ExecContext final : public Context {
   const GroundTruthSource* truth_ = nullptr;
   mutable bool truth_read_ = false;
   std::map<std::string, double> last_print_;
+  std::mutex deferred_mu_;
+  std::deque<Deferred> deferred_;
   Iso3 extrinsic_ = Iso3::Identity();
 };
 

@@ -107,7 +107,9 @@ void FlightLoop::deliver_odometry(double t) {
   while (!pending_odom_.empty() && arrived(pending_odom_.front().call, "odometry", t)) {
     PendingOdometry po = std::move(pending_odom_.front());
     pending_odom_.pop_front();
-    if (!guarded(t, "odometry", [&] { po.call.done.get(); })) {
+    const bool took = guarded(t, "odometry", [&] { po.call.done.get(); });
+    p_.contexts.at("odometry")->flush_deferred_logs(po.call.t);  // its IMU calls' and this sweep's
+    if (!took) {
       ++odom_rejected_;
       continue;
     }
@@ -161,7 +163,9 @@ void FlightLoop::deliver_odometry(double t) {
   while (!pending_maps_.empty() && arrived(pending_maps_.front(), "mapping", t)) {
     Call<ObstacleMapPtr> mc = std::move(pending_maps_.front());
     pending_maps_.pop_front();
-    if (!guarded(t, "mapping", [&] { mc.done.get(); }) || !*mc.out) continue;
+    const bool took = guarded(t, "mapping", [&] { mc.done.get(); });
+    p_.contexts.at("mapping")->flush_deferred_logs(mc.t);
+    if (!took || !*mc.out) continue;
     map_ = *mc.out;
     guard_trajectory(t);
     observe([&](FlightObserver& o) { o.on_map(t, map_); });  // operator console
@@ -267,6 +271,7 @@ void FlightLoop::deliver_plan(double t) {
     pp.done->get();  // the planner's throws are caught in the call itself
     pp.result = std::move(*pp.out);
   }
+  p_.contexts.at("planning")->flush_deferred_logs(t);  // this plan's, and any dropped one's before it
   const bool ok = usable(pp.result.status) && !pp.result.trajectory.empty();
   metrics_.plan(pp.result.stats.plan_time_s, ok);
   // A plan for a goal the mission has left behind neither counts nor flies.
@@ -557,6 +562,7 @@ RunResult FlightLoop::run() {
   mapping_worker_.drain();
   planning_worker_.drain();
   finish_odometry_calls(t, true);
+  for (auto& [slot, ctx] : p_.contexts) ctx->flush_deferred_logs();  // calls whose results were never taken
   observe([&](FlightObserver& o) { o.on_end(t); });  // operator console
   progress(t, true);
 

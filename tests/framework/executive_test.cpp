@@ -170,6 +170,26 @@ TEST(Executive, OdometryJumpIsRejectedAndHolds) {
   EXPECT_EQ(modes[0], "hold");
 }
 
+// A slot's log lines are written where the loop takes the call's result (just
+// before its odometry record), not whenever its thread got to them: the
+// recording does not depend on thread timing.
+TEST(Executive, OdometryLogLinesLandWithTheirResult) {
+  TempDir out;
+  fly(testbed_pipeline(kHopMission, "", "{}", "{log_scans: true}"), out.path());
+  std::vector<Json> lines;
+  std::ifstream in(out.path() + "/flight.jsonl");
+  for (std::string l; std::getline(in, l);) lines.push_back(Json::parse(l));
+  int logged = 0;
+  for (size_t i = 0; i + 1 < lines.size(); ++i) {
+    if (lines[i]["ch"] != "log" || lines[i]["source"] != "odometry/truth_echo") continue;
+    ++logged;
+    const Json& next = lines[i + 1];
+    ASSERT_EQ(next["ch"], "odometry") << "line " << i + 2 << " follows the sweep's log line";
+    EXPECT_NEAR(next["delivered"].get<double>(), lines[i]["t"].get<double>() + 0.02, 1e-6);  // the slot's latency
+  }
+  EXPECT_GT(logged, 50);
+}
+
 TEST(Executive, ConfigureThatThrowsAbortsBringUp) {
   TempDir out;
   std::string yaml = testbed_pipeline(kHopMission);
