@@ -1,5 +1,6 @@
 #include "kestrel/recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -14,24 +15,78 @@ Recorder::Recorder(const std::string& dir, double flush_period_s, int scan_decim
   jsonl_ = std::fopen((dir + "/flight.jsonl").c_str(), "w");
   scans_ = std::fopen((dir + "/scans.bin").c_str(), "wb");
   timing_ = std::fopen((dir + "/timing.jsonl").c_str(), "w");
-  if (!jsonl_ || !scans_ || !timing_) throw std::runtime_error("cannot create the flight recording in '" + dir + "'");
-  last_flush_ = std::chrono::steady_clock::now();
+  if (!jsonl_ || !scans_ || !timing_) {
+    for (FILE* f : {jsonl_, scans_, timing_})
+      if (f) std::fclose(f);
+    throw std::runtime_error("cannot create the flight recording in '" + dir + "'");
+  }
+  thread_ = std::thread([this] { writer(); });
 }
 
 Recorder::~Recorder() {
-  flush();
-  if (jsonl_) std::fclose(jsonl_);
-  if (scans_) std::fclose(scans_);
-  if (timing_) std::fclose(timing_);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  thread_.join();  // the writer writes what is left before it ends
+  std::fclose(jsonl_);
+  std::fclose(scans_);
+  std::fclose(timing_);
+}
+
+void Recorder::append(std::string Pending::*file, const std::string& bytes) {
+  std::lock_guard<std::mutex> lock(mu_);
+  (pending_.*file).append(bytes);
+}
+
+void Recorder::writer() {
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(std::max(0.01, flush_period_)));
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    wake_.wait_for(lock, period, [this] { return stop_ || flush_asked_ != flush_done_; });
+    const bool stopping = stop_;
+    const uint64_t asked = flush_asked_;
+    Pending out;
+    std::swap(out, pending_);
+    lock.unlock();
+    write_out(out);  // outside the lock: the loop keeps appending meanwhile
+    lock.lock();
+    flush_done_ = asked;
+    flushed_.notify_all();
+    if (stopping && pending_.empty()) return;
+  }
+}
+
+void Recorder::write_out(Pending& p) {
+  auto put_file = [this](FILE* f, const std::string& b, const char* name) {
+    if (b.empty()) return;
+    if (std::fwrite(b.data(), 1, b.size(), f) != b.size() && !warned_) {
+      warned_ = true;
+      std::cerr << "kestrel: warning: cannot write to " << dir_ << "/" << name << " (disk full?)\n";
+    }
+  };
+  put_file(jsonl_, p.jsonl, "flight.jsonl");
+  put_file(scans_, p.scans, "scans.bin");
+  put_file(timing_, p.timing, "timing.jsonl");
+  std::fflush(jsonl_);
+  std::fflush(scans_);
+  std::fflush(timing_);
+}
+
+void Recorder::flush() {
+  std::unique_lock<std::mutex> lock(mu_);
+  const uint64_t ticket = ++flush_asked_;
+  wake_.notify_one();
+  flushed_.wait(lock, [&] { return flush_done_ >= ticket; });
 }
 
 void Recorder::write_timing(const std::string& channel, double t, const Json& fields) {
   Json j = fields;
   j["t"] = t;
   j["ch"] = channel;
-  const std::string line = j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
-  std::lock_guard<std::mutex> lock(mu_);
-  std::fwrite(line.data(), 1, line.size(), timing_);
+  append(&Pending::timing, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
 }
 
 void Recorder::write(const std::string& channel, double t, const Json& fields) {
@@ -40,12 +95,7 @@ void Recorder::write(const std::string& channel, double t, const Json& fields) {
   j["ch"] = channel;
   for (auto it = fields.begin(); it != fields.end(); ++it) j[it.key()] = it.value();
   // NaN is not JSON: record it as null rather than lose the line.
-  const std::string line = j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
-  std::lock_guard<std::mutex> lock(mu_);
-  if (std::fwrite(line.data(), 1, line.size(), jsonl_) != line.size() && !warned_) {
-    warned_ = true;
-    std::cerr << "kestrel: warning: cannot write to " << dir_ << "/flight.jsonl (disk full?)\n";
-  }
+  append(&Pending::jsonl, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
 }
 
 namespace {
@@ -79,24 +129,7 @@ void Recorder::write_scan(const Scan& scan) {
     put<uint8_t>(b, static_cast<uint8_t>(std::min<int>(255, p.ring)));
     put<uint16_t>(b, p.column);
   }
-  std::lock_guard<std::mutex> lock(mu_);
-  if (std::fwrite(b.data(), 1, b.size(), scans_) != b.size() && !warned_) {
-    warned_ = true;
-    std::cerr << "kestrel: warning: cannot write to " << dir_ << "/scans.bin (disk full?)\n";
-  }
-}
-
-void Recorder::tick() {
-  const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_flush_).count() >= flush_period_) flush();
-}
-
-void Recorder::flush() {
-  std::lock_guard<std::mutex> lock(mu_);
-  if (jsonl_) std::fflush(jsonl_);
-  if (scans_) std::fflush(scans_);
-  if (timing_) std::fflush(timing_);
-  last_flush_ = std::chrono::steady_clock::now();
+  append(&Pending::scans, b);
 }
 
 std::vector<Scan> read_scans(const std::string& path) {

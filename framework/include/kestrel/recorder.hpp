@@ -7,10 +7,15 @@
 // Data is flushed to the OS at least every flush_period of wall time, so a
 // crash, SIGKILL or Ctrl-C loses at most that much. Writes never throw: a
 // full disk is reported once and recording continues best-effort.
+// The files are written by the recorder's own thread: the control loop only
+// appends to memory, so a slow disk (an SD card on the vehicle, a busy shared
+// disk) never stalls a control step.
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include "kestrel/context.hpp"
 #include "kestrel/types.hpp"
@@ -41,22 +46,38 @@ class Recorder {
   void write_timing(const std::string& channel, double t, const Json& fields);
   /// One sweep (every scan_decimation-th one is kept; 0 keeps none).
   void write_scan(const Scan& scan);
-  /// Flushes if flush_period of wall time has passed since the last flush.
-  void tick();
+  /// Kept for callers that pace flushing themselves: the writer thread
+  /// already flushes every flush_period.
+  void tick() {}
+  /// Returns once everything written so far is in the files and flushed to the OS.
   void flush();
   const std::string& dir() const { return dir_; }
 
  private:
-  std::mutex mu_;
+  struct Pending {
+    std::string jsonl, scans, timing;
+    bool empty() const { return jsonl.empty() && scans.empty() && timing.empty(); }
+  };
+  void append(std::string Pending::*file, const std::string& bytes);
+  void writer();
+  /// Writes `p` to the files and flushes them (on the writer's thread).
+  void write_out(Pending& p);
+
   std::string dir_;
   FILE* jsonl_ = nullptr;
   FILE* scans_ = nullptr;
   FILE* timing_ = nullptr;
   double flush_period_;
   int decimation_;
-  uint64_t scan_count_ = 0;
-  bool warned_ = false;
-  std::chrono::steady_clock::time_point last_flush_;
+  uint64_t scan_count_ = 0;  ///< the loop's thread only
+  bool warned_ = false;      ///< the writer's
+
+  std::mutex mu_;  ///< guards pending_, stop_ and the flush tickets; the FILEs are the writer's
+  std::condition_variable wake_, flushed_;
+  Pending pending_;
+  bool stop_ = false;
+  uint64_t flush_asked_ = 0, flush_done_ = 0;
+  std::thread thread_;
 };
 
 /// Reads scans.bin back (for the replay hardware and tools).
