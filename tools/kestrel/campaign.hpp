@@ -44,12 +44,17 @@ struct CampaignRun {
   std::string world, kind;  ///< kind: "paper" or the generator's name
   uint64_t seed = 0;
   std::string dir;          ///< its output folder (config.yaml, summary.json, log.txt)
+  bool kept = false;        ///< flown before with this very config (--resume): its summary stands
 };
 
 /// Writes the run folders (config.yaml, generated world.yaml) for runs
-/// index % shard_count == shard, and returns those runs.
+/// index % shard_count == shard (index over worlds, then seeds), and returns
+/// those runs seed by seed, every world at each seed: a campaign cut short has
+/// as many seeds of every world. With `resume`, a run whose folder holds a
+/// summary.json and the same config.yaml is kept, not flown again (a requeued
+/// batch job picks up where it was stopped).
 std::vector<CampaignRun> materialise_runs(const CampaignConfig& c, const std::string& out_dir, int shard,
-                                          int shard_count);
+                                          int shard_count, bool resume = false);
 
 /// Flies the runs with `jobs` parallel `kestrel run` processes; returns one
 /// row per run (summary figures, or the crash).

@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -130,7 +132,7 @@ Json row_of(const CampaignRun& r, int status) {
 }  // namespace
 
 std::vector<CampaignRun> materialise_runs(const CampaignConfig& c, const std::string& out_dir, int shard,
-                                          int shard_count) {
+                                          int shard_count, bool resume) {
   std::vector<CampaignRun> runs;
   size_t index = 0;
   for (const CampaignWorld& w : c.worlds)
@@ -142,9 +144,16 @@ std::vector<CampaignRun> materialise_runs(const CampaignConfig& c, const std::st
       r.seed = c.first_seed + k;
       r.dir = fs::absolute(fs::path(out_dir) / "runs" / w.name / std::to_string(r.seed)).string();
       fs::create_directories(r.dir);
-      std::ofstream(r.dir + "/config.yaml") << run_config(c, w, r.seed, r.dir);
+      const std::string config = run_config(c, w, r.seed, r.dir);
+      if (resume && fs::exists(r.dir + "/summary.json")) {
+        std::ifstream old(r.dir + "/config.yaml");
+        const std::string before((std::istreambuf_iterator<char>(old)), std::istreambuf_iterator<char>());
+        r.kept = before == config;
+      }
+      if (!r.kept) std::ofstream(r.dir + "/config.yaml") << config;
       runs.push_back(r);
     }
+  std::stable_sort(runs.begin(), runs.end(), [](const CampaignRun& a, const CampaignRun& b) { return a.seed < b.seed; });
   return runs;
 }
 
@@ -152,8 +161,16 @@ std::vector<Json> fly_runs(const std::vector<CampaignRun>& runs, int jobs) {
   std::vector<Json> rows(runs.size());
   std::map<pid_t, size_t> running;
   size_t next = 0, done = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (!runs[i].kept) continue;
+    rows[i] = row_of(runs[i], 0);
+    ++done;
+  }
+  if (done) std::cerr << "kestrel campaign: " << done << " runs kept from before (--resume)\n";
   while (done < runs.size()) {
-    while (static_cast<int>(running.size()) < jobs && next < runs.size()) {
+    for (;;) {
+      while (next < runs.size() && runs[next].kept) ++next;
+      if (static_cast<int>(running.size()) >= jobs || next >= runs.size()) break;
       fs::remove(runs[next].dir + "/summary.json");
       running[spawn(runs[next])] = next;
       ++next;

@@ -41,3 +41,11 @@ foreach(shard 0 1)
     endif()
   endif()
 endforeach()
+# --resume: a finished run with the same config is kept, not flown again.
+execute_process(COMMAND ${KESTREL} campaign ${SOURCE}/configs/campaign/smoke.yaml --seeds 1 --jobs 1
+  --shard 0/2 --resume --out ${WORK}/shard_0 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(STRINGS ${WORK}/shard_0/campaign.csv lines)
+list(LENGTH lines n)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "1 runs kept from before" OR err MATCHES "\\[1/1\\]" OR NOT n EQUAL 2)
+  message(FATAL_ERROR "--resume flew a finished run again, or lost it (rc ${rc}):\n${err}\n${lines}")
+endif()

@@ -1,4 +1,4 @@
-// `kestrel campaign CONFIG [--seeds N] [--jobs J] [--shard i/n] --out DIR`
+// `kestrel campaign CONFIG [--seeds N] [--jobs J] [--shard i/n] [--resume] --out DIR`
 // `kestrel campaign --merge DIR... --out DIR`
 #include <unistd.h>
 
@@ -18,7 +18,7 @@ namespace kestrel::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: kestrel campaign CONFIG [--seeds N] [--jobs J] [--shard i/n] --out DIR\n"
+    "usage: kestrel campaign CONFIG [--seeds N] [--jobs J] [--shard i/n] [--resume] --out DIR\n"
     "       kestrel campaign --merge DIR [DIR...] --out DIR\n";
 
 std::pair<int, int> parse_shard(const std::string& s) {
@@ -57,6 +57,7 @@ int cmd_campaign(const Args& in) {
   Args args = in;
   const std::string out = take_option(args, "--out");
   const bool merging = take_flag(args, "--merge");
+  const bool resume = take_flag(args, "--resume");
   try {
     if (out.empty()) throw std::runtime_error("--out DIR is required");
     if (merging) {
@@ -71,7 +72,7 @@ int cmd_campaign(const Args& in) {
     const auto [shard, shards] = parse_shard(shard_s);
     const int jobs = jobs_s.empty() ? std::max(1u, std::thread::hardware_concurrency()) : std::stoi(jobs_s);
     fs::create_directories(out);
-    const std::vector<CampaignRun> runs = materialise_runs(c, out, shard, shards);
+    const std::vector<CampaignRun> runs = materialise_runs(c, out, shard, shards, resume);
     // Every run's config is validated before anything flies: a typo costs seconds, not a night.
     PluginRegistry reg;
     for (const CampaignRun& r : runs) load_pipeline(r.dir + "/config.yaml", reg);
