@@ -87,7 +87,7 @@ void FlightLoop::handle_sensors(double t) {
                            odometry_worker_, t, [this, scan](std::optional<OdometryEstimate>& est) { est = p_.odometry->on_scan(*scan); }),
                        scan, since(wall0_)};
     pending_odom_.push_back(std::move(po));
-    if (rec_) rec_->write_scan(*scan);
+    if (rec_) rec_->write_scan(scan);
     observe([&](FlightObserver& o) { o.on_scan(t, scan); });  // operator console
   }
   scans_.clear();
@@ -173,13 +173,17 @@ void FlightLoop::deliver_odometry(double t) {
     constexpr double kMapRecordPeriod = 5.0;
     if (rec_ && t - last_map_record_ >= kMapRecordPeriod) {
       last_map_record_ = t;
-      Json c = Json::array();
-      const auto& centres = map_->centres();
-      const size_t step = std::max<size_t>(1, centres.size() / 20000);
-      for (size_t i = 0; i < centres.size(); i += step)
-        c.push_back({std::round(centres[i].x() * 100) / 100, std::round(centres[i].y() * 100) / 100,
-                     std::round(centres[i].z() * 100) / 100});
-      rec_->write("map", t, {{"resolution", map_->resolution()}, {"count", centres.size()}, {"centres", c}});
+      // Tens of thousands of centres: encoded on the recorder's thread, from
+      // the immutable snapshot, not in a control step.
+      rec_->write_later("map", t, [map = map_] {
+        Json c = Json::array();
+        const auto& centres = map->centres();
+        const size_t step = std::max<size_t>(1, centres.size() / 20000);
+        for (size_t i = 0; i < centres.size(); i += step)
+          c.push_back({std::round(centres[i].x() * 100) / 100, std::round(centres[i].y() * 100) / 100,
+                       std::round(centres[i].z() * 100) / 100});
+        return Json{{"resolution", map->resolution()}, {"count", centres.size()}, {"centres", c}};
+      });
     }
   }
 }

@@ -8,6 +8,38 @@
 #include <stdexcept>
 
 namespace kestrel {
+namespace {
+template <class T>
+void put(std::string& b, T v) {
+  b.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+int16_t q16(float v) {
+  const double q = std::round(v / kScanPosUnit);
+  return static_cast<int16_t>(std::max(-32768.0, std::min(32767.0, q)));
+}
+
+std::string encode_scan(const Scan& scan) {
+  std::string b;
+  b.reserve(36 + scan.points.size() * 12);
+  b.append("KSCN", 4);
+  put<uint32_t>(b, 1);
+  put<uint64_t>(b, scan.seq);
+  put<double>(b, scan.stamp);
+  put<double>(b, scan.period);
+  put<uint32_t>(b, static_cast<uint32_t>(scan.points.size()));
+  for (const auto& p : scan.points) {
+    put<int16_t>(b, q16(p.x));
+    put<int16_t>(b, q16(p.y));
+    put<int16_t>(b, q16(p.z));
+    put<uint16_t>(b, static_cast<uint16_t>(std::min(65535.0, std::max(0.0, std::round(p.time / kScanTimeUnit)))));
+    put<uint8_t>(b, static_cast<uint8_t>(std::min(255.0f, std::max(0.0f, p.intensity))));
+    put<uint8_t>(b, static_cast<uint8_t>(std::min<int>(255, p.ring)));
+    put<uint16_t>(b, p.column);
+  }
+  return b;
+}
+
+}  // namespace
 
 Recorder::Recorder(const std::string& dir, double flush_period_s, int scan_decimation)
     : dir_(dir), flush_period_(flush_period_s), decimation_(scan_decimation) {
@@ -33,11 +65,6 @@ Recorder::~Recorder() {
   std::fclose(jsonl_);
   std::fclose(scans_);
   std::fclose(timing_);
-}
-
-void Recorder::append(std::string Pending::*file, const std::string& bytes) {
-  std::lock_guard<std::mutex> lock(mu_);
-  (pending_.*file).append(bytes);
 }
 
 void Recorder::writer() {
@@ -67,8 +94,11 @@ void Recorder::write_out(Pending& p) {
       std::cerr << "kestrel: warning: cannot write to " << dir_ << "/" << name << " (disk full?)\n";
     }
   };
-  put_file(jsonl_, p.jsonl, "flight.jsonl");
-  put_file(scans_, p.scans, "scans.bin");
+  for (Chunk& c : p.jsonl) {
+    put_file(jsonl_, c.bytes, "flight.jsonl");
+    if (c.later) put_file(jsonl_, c.later(), "flight.jsonl");
+  }
+  for (const ScanPtr& scan : p.scans) put_file(scans_, encode_scan(*scan), "scans.bin");
   put_file(timing_, p.timing, "timing.jsonl");
   std::fflush(jsonl_);
   std::fflush(scans_);
@@ -82,54 +112,55 @@ void Recorder::flush() {
   flushed_.wait(lock, [&] { return flush_done_ >= ticket; });
 }
 
-void Recorder::write_timing(const std::string& channel, double t, const Json& fields) {
-  Json j = fields;
-  j["t"] = t;
-  j["ch"] = channel;
-  append(&Pending::timing, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
-}
-
-void Recorder::write(const std::string& channel, double t, const Json& fields) {
+namespace {
+std::string json_line(const std::string& channel, double t, const Json& fields) {
   Json j = Json::object();
   j["t"] = t;
   j["ch"] = channel;
   for (auto it = fields.begin(); it != fields.end(); ++it) j[it.key()] = it.value();
   // NaN is not JSON: record it as null rather than lose the line.
-  append(&Pending::jsonl, j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n");
-}
-
-namespace {
-template <class T>
-void put(std::string& b, T v) {
-  b.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-int16_t q16(float v) {
-  const double q = std::round(v / kScanPosUnit);
-  return static_cast<int16_t>(std::max(-32768.0, std::min(32767.0, q)));
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 }  // namespace
 
+void Recorder::write_timing(const std::string& channel, double t, const Json& fields) {
+  Json j = fields;
+  j["t"] = t;
+  j["ch"] = channel;
+  const std::string line = j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
+  std::lock_guard<std::mutex> lock(mu_);
+  pending_.timing += line;
+}
+
+void Recorder::write(const std::string& channel, double t, const Json& fields) {
+  const std::string line = json_line(channel, t, fields);
+  std::lock_guard<std::mutex> lock(mu_);
+  if (pending_.jsonl.empty() || pending_.jsonl.back().later) pending_.jsonl.emplace_back();
+  pending_.jsonl.back().bytes += line;
+}
+
+void Recorder::write_later(const std::string& channel, double t, std::function<Json()> fields) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (pending_.jsonl.empty() || pending_.jsonl.back().later) pending_.jsonl.emplace_back();
+  pending_.jsonl.back().later = [channel, t, fields = std::move(fields)] { return json_line(channel, t, fields()); };
+}
+
+bool Recorder::keeps_next_scan() {
+  if (decimation_ <= 0) return false;
+  return scan_count_++ % static_cast<uint64_t>(decimation_) == 0;
+}
+
 void Recorder::write_scan(const Scan& scan) {
-  if (decimation_ <= 0) return;
-  if (scan_count_++ % static_cast<uint64_t>(decimation_) != 0) return;
-  std::string b;
-  b.reserve(36 + scan.points.size() * 12);
-  b.append("KSCN", 4);
-  put<uint32_t>(b, 1);
-  put<uint64_t>(b, scan.seq);
-  put<double>(b, scan.stamp);
-  put<double>(b, scan.period);
-  put<uint32_t>(b, static_cast<uint32_t>(scan.points.size()));
-  for (const auto& p : scan.points) {
-    put<int16_t>(b, q16(p.x));
-    put<int16_t>(b, q16(p.y));
-    put<int16_t>(b, q16(p.z));
-    put<uint16_t>(b, static_cast<uint16_t>(std::min(65535.0, std::max(0.0, std::round(p.time / kScanTimeUnit)))));
-    put<uint8_t>(b, static_cast<uint8_t>(std::min(255.0f, std::max(0.0f, p.intensity))));
-    put<uint8_t>(b, static_cast<uint8_t>(std::min<int>(255, p.ring)));
-    put<uint16_t>(b, p.column);
-  }
-  append(&Pending::scans, b);
+  if (!keeps_next_scan()) return;
+  auto copy = std::make_shared<const Scan>(scan);
+  std::lock_guard<std::mutex> lock(mu_);
+  pending_.scans.push_back(std::move(copy));
+}
+
+void Recorder::write_scan(ScanPtr scan) {
+  if (!keeps_next_scan()) return;
+  std::lock_guard<std::mutex> lock(mu_);
+  pending_.scans.push_back(std::move(scan));
 }
 
 std::vector<Scan> read_scans(const std::string& path) {

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <memory>
 
 #include "kestrel/recorder.hpp"
 #include "test_util.hpp"
@@ -105,4 +107,42 @@ TEST(Recorder, FlushMakesDataVisibleWhileOpen) {
   r.write("x", 0, {{"a", 1}});
   r.flush();
   EXPECT_GT(std::filesystem::file_size(d.path() + "/flight.jsonl"), 10u);
+}
+
+// A record made on the recorder's thread keeps its place among the others,
+// and reads the state it captured, not what the caller changed afterwards.
+TEST(Recorder, LaterRecordsKeepTheirPlaceAndTheirSnapshot) {
+  TempDir d;
+  {
+    Recorder r(d.path(), 0.5, 0);
+    auto snapshot = std::make_shared<const int>(7);
+    r.write("a", 1.0, {{"k", 1}});
+    r.write_later("map", 1.1, [snapshot] { return Json{{"v", *snapshot}}; });
+    snapshot.reset();
+    r.write("b", 1.2, {{"k", 2}});
+  }
+  std::ifstream in(d.path() + "/flight.jsonl");
+  std::vector<Json> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(Json::parse(l));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0]["ch"], "a");
+  EXPECT_EQ(lines[1]["ch"], "map");
+  EXPECT_EQ(lines[1]["v"], 7);
+  EXPECT_DOUBLE_EQ(lines[1]["t"].get<double>(), 1.1);
+  EXPECT_EQ(lines[2]["ch"], "b");
+}
+
+// A shared sweep is encoded on the recorder's thread into the same bytes.
+TEST(Recorder, SharedScanIsRecordedAsACopiedOne) {
+  TempDir a, b;
+  const Scan s = make_scan(4, 500);
+  {
+    Recorder ra(a.path(), 0.5, 1), rb(b.path(), 0.5, 1);
+    ra.write_scan(s);
+    rb.write_scan(std::make_shared<const Scan>(s));
+  }
+  std::ifstream fa(a.path() + "/scans.bin", std::ios::binary), fb(b.path() + "/scans.bin", std::ios::binary);
+  const std::string ba((std::istreambuf_iterator<char>(fa)), {}), bb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_GT(ba.size(), 500u * 12);
+  EXPECT_EQ(ba, bb);
 }

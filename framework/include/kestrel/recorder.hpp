@@ -13,9 +13,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "kestrel/context.hpp"
 #include "kestrel/types.hpp"
@@ -44,8 +46,13 @@ class Recorder {
   /// Measured compute times go to timing.jsonl, apart from flight.jsonl, so
   /// that flight.jsonl is bit-for-bit identical for a seed.
   void write_timing(const std::string& channel, double t, const Json& fields);
-  /// One sweep (every scan_decimation-th one is kept; 0 keeps none).
+  /// As write(), but the fields are made on the recorder's thread (a large
+  /// record, the obstacle map): `fields` must only read what it captured.
+  void write_later(const std::string& channel, double t, std::function<Json()> fields);
+  /// One sweep (every scan_decimation-th one is kept; 0 keeps none). The
+  /// pointer form encodes it on the recorder's thread.
   void write_scan(const Scan& scan);
+  void write_scan(ScanPtr scan);
   /// Kept for callers that pace flushing themselves: the writer thread
   /// already flushes every flush_period.
   void tick() {}
@@ -54,12 +61,19 @@ class Recorder {
   const std::string& dir() const { return dir_; }
 
  private:
+  /// Bytes ready to write, then (if set) a line still to be made.
+  struct Chunk {
+    std::string bytes;
+    std::function<std::string()> later;
+  };
   struct Pending {
-    std::string jsonl, scans, timing;
+    std::vector<Chunk> jsonl;
+    std::vector<ScanPtr> scans;
+    std::string timing;
     bool empty() const { return jsonl.empty() && scans.empty() && timing.empty(); }
   };
-  void append(std::string Pending::*file, const std::string& bytes);
   void writer();
+  bool keeps_next_scan();  ///< counts the scan against scan_decimation
   /// Writes `p` to the files and flushes them (on the writer's thread).
   void write_out(Pending& p);
 
