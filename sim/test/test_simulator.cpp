@@ -162,7 +162,7 @@ TEST(Simulator, PersonWalkingIntoTheHoveringVehicleIsAnActorCollision) {
   auto world = World::load(kWorlds + "indoor_gate.yaml");
   Simulator sim(world, SimConfig{});
   sim.set_kinematic([](double) { return straight_line(0, Vec3(0, 10, 1.0), Vec3::Zero()); });
-  sim.advance(5.0, {}, {});  // she sets off at t = 4 s, 6.4 m away
+  sim.advance(3.0, {}, {});  // she sets off at t = 0 s, 6.4 m away: 2.8 m to go
   EXPECT_EQ(sim.collisions(), 0);
   sim.advance(20.0, {}, {});
   ASSERT_EQ(sim.collisions(), 1);
