@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libnanoflann-dev
   libpcl-dev liboctomap-dev libompl-dev libceres-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-yaml
   libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev
 )
 missing=()

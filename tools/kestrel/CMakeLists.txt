@@ -51,7 +51,7 @@ endif()
 if(KESTREL_BUILD_TESTS)
   add_test(NAME framework_run_writes_report
     COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DPLUGINS=${KESTREL_TEST_PLUGIN_DIR}
-      -DWORK=${CMAKE_BINARY_DIR}/tests/report_run -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report.cmake)
+      -DSOURCE=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_BINARY_DIR}/tests/report_run -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report.cmake)
 endif()
 
 # kestrel campaign: config errors, sharding and merging (flies two short runs).

@@ -5,7 +5,8 @@ Usage: kestrel_report.py DIR        (DIR holds flight.jsonl and summary.json)
 
 Plots (matplotlib, Agg): the top-down trajectory coloured by time over the
 obstacle map with the planned trajectory and its 1 m tunnel (the paper's
-tracking figure); the replanned trajectories; estimated against true velocity
+tracking figure); the replanned trajectories around a moving actor of the
+world (needs python3-yaml to read the world file); estimated against true velocity
 per axis; odometry against ground truth; planning times; failsafe events.
 """
 import html
@@ -109,6 +110,87 @@ def plot_topdown(ch, out):
     ax.legend(loc="best", fontsize=8)
     f = os.path.join(out, "topdown.png")
     fig.savefig(f, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return f
+
+
+def world_actors(ch):
+    """The moving actors of the flown world (its YAML file, named in the
+    recording's meta line), or [] when there are none or it cannot be read."""
+    meta = (ch.get("meta") or [{}])[0]
+    path = meta.get("world")
+    if not path or not os.path.exists(path):
+        return []
+    try:
+        import yaml  # python3-yaml
+
+        with open(path) as f:
+            world = yaml.safe_load(f) or {}
+    except Exception:  # no PyYAML, or a world the simulator reads but PyYAML does not
+        return []
+    actors = []
+    for a in world.get("actors") or []:
+        wps = [(float(w["t"]), [float(v) for v in w["position"]]) for w in a.get("waypoints") or []]
+        if wps:
+            actors.append({"name": a.get("name", "actor"), "radius": float(a.get("radius", 0.3)),
+                           "height": float(a.get("height", 1.8)), "waypoints": wps})
+    return actors
+
+
+def plot_replanning(ch, out):
+    """The plans made while a moving actor (the person stepping into the
+    doorway) was about, coloured by time, with the actor where it stood and
+    the flown path: the paper's replanning figure."""
+    actors = world_actors(ch)
+    plans = [p for p in ch.get("plan", []) if p.get("points")]
+    truth = ch.get("truth", [])
+    if not actors or not plans:
+        return None
+    fig, (top, side) = plt.subplots(2, 1, figsize=(9, 8))
+    t0 = min(w[0] for a in actors for w in a["waypoints"])
+    t1 = max(w[0] for a in actors for w in a["waypoints"])
+    near = []
+    for a in actors:
+        wps = a["waypoints"]
+        top.plot([w[1][0] for w in wps], [w[1][1] for w in wps], "--", color="tab:red", lw=1.0)
+        # Where it stands: two waypoints at one place (else every waypoint).
+        stands = [w[1] for w, v in zip(wps, wps[1:]) if w[1] == v[1]] or [w[1] for w in wps]
+        for x, y, _z in stands:
+            near.append((x, y))
+            top.add_patch(plt.Circle((x, y), a["radius"], color="tab:red", alpha=0.5, lw=0))
+            side.add_patch(plt.Rectangle((x - a["radius"], 0.0), 2 * a["radius"], a["height"], color="tab:red",
+                                         alpha=0.5, lw=0))
+    cx = sum(p[0] for p in near) / len(near)
+    cy = sum(p[1] for p in near) / len(near)
+    cmap = plt.get_cmap("viridis")
+    shown = [p for p in plans if t0 <= p["t"] <= t1 and
+             any(math.hypot(q[0] - cx, q[1] - cy) < 8.0 for q in p["points"])]
+    for p in shown:
+        c = cmap((p["t"] - t0) / max(1e-9, t1 - t0))
+        xs, ys, zs = [q[0] for q in p["points"]], [q[1] for q in p["points"]], [q[2] for q in p["points"]]
+        top.plot(xs, ys, color=c, lw=1.0)
+        side.plot(xs, zs, color=c, lw=1.0)
+    if truth:
+        seg = [r for r in truth if t0 <= r["t"] <= t1]
+        top.plot(col(seg, "p", 0), col(seg, "p", 1), color="k", lw=1.5, label="flown")
+        side.plot(col(seg, "p", 0), col(seg, "p", 2), color="k", lw=1.5, label="flown")
+    for ax in (top, side):
+        ax.set_xlim(cx - 8, cx + 8)
+        ax.grid(True, lw=0.3)
+    top.set_ylim(cy - 5, cy + 5)
+    top.set_aspect("equal")
+    side.set_ylim(0, 6)
+    side.set_aspect("equal")
+    top.set_ylabel("y [m]")
+    side.set_ylabel("z [m]")
+    side.set_xlabel("x [m]")
+    side.legend(loc="upper left", fontsize=8)
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(t0, t1))
+    fig.colorbar(sm, ax=[top, side], label="plan made at [s]")
+    top.set_title(f"Replanning around the moving {actors[0]['name']} (red: where it stands, dashed: its walk): "
+                  f"{len(shown)} plans")
+    f = os.path.join(out, "replanning.png")
+    fig.savefig(f, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return f
 
@@ -246,7 +328,7 @@ def main(argv):
         print(f"kestrel report: {d}/flight.jsonl does not exist: not a flight recording", file=sys.stderr)
         return 1
     ch, timing, summary = load(d)
-    images = [plot_topdown(ch, d), plot_velocity(ch, d), plot_odometry(ch, d), plot_planning(ch, timing, d),
+    images = [plot_topdown(ch, d), plot_replanning(ch, d), plot_velocity(ch, d), plot_odometry(ch, d), plot_planning(ch, timing, d),
               plot_events(ch, d)]
     page = write_html(d, summary, images, ch.get("failsafe", []))
     print(f"report: {page} ({sum(1 for i in images if i)} plots)")
