@@ -73,7 +73,12 @@ def plot_topdown(ch, out):
     obs = obstacles_from_plans(ch)
     if obs:
         # The floor is occupied too; from above it would hide every obstacle.
-        floor = min(p[2] for p in obs)
+        # Its level is the most common height (the lowest cell is range noise
+        # below the ground, and the ground spans two voxel layers).
+        levels = {}
+        for p in obs:
+            levels[round(p[2], 2)] = levels.get(round(p[2], 2), 0) + 1
+        floor = max(levels, key=levels.get)
         obs = [p for p in obs if p[2] > floor + 0.4]
         ax.scatter([p[0] for p in obs], [p[1] for p in obs], s=1, c="0.6", label="obstacles above the floor (map)")
     plans = [p for p in ch.get("plan", []) if p.get("points")]
