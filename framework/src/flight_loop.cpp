@@ -546,7 +546,6 @@ RunResult FlightLoop::run() {
       step_control(t);
       evaluate(t);
     }
-    if (rec_) rec_->tick();
     progress(t, false);
     if (mode_ == SafetyMode::Disarm && (landed_ || t - done_t_ > 1.0)) break;
     if (mission_done_ && (landed_ || mission_.results().empty() || mission_.results().back()["type"] != "land")) {

@@ -53,9 +53,6 @@ class Recorder {
   /// pointer form encodes it on the recorder's thread.
   void write_scan(const Scan& scan);
   void write_scan(ScanPtr scan);
-  /// Kept for callers that pace flushing themselves: the writer thread
-  /// already flushes every flush_period.
-  void tick() {}
   /// Returns once everything written so far is in the files and flushed to the OS.
   void flush();
   const std::string& dir() const { return dir_; }
