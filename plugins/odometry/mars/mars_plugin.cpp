@@ -41,7 +41,10 @@ kestrel::ParamSchema mars_schema() {
                   "std of the IMU's roll/pitch as a prior on the trajectory (0: LiDAR only)")
       .add_double("degeneracy_ratio", d.degeneracy_ratio, "", 1e-6, 0.99,
                   "min/max information eigenvalue ratio below which geometry is degenerate")
-      .add_int("threads", d.threads, "", 1, 64, "Ceres solver threads");
+      .add_int("threads", d.threads, "", 1, 64, "Ceres solver threads")
+      .add_int("workers", d.workers, "", 1, 64,
+               "threads that build surfels, associate and deskew a sweep, the odometry's own included "
+               "(any count gives the same estimate)");
   return s;
 }
 
@@ -71,6 +74,7 @@ class MarsPlugin : public kestrel::Odometry {
     c.imu_tilt_std = p.get_double("imu_tilt_std");
     c.degeneracy_ratio = p.get_double("degeneracy_ratio");
     c.threads = static_cast<int>(p.get_int("threads"));
+    c.workers = static_cast<int>(p.get_int("workers"));
     core_ = std::make_unique<kestrel::mars::MarsOdometry>(c, ctx.lidar_extrinsic());
     ctx_ = &ctx;
   }
@@ -100,9 +104,13 @@ class MarsPlugin : public kestrel::Odometry {
     j["degenerate_scans"] = degenerate_;
     if (core_) j["keyframes"] = core_->keyframes_added();
     if (!times_ms_.empty()) {
+      // The tail matters as much as the median: the loop waits for the slowest
+      // sweeps (keyframes, map recentring), not for the typical one.
       std::vector<double> t = times_ms_;
-      std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+      std::sort(t.begin(), t.end());
       j["median_scan_ms"] = t[t.size() / 2];
+      j["p95_scan_ms"] = t[std::min(t.size() - 1, t.size() * 95 / 100)];
+      j["max_scan_ms"] = t.back();
     }
     return j;
   }

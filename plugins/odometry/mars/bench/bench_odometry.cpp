@@ -3,7 +3,9 @@
 // 1 m/s with motion distortion). Each benchmark iteration processes the
 // next sweep of the flight; the odometry state carries over, as in flight.
 // Counters: the final position error (correctness check) and keyframes.
-// Run with --benchmark_repetitions=5 and quote the median.
+// mars_per_scan/workers:1 is MARS on one thread, /workers:2 with its pool of
+// two (the same estimates, bit for bit): the ratio is what the second core
+// buys. Run with --benchmark_repetitions=5 and quote the median.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -35,7 +37,7 @@ const std::vector<Scan>& flight_scans(std::vector<Iso3, Eigen::aligned_allocator
 }
 
 template <typename Odo, typename Cfg>
-void run(benchmark::State& state) {
+void run(benchmark::State& state, const Cfg& cfg = Cfg{}) {
   std::vector<Iso3, Eigen::aligned_allocator<Iso3>> truth;
   const auto& scans = flight_scans(&truth);
   std::unique_ptr<Odo> odo;
@@ -44,7 +46,7 @@ void run(benchmark::State& state) {
   for (auto _ : state) {
     if (!odo || k == scans.size()) {  // restart the flight (outside the timing)
       state.PauseTiming();
-      odo = std::make_unique<Odo>(Cfg{}, Iso3::Identity());
+      odo = std::make_unique<Odo>(cfg, Iso3::Identity());
       k = 0;
       state.ResumeTiming();
     }
@@ -61,11 +63,19 @@ void run(benchmark::State& state) {
   state.counters["points_per_scan"] = static_cast<double>(scans[0].points.size());
   state.counters["last_position_error_m"] = err;
 }
+void mars_per_scan(benchmark::State& state) {
+  mars::MarsConfig cfg;
+  cfg.workers = static_cast<int>(state.range(0));
+  run<mars::MarsOdometry>(state, cfg);
+}
+#ifdef KESTREL_BENCH_WITH_GICP
+void gicp_per_scan(benchmark::State& state) { run<gicp::GicpOdometry>(state, gicp::GicpConfig{}); }
+#endif
 }  // namespace
 
-BENCHMARK(run<mars::MarsOdometry, mars::MarsConfig>)->Name("mars_per_scan")->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(mars_per_scan)->ArgName("workers")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(200);
 #ifdef KESTREL_BENCH_WITH_GICP
-BENCHMARK(run<gicp::GicpOdometry, gicp::GicpConfig>)->Name("gicp_per_scan")->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(gicp_per_scan)->Unit(benchmark::kMillisecond)->Iterations(200);
 #endif
 
 BENCHMARK_MAIN();

@@ -33,6 +33,7 @@ void MarsConfig::validate() const {
   require(std::isfinite(imu_tilt_std) && imu_tilt_std >= 0.0, "imu_tilt_std must be >= 0 (0 disables the IMU prior)");
   require(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0, "degeneracy_ratio must be in (0, 1)");
   require(threads >= 1, "threads must be >= 1");
+  require(workers >= 1, "workers must be >= 1");
 }
 
 RobustLoss parse_robust_loss(const std::string& name) {

@@ -36,6 +36,9 @@ struct MarsConfig {
   double imu_tilt_std = 0.01;     ///< rad, std of the IMU's roll/pitch as a prior on the spline (0: LiDAR only)
   double degeneracy_ratio = 0.02; ///< min/max information eigenvalue below which a direction is degenerate
   int threads = 1;                ///< Ceres threads
+  /// Threads that build a sweep's surfels, associate and deskew it (the
+  /// caller's included). Any count gives the same estimate, bit for bit.
+  int workers = 2;
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;

@@ -1,5 +1,6 @@
 #include "mars_odometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -21,7 +22,8 @@ Iso3 to_iso(const SplineSample<double>& s) {
 MarsOdometry::MarsOdometry(const MarsConfig& cfg, const Iso3& T_base_lidar)
     : cfg_(cfg),
       T_base_lidar_(T_base_lidar),
-      builder_((cfg.validate(), cfg.grid)),
+      pool_((cfg.validate(), cfg.workers)),
+      builder_(cfg.grid),
       map_(cfg.grid, cfg.max_keyframes, cfg.min_surfel_points) {}
 
 void MarsOdometry::add_imu(const ImuSample& imu) {
@@ -52,12 +54,13 @@ std::vector<TiltObservation> MarsOdometry::tilt_during(const Scan& scan) const {
 
 OdometryEstimate MarsOdometry::process(const Scan& scan) {
   odom::check_scan(scan, last_stamp_);
+  finish_map_update();  // the surfel builder and the registration share the pool with it
   last_stamp_ = scan.stamp;
 
   WindowScan ws;
   ws.stamp = scan.stamp;
   ws.period = scan.period;
-  ws.surfels = builder_.build(scan, cfg_.segments, cfg_.min_surfel_points);
+  ws.surfels = builder_.build(scan, cfg_.segments, cfg_.min_surfel_points, &pool_);
   index_segments(&ws, cfg_.segments);
 
   OdometryEstimate est;
@@ -94,7 +97,7 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
   const long first_free = spline_.locate(window_.front().stamp, &u) + 3;
   std::vector<WindowScan*> win;
   for (auto& w : window_) win.push_back(&w);
-  last_reg_ = register_window(&spline_, win, map_, cfg_, first_free);
+  last_reg_ = register_window(&spline_, win, map_, cfg_, first_free, &pool_);
   spline_.drop_before(window_.front().stamp);
 
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
@@ -129,7 +132,12 @@ void MarsOdometry::deskew_and_maybe_keyframe(const Scan& scan, const Iso3& T_map
   constexpr int kTable = 1024;
   std::vector<Iso3, Eigen::aligned_allocator<Iso3>> table(kTable);
   const double tmax = 1.5 * scan.period;
-  for (int k = 0; k < kTable; ++k) table[k] = to_iso(spline_.sample(scan.stamp + tmax * (k + 0.5) / kTable));
+  // Blocks of table entries, then of points, are independent: the pool's threads share them.
+  constexpr int kTableBlock = 64;
+  pool_.parallel_for(kTable / kTableBlock, [&](int b, int) {
+    for (int k = b * kTableBlock; k < (b + 1) * kTableBlock; ++k)
+      table[static_cast<size_t>(k)] = to_iso(spline_.sample(scan.stamp + tmax * (k + 0.5) / kTable));
+  });
   const Iso3 T_end_inv = T_map_lidar_end.inverse();
   const Iso3 T_base_end = T_base_lidar_ * T_end_inv;
 
@@ -140,18 +148,33 @@ void MarsOdometry::deskew_and_maybe_keyframe(const Scan& scan, const Iso3& T_map
   deskewed_.resize(scan.points.size());
   std::vector<Eigen::Vector3f> in_map;
   if (keyframe) in_map.resize(scan.points.size());
-  for (size_t i = 0; i < scan.points.size(); ++i) {
-    const LidarPoint& lp = scan.points[i];
-    const int k = std::min(kTable - 1, static_cast<int>(lp.time / tmax * kTable));
-    const Eigen::Vector3d pm = table[static_cast<size_t>(k)] * Eigen::Vector3d(lp.x, lp.y, lp.z);
-    deskewed_[i] = (T_base_end * pm).cast<float>();
-    if (keyframe) in_map[i] = pm.cast<float>();
-  }
+  constexpr size_t kPointBlock = 8192;
+  const size_t n = scan.points.size();
+  pool_.parallel_for(static_cast<int>((n + kPointBlock - 1) / kPointBlock), [&](int b, int) {
+    for (size_t i = static_cast<size_t>(b) * kPointBlock; i < std::min(n, static_cast<size_t>(b + 1) * kPointBlock); ++i) {
+      const LidarPoint& lp = scan.points[i];
+      const int k = std::min(kTable - 1, static_cast<int>(lp.time / tmax * kTable));
+      const Eigen::Vector3d pm = table[static_cast<size_t>(k)] * Eigen::Vector3d(lp.x, lp.y, lp.z);
+      deskewed_[i] = (T_base_end * pm).cast<float>();
+      if (keyframe) in_map[i] = pm.cast<float>();
+    }
+  });
   if (keyframe) {
-    map_.add_keyframe(std::move(in_map), T_map_lidar_end.translation());
+    // Inserting (and recentring) takes longer than registering a sweep; on
+    // its own thread it overlaps the loop's use of this estimate instead of
+    // delaying it. The next process() waits for it, so every registration
+    // sees the same map as if it had run inline.
+    const Eigen::Vector3d at = T_map_lidar_end.translation();
+    map_update_ = std::async(std::launch::async, [this, pts = std::move(in_map), at]() mutable {
+      map_.add_keyframe(std::move(pts), at, &pool_);
+    });
     last_keyframe_ = T_map_lidar_end;
     ++keyframes_added_;
   }
+}
+
+void MarsOdometry::finish_map_update() const {
+  if (map_update_.valid()) map_update_.get();
 }
 
 }  // namespace kestrel::mars

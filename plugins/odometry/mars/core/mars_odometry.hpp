@@ -6,6 +6,7 @@
 // every point is placed at its own time (no separate deskewing step).
 // Plain class: no plugins, clock or YAML.
 #include <deque>
+#include <future>
 #include <optional>
 #include <vector>
 
@@ -37,7 +38,11 @@ class MarsOdometry {
   const std::vector<Vec3f>& deskewed_last_scan() const { return deskewed_; }
   /// The spline (sensor = LiDAR frame in map).
   const UniformSpline& spline() const { return spline_; }
-  const LocalSurfelMap& local_map() const { return map_; }
+  /// The local map, once the last keyframe is in it.
+  const LocalSurfelMap& local_map() const {
+    finish_map_update();
+    return map_;
+  }
   const RegistrationResult& last_registration() const { return last_reg_; }
   int keyframes_added() const { return keyframes_added_; }
 
@@ -45,9 +50,12 @@ class MarsOdometry {
   void deskew_and_maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end);
   std::vector<TiltObservation> tilt_during(const Scan& scan) const;
   void fill_covariance(const Mat6& info, const Iso3& T_map_lidar_end, OdometryEstimate* est) const;
+  /// Waits for the keyframe insertion under way (rethrows what it threw).
+  void finish_map_update() const;
 
   MarsConfig cfg_;
   Iso3 T_base_lidar_;
+  WorkerPool pool_;  // before the parts that use it
   ScanSurfelBuilder builder_;
   LocalSurfelMap map_;
   UniformSpline spline_;
@@ -60,6 +68,10 @@ class MarsOdometry {
   std::vector<Vec3f> deskewed_;
   RegistrationResult last_reg_;
   int keyframes_added_ = 0;
+  /// A keyframe goes into the map after process() has returned its estimate,
+  /// while the flight loop uses it: only the next registration needs the map.
+  /// Declared last, so that it is joined before the members it uses go.
+  mutable std::future<void> map_update_;
 };
 
 }  // namespace kestrel::mars

@@ -3,7 +3,9 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
+#include <utility>
 
 #include "spline_costs.hpp"
 
@@ -146,15 +148,34 @@ struct SmoothnessCost {
   }
 };
 
+/// Runs fn(i) for i in [0, n), on the pool if there is one.
+void for_each_item(WorkerPool* pool, int n, const std::function<void(int)>& fn) {
+  if (pool) {
+    pool->parallel_for(n, [&](int i, int) { fn(i); });
+  } else {
+    for (int i = 0; i < n; ++i) fn(i);
+  }
+}
+
 }  // namespace
 
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
-                                   const LocalSurfelMap& map, const MarsConfig& cfg, long first_free) {
+                                   const LocalSurfelMap& map, const MarsConfig& cfg, long first_free,
+                                   WorkerPool* pool) {
   RegistrationResult result;
   if (window.empty()) return result;
   WindowScan& newest = *window.back();
   const double t_end = newest.stamp + newest.period;
   for (WindowScan* w : window) prepare_cache(w, map);
+  // The (scan, segment) pairs with surfels, in window order: each is
+  // linearised on its own (it writes only its surfels' association cache).
+  std::vector<std::pair<WindowScan*, int>> items;
+  for (WindowScan* w : window) {
+    const int segments = static_cast<int>(w->segment_time.size());
+    for (int seg = 0; seg < segments; ++seg)
+      if (w->segment_begin[seg + 1] != w->segment_begin[seg]) items.emplace_back(w, seg);
+  }
+  std::vector<SegmentLinearisation> lin(items.size());
 
   for (int round = 0; round < cfg.iterations; ++round) {
     const SplineSample<double> before = spline->sample(t_end);
@@ -182,24 +203,24 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
         b[2 * k + 1] = spline->at(i + k).p.data();
       }
     };
+    const UniformSpline& current = *spline;
+    for_each_item(pool, static_cast<int>(items.size()), [&](int i) {
+      lin[static_cast<size_t>(i)] = linearise_segment(current, items[static_cast<size_t>(i)].first,
+                                                      items[static_cast<size_t>(i)].second, map, cfg);
+    });
     int residual_blocks = 0;
-    for (WindowScan* w : window) {
-      const int segments = static_cast<int>(w->segment_time.size());
-      for (int seg = 0; seg < segments; ++seg) {
-        if (w->segment_begin[seg + 1] == w->segment_begin[seg]) continue;
-        SegmentLinearisation L = linearise_segment(*spline, w, seg, map, cfg);
-        if (L.residuals == 0 || L.index + 3 < first_free) continue;
-        Mat6d H = L.H;
-        H.diagonal().array() += 1e-6 * H.trace() / 6.0 + 1e-9;
-        Eigen::LLT<Mat6d> llt(H);
-        if (llt.info() != Eigen::Success) continue;
-        auto* cost =
-            new SegmentCost(SegmentResidual{L.u, spline->dt(), llt.matrixU(), llt.matrixL().solve(L.g), L.at});
-        double* b[8];
-        segment_blocks(L.index, b);
-        problem.AddResidualBlock(cost, nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
-        ++residual_blocks;
-      }
+    for (const SegmentLinearisation& L : lin) {
+      if (L.residuals == 0 || L.index + 3 < first_free) continue;
+      Mat6d H = L.H;
+      H.diagonal().array() += 1e-6 * H.trace() / 6.0 + 1e-9;
+      Eigen::LLT<Mat6d> llt(H);
+      if (llt.info() != Eigen::Success) continue;
+      auto* cost =
+          new SegmentCost(SegmentResidual{L.u, spline->dt(), llt.matrixU(), llt.matrixL().solve(L.g), L.at});
+      double* b[8];
+      segment_blocks(L.index, b);
+      problem.AddResidualBlock(cost, nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
+      ++residual_blocks;
     }
     if (residual_blocks == 0) break;
     if (cfg.imu_tilt_std > 0.0) {
@@ -245,22 +266,30 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
   // sensor): the Hessian of its surfel residuals, for covariance and degeneracy.
   const SplineSample<double> end = spline->sample(t_end);
   const int segments = static_cast<int>(newest.segment_time.size());
-  for (int seg = 0; seg < segments; ++seg) {
+  struct Found {
+    bool ok = false;
+    Association a;
+  };
+  std::vector<Found> found(newest.surfels.size());
+  for_each_item(pool, segments, [&](int seg) {  // associations in parallel ...
     const double tau = newest.segment_time[seg];
     const SplineSample<double> at = spline->sample(tau);
     const Eigen::Matrix3d R0 = at.q.toRotationMatrix();
     for (int k = newest.segment_begin[seg]; k < newest.segment_begin[seg + 1]; ++k) {
       const ScanSurfel& s = newest.surfels[static_cast<size_t>(k)];
-      Association a;
       Eigen::Vector3d a0;
-      ++result.newest_surfels;
-      if (!associate(&newest, static_cast<size_t>(k), R0, at, newest.stamp + s.time - tau, map, cfg, &a, &a0)) continue;
-      Eigen::Matrix<double, 3, 6> D;
-      D.block<3, 3>(0, 0).setIdentity();
-      D.block<3, 3>(0, 3) = -hat<double>(Eigen::Vector3d(a.q - end.p));
-      result.information.noalias() += D.transpose() * (a.w * a.omega) * D;
-      ++result.associations;
+      Found& f = found[static_cast<size_t>(k)];
+      f.ok = associate(&newest, static_cast<size_t>(k), R0, at, newest.stamp + s.time - tau, map, cfg, &f.a, &a0);
     }
+  });
+  for (const Found& f : found) {  // ... summed in surfel order
+    ++result.newest_surfels;
+    if (!f.ok) continue;
+    Eigen::Matrix<double, 3, 6> D;
+    D.block<3, 3>(0, 0).setIdentity();
+    D.block<3, 3>(0, 3) = -hat<double>(Eigen::Vector3d(f.a.q - end.p));
+    result.information.noalias() += D.transpose() * (f.a.w * f.a.omega) * D;
+    ++result.associations;
   }
   return result;
 }

@@ -49,8 +49,11 @@ struct RegistrationResult {
   double final_cost = 0.0;
 };
 
-/// Optimises control points with index >= first_free in place.
+/// Optimises control points with index >= first_free in place. With a pool,
+/// the segments are associated and linearised in parallel; every sum is still
+/// taken in the same order, so the result does not depend on the pool.
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
-                                   const LocalSurfelMap& map, const MarsConfig& cfg, long first_free);
+                                   const LocalSurfelMap& map, const MarsConfig& cfg, long first_free,
+                                   WorkerPool* pool = nullptr);
 
 }  // namespace kestrel::mars

@@ -1,6 +1,7 @@
 #include "surfel_map.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -68,14 +69,9 @@ inline int64_t flat_cell(const GridSpec& s, int level, const FinestCell& f) {
 }
 }  // namespace
 
-ScanSurfelBuilder::ScanSurfelBuilder(const GridSpec& spec) : spec_(spec) {
-  spec_.validate();
-  level_cells_.resize(static_cast<size_t>(spec_.levels));
-  const int64_t n = spec_.cells_per_axis;
-  index_.assign(static_cast<size_t>(spec_.levels * n * n * n), -1);
-}
+ScanSurfelBuilder::ScanSurfelBuilder(const GridSpec& spec) : spec_(spec) { spec_.validate(); }
 
-std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments, int min_points) {
+std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments, int min_points, WorkerPool* pool) {
   if (segments < 1) throw std::invalid_argument("scan surfels: segments must be >= 1");
   const double period = scan.period > 0.0 ? scan.period : 0.1;
   // Counting sort of the points by time segment.
@@ -94,67 +90,89 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
     for (size_t k = 0; k < scan.points.size(); ++k) order[fill[seg_of[k]]++] = static_cast<int>(k);
   }
 
-  const double inv_finest = 1.0 / spec_.cell_size(spec_.levels - 1);
-  const int L = spec_.levels;
-  std::vector<ScanSurfel> out;
-  out.reserve(scan.points.size() / 8);
-  for (int s = 0; s < segments; ++s) {
-    cells_.clear();
-    for (auto& ids : level_cells_) ids.clear();
-    touched_.clear();
-    // The cell of (level, signed coordinates), created empty when new.
-    auto cell_at = [&](int level, int cx, int cy, int cz) -> int32_t {
-      const int64_t f = flat_at(spec_, level, cx, cy, cz);
-      int32_t& id = index_[static_cast<size_t>(f)];
-      if (id < 0) {
-        id = static_cast<int32_t>(cells_.size());
-        cells_.push_back(BuilderCell{SurfelStats(), level, {cx, cy, cz}});
-        level_cells_[static_cast<size_t>(level)].push_back(id);
-        touched_.push_back(f);
-      }
-      return id;
-    };
-    // Each point goes into the finest cell that holds it only ...
-    for (int k = start[s]; k < start[s + 1]; ++k) {
-      const LidarPoint& lp = scan.points[order[k]];
-      const Eigen::Vector3d x(lp.x, lp.y, lp.z);
-      const FinestCell fc = finest_cell(inv_finest, x);
-      if (!fc.ok) continue;
-      for (int l = L - 1; l >= 0; --l) {
-        const int shift = L - 1 - l;
-        const int cx = fc.c[0] >> shift, cy = fc.c[1] >> shift, cz = fc.c[2] >> shift;
-        if (flat_at(spec_, l, cx, cy, cz) < 0) continue;  // outside this level's (smaller) region
-        cells_[static_cast<size_t>(cell_at(l, cx, cy, cz))].stats.add(x, lp.time);
-        break;
-      }
-    }
-    // ... and the sums are then passed up to the parents, finest level first
-    // (a parent's region contains its children's, and the sums are additive).
-    for (int l = L - 1; l >= 1; --l) {
-      for (const int32_t id : level_cells_[static_cast<size_t>(l)]) {
-        const BuilderCell child = cells_[static_cast<size_t>(id)];
-        const int32_t parent = cell_at(l - 1, child.c[0] >> 1, child.c[1] >> 1, child.c[2] >> 1);
-        cells_[static_cast<size_t>(parent)].stats.merge(child.stats);
-      }
-    }
-    for (const BuilderCell& cell : cells_) {
-      const SurfelStats& st = cell.stats;
-      if (st.count >= min_points) {
-        ScanSurfel sf;
-        sf.mean = st.mean();
-        sf.cov = st.covariance();
-        sf.time = st.time_sum / st.count;
-        sf.level = cell.level;
-        sf.count = static_cast<int>(st.count);
-        sf.segment = s;
-        const double c = spec_.cell_size(sf.level);
-        sf.match_cov = plane_covariance(sf.cov, c * c);
-        out.push_back(sf);
-      }
-    }
-    for (int64_t f : touched_) index_[static_cast<size_t>(f)] = -1;
+  const int threads = pool ? pool->threads() : 1;
+  if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(static_cast<size_t>(threads));
+  std::vector<std::vector<ScanSurfel>> per_segment(static_cast<size_t>(segments));
+  auto one = [&](int s, int thread) {
+    build_segment(scan, order.data(), start[s], start[s + 1], s, min_points, &scratch_[static_cast<size_t>(thread)],
+                  &per_segment[static_cast<size_t>(s)]);
+  };
+  if (pool) {
+    pool->parallel_for(segments, one);
+  } else {
+    for (int s = 0; s < segments; ++s) one(s, 0);
   }
+  size_t total = 0;
+  for (const auto& v : per_segment) total += v.size();
+  std::vector<ScanSurfel> out;
+  out.reserve(total);
+  for (const auto& v : per_segment) out.insert(out.end(), v.begin(), v.end());
   return out;
+}
+
+void ScanSurfelBuilder::build_segment(const Scan& scan, const int* order, int begin, int end, int segment,
+                                      int min_points, Scratch* g, std::vector<ScanSurfel>* out) const {
+  const int L = spec_.levels;
+  if (g->index.empty()) {
+    const int64_t n = spec_.cells_per_axis;
+    g->index.assign(static_cast<size_t>(L * n * n * n), -1);
+    g->level_cells.resize(static_cast<size_t>(L));
+  }
+  g->cells.clear();
+  for (auto& ids : g->level_cells) ids.clear();
+  g->touched.clear();
+  // The cell of (level, signed coordinates), created empty when new.
+  auto cell_at = [&](int level, int cx, int cy, int cz) -> int32_t {
+    const int64_t f = flat_at(spec_, level, cx, cy, cz);
+    int32_t& id = g->index[static_cast<size_t>(f)];
+    if (id < 0) {
+      id = static_cast<int32_t>(g->cells.size());
+      g->cells.push_back(BuilderCell{SurfelStats(), level, {cx, cy, cz}});
+      g->level_cells[static_cast<size_t>(level)].push_back(id);
+      g->touched.push_back(f);
+    }
+    return id;
+  };
+  const double inv_finest = 1.0 / spec_.cell_size(L - 1);
+  // Each point goes into the finest cell that holds it only ...
+  for (int k = begin; k < end; ++k) {
+    const LidarPoint& lp = scan.points[static_cast<size_t>(order[k])];
+    const Eigen::Vector3d x(lp.x, lp.y, lp.z);
+    const FinestCell fc = finest_cell(inv_finest, x);
+    if (!fc.ok) continue;
+    for (int l = L - 1; l >= 0; --l) {
+      const int shift = L - 1 - l;
+      const int cx = fc.c[0] >> shift, cy = fc.c[1] >> shift, cz = fc.c[2] >> shift;
+      if (flat_at(spec_, l, cx, cy, cz) < 0) continue;  // outside this level's (smaller) region
+      g->cells[static_cast<size_t>(cell_at(l, cx, cy, cz))].stats.add(x, lp.time);
+      break;
+    }
+  }
+  // ... and the sums are then passed up to the parents, finest level first
+  // (a parent's region contains its children's, and the sums are additive).
+  for (int l = L - 1; l >= 1; --l) {
+    for (const int32_t id : g->level_cells[static_cast<size_t>(l)]) {
+      const BuilderCell child = g->cells[static_cast<size_t>(id)];
+      const int32_t parent = cell_at(l - 1, child.c[0] >> 1, child.c[1] >> 1, child.c[2] >> 1);
+      g->cells[static_cast<size_t>(parent)].stats.merge(child.stats);
+    }
+  }
+  for (const BuilderCell& cell : g->cells) {
+    const SurfelStats& st = cell.stats;
+    if (st.count >= min_points) {
+      ScanSurfel sf;
+      sf.mean = st.mean();
+      sf.cov = st.covariance();
+      sf.time = st.time_sum / st.count;
+      sf.level = cell.level;
+      sf.count = static_cast<int>(st.count);
+      sf.segment = segment;
+      const double c = spec_.cell_size(sf.level);
+      sf.match_cov = plane_covariance(sf.cov, c * c);
+      out->push_back(sf);
+    }
+  }
+  for (int64_t f : g->touched) g->index[static_cast<size_t>(f)] = -1;
 }
 
 LocalSurfelMap::LocalSurfelMap(const GridSpec& spec, int max_keyframes, int min_points)
@@ -163,71 +181,111 @@ LocalSurfelMap::LocalSurfelMap(const GridSpec& spec, int max_keyframes, int min_
   if (max_keyframes < 1) throw std::invalid_argument("local map: max_keyframes must be >= 1");
   const int64_t n = spec_.cells_per_axis;
   index_.assign(static_cast<size_t>(spec_.levels * n * n * n), -1);
+  for (int l = 0; l < spec_.levels; ++l)
+    for (int h = 0; h < 2; ++h) {
+      Part p;
+      p.level = l;
+      p.half = h;
+      parts_.push_back(std::move(p));
+    }
 }
 
-void LocalSurfelMap::insert(const std::vector<Eigen::Vector3f>& pts, double sign) {
+struct LocalSurfelMap::Located {
+  Eigen::Vector3d rel;
+  FinestCell cell;
+};
+
+void LocalSurfelMap::insert(const std::vector<const std::vector<Eigen::Vector3f>*>& keyframes,
+                            const std::vector<double>& signs, WorkerPool* pool) {
   const double inv_finest = 1.0 / spec_.cell_size(spec_.levels - 1);
-  for (const Eigen::Vector3f& pf : pts) {
-    const Eigen::Vector3d rel = pf.cast<double>() - center_;
-    const FinestCell fc = finest_cell(inv_finest, rel);
-    if (!fc.ok) continue;
-    for (int l = 0; l < spec_.levels; ++l) {
-      const int64_t f = flat_cell(spec_, l, fc);
-      if (f < 0) break;
-      int32_t& id = index_[static_cast<size_t>(f)];
-      if (id < 0) {
-        if (sign < 0) continue;  // removing what was never added (cannot happen after a rebuild)
-        id = static_cast<int32_t>(surfels_.size());
-        surfels_.emplace_back();
-        match_.push_back(Match{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
-                               Eigen::Matrix3d::Zero()});
-        touched_flag_.push_back(0);
-        level_cell_.push_back(spec_.cell_size(l));
+  std::vector<Located> located;
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    const std::vector<Eigen::Vector3f>& pts = *keyframes[k];
+    located.resize(pts.size());
+    constexpr size_t kBlock = 8192;
+    auto locate = [&](int b, int) {
+      for (size_t i = static_cast<size_t>(b) * kBlock; i < std::min(pts.size(), static_cast<size_t>(b + 1) * kBlock);
+           ++i) {
+        located[i].rel = pts[i].cast<double>() - center_;
+        located[i].cell = finest_cell(inv_finest, located[i].rel);
       }
-      MapSurfel& m = surfels_[static_cast<size_t>(id)];
-      m.stats.sum += sign * rel;
-      m.stats.sum_sq.noalias() += sign * (rel * rel.transpose());
-      m.stats.count += sign;
-      if (!touched_flag_[static_cast<size_t>(id)]) {
-        touched_flag_[static_cast<size_t>(id)] = 1;
-        touched_.push_back(id);
-      }
+    };
+    const int blocks = static_cast<int>((pts.size() + kBlock - 1) / kBlock);
+    auto part = [&](int p, int) { insert_part(&parts_[static_cast<size_t>(p)], located, signs[k]); };
+    if (pool) {
+      pool->parallel_for(blocks, locate);
+      pool->parallel_for(static_cast<int>(parts_.size()), part);
+    } else {
+      for (int b = 0; b < blocks; ++b) locate(b, 0);
+      for (int p = 0; p < static_cast<int>(parts_.size()); ++p) part(p, 0);
     }
   }
 }
 
-void LocalSurfelMap::finalize_touched() {
-  for (int32_t id : touched_) {
-    MapSurfel& m = surfels_[static_cast<size_t>(id)];
-    touched_flag_[static_cast<size_t>(id)] = 0;
+void LocalSurfelMap::insert_part(Part* part, const std::vector<Located>& pts, double sign) {
+  const int coarse_shift = spec_.levels - 1;
+  const int32_t part_bits = static_cast<int32_t>(part - parts_.data()) << kPartShift;
+  for (const Located& pt : pts) {
+    if (!pt.cell.ok || ((pt.cell.c[0] >> coarse_shift) & 1) != part->half) continue;
+    const int64_t f = flat_cell(spec_, part->level, pt.cell);
+    if (f < 0) continue;  // outside this level's region
+    int32_t& id = index_[static_cast<size_t>(f)];  // the part's own cell: no other thread writes it
+    if (id < 0) {
+      if (sign < 0) continue;  // removing what was never added (cannot happen after a rebuild)
+      id = part_bits | static_cast<int32_t>(part->surfels.size());
+      part->surfels.emplace_back();
+      part->match.push_back(
+          Match{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), Eigen::Matrix3d::Zero()});
+      part->touched_flag.push_back(0);
+    }
+    const size_t i = local_of(id);
+    SurfelStats& st = part->surfels[i].stats;
+    st.sum += sign * pt.rel;
+    st.sum_sq.noalias() += sign * (pt.rel * pt.rel.transpose());
+    st.count += sign;
+    if (!part->touched_flag[i]) {
+      part->touched_flag[i] = 1;
+      part->touched.push_back(static_cast<int32_t>(i));
+    }
+  }
+}
+
+void LocalSurfelMap::finalize(Part* part) {
+  const double cell = spec_.cell_size(part->level);
+  for (const int32_t i : part->touched) {
+    MapSurfel& m = part->surfels[static_cast<size_t>(i)];
+    part->touched_flag[static_cast<size_t>(i)] = 0;
     if (m.stats.count < 0.5) m.stats = SurfelStats();  // clear rounding residue of removed points
     m.valid = m.stats.count >= min_points_;
     if (m.valid) {
       m.mean = m.stats.mean() + center_;
       m.cov = m.stats.covariance();
-      m.match_cov = plane_covariance(m.cov, level_cell_[static_cast<size_t>(id)] * level_cell_[static_cast<size_t>(id)]);
+      m.match_cov = plane_covariance(m.cov, cell * cell);
     }
-    Match& mt = match_[static_cast<size_t>(id)];
+    Match& mt = part->match[static_cast<size_t>(i)];
     mt.mean = m.valid ? m.mean : Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     mt.match_cov = m.match_cov;
   }
-  touched_.clear();
+  part->touched.clear();
 }
 
-void LocalSurfelMap::rebuild(const Eigen::Vector3d& new_center) {
+void LocalSurfelMap::rebuild(const Eigen::Vector3d& new_center, WorkerPool* pool) {
   center_ = new_center;
   std::fill(index_.begin(), index_.end(), -1);
-  surfels_.clear();
-  match_.clear();
-  touched_flag_.clear();
-  level_cell_.clear();
-  touched_.clear();
-  for (const auto& kf : keyframes_) insert(kf, +1.0);
-  finalize_touched();
+  for (Part& p : parts_) {
+    p.surfels.clear();
+    p.match.clear();
+    p.touched_flag.clear();
+    p.touched.clear();
+  }
+  std::vector<const std::vector<Eigen::Vector3f>*> all;
+  for (const auto& kf : keyframes_) all.push_back(&kf);
+  insert(all, std::vector<double>(all.size(), +1.0), pool);
   ++rebuilds_;
 }
 
-void LocalSurfelMap::add_keyframe(std::vector<Eigen::Vector3f> points_map, const Eigen::Vector3d& sensor_position) {
+void LocalSurfelMap::add_keyframe(std::vector<Eigen::Vector3f> points_map, const Eigen::Vector3d& sensor_position,
+                                  WorkerPool* pool) {
   ++version_;
   // Recentre when the sensor leaves the middle half of the finest level, so
   // the finest detail stays around the sensor. Snapping to the coarsest cell
@@ -242,12 +300,18 @@ void LocalSurfelMap::add_keyframe(std::vector<Eigen::Vector3f> points_map, const
   }
   if (recentre) {
     have_center_ = true;
-    rebuild((sensor_position / spec_.coarsest_cell).array().round().matrix() * spec_.coarsest_cell);
-    return;
+    rebuild((sensor_position / spec_.coarsest_cell).array().round().matrix() * spec_.coarsest_cell, pool);
+  } else if (dropped.empty()) {
+    insert({&keyframes_.back()}, {+1.0}, pool);
+  } else {
+    insert({&keyframes_.back(), &dropped}, {+1.0, -1.0}, pool);
   }
-  insert(keyframes_.back(), +1.0);
-  if (!dropped.empty()) insert(dropped, -1.0);
-  finalize_touched();
+  auto part = [&](int p, int) { finalize(&parts_[static_cast<size_t>(p)]); };
+  if (pool) {
+    pool->parallel_for(static_cast<int>(parts_.size()), part);
+  } else {
+    for (int p = 0; p < static_cast<int>(parts_.size()); ++p) part(p, 0);
+  }
 }
 
 int32_t LocalSurfelMap::nearest_id(int level, const Eigen::Vector3d& q) const {
@@ -269,7 +333,7 @@ int32_t LocalSurfelMap::nearest_id(int level, const Eigen::Vector3d& q) const {
     if (ix < 0 || iy < 0 || iz < 0 || ix >= n || iy >= n || iz >= n) continue;
     const int32_t id = index_[static_cast<size_t>(spec_.slot(level, ix, iy, iz))];
     if (id < 0) continue;
-    const double d2 = (match_[static_cast<size_t>(id)].mean - q).squaredNorm();  // infinite if invalid
+    const double d2 = (match(id).mean - q).squaredNorm();  // infinite if invalid
     if (d2 < best_d2) {
       best_d2 = d2;
       best = id;
@@ -280,7 +344,8 @@ int32_t LocalSurfelMap::nearest_id(int level, const Eigen::Vector3d& q) const {
 
 size_t LocalSurfelMap::valid_surfels() const {
   size_t n = 0;
-  for (const auto& m : surfels_) n += m.valid ? 1 : 0;
+  for (const Part& p : parts_)
+    for (const auto& m : p.surfels) n += m.valid ? 1 : 0;
   return n;
 }
 

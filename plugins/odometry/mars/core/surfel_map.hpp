@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "kestrel/types.hpp"
+#include "kestrel/worker_pool.hpp"
 
 namespace kestrel::mars {
 
@@ -92,7 +93,8 @@ class ScanSurfelBuilder {
  public:
   explicit ScanSurfelBuilder(const GridSpec& spec);
   /// Surfels with at least min_points points, grouped by segment (ascending).
-  std::vector<ScanSurfel> build(const Scan& scan, int segments, int min_points);
+  /// With a pool, the segments are built in parallel; the result is the same.
+  std::vector<ScanSurfel> build(const Scan& scan, int segments, int min_points, WorkerPool* pool = nullptr);
 
  private:
   struct BuilderCell {
@@ -100,11 +102,17 @@ class ScanSurfelBuilder {
     int level;
     int c[3];  ///< signed cell coordinates at its level (0: the cell just above the centre)
   };
+  /// One thread's grid: a segment is built in it, then it is emptied again.
+  struct Scratch {
+    std::vector<int32_t> index;  // per level, N^3 entries, -1 = empty
+    std::vector<BuilderCell> cells;                 // of the segment being built
+    std::vector<std::vector<int32_t>> level_cells;  // cells ids by level
+    std::vector<int64_t> touched;
+  };
+  void build_segment(const Scan& scan, const int* order, int begin, int end, int segment, int min_points,
+                     Scratch* g, std::vector<ScanSurfel>* out) const;
   GridSpec spec_;
-  std::vector<int32_t> index_;  // per level, N^3 entries, -1 = empty
-  std::vector<BuilderCell> cells_;                 // of the segment being built
-  std::vector<std::vector<int32_t>> level_cells_;  // cells_ ids by level
-  std::vector<int64_t> touched_;
+  std::vector<Scratch> scratch_;  // one per pool thread, grids allocated on first use
 };
 
 /// A map surfel ready for association: mean and covariance in the map frame.
@@ -125,15 +133,17 @@ class LocalSurfelMap {
   LocalSurfelMap(const GridSpec& spec, int max_keyframes, int min_points);
 
   /// Adds a keyframe's (deskewed) points, in the map frame, seen from sensor_position.
-  void add_keyframe(std::vector<Eigen::Vector3f> points_map, const Eigen::Vector3d& sensor_position);
+  /// With a pool, the touched surfels' statistics are finished in parallel (same result).
+  void add_keyframe(std::vector<Eigen::Vector3f> points_map, const Eigen::Vector3d& sensor_position,
+                    WorkerPool* pool = nullptr);
   /// The surfel nearest to q at `level` among the 8 cells around q, or nullptr.
   const MapSurfel* nearest(int level, const Eigen::Vector3d& q) const {
     const int32_t id = nearest_id(level, q);
-    return id < 0 ? nullptr : &surfels_[static_cast<size_t>(id)];
+    return id < 0 ? nullptr : &surfel(id);
   }
   /// Same as an index for surfel(), or -1. Indices stay valid until version() changes.
   int32_t nearest_id(int level, const Eigen::Vector3d& q) const;
-  const MapSurfel& surfel(int32_t id) const { return surfels_[static_cast<size_t>(id)]; }
+  const MapSurfel& surfel(int32_t id) const { return parts_[part_of(id)].surfels[local_of(id)]; }
   /// What association needs of a valid surfel, side by side: nearest_id has
   /// just read the mean, so the match covariance is (nearly) in cache too,
   /// where the full MapSurfel would cost two more cache misses.
@@ -141,7 +151,7 @@ class LocalSurfelMap {
     Eigen::Vector3d mean;       ///< infinity if the surfel is not valid (never nearest)
     Eigen::Matrix3d match_cov;
   };
-  const Match& match(int32_t id) const { return match_[static_cast<size_t>(id)]; }
+  const Match& match(int32_t id) const { return parts_[part_of(id)].match[local_of(id)]; }
   /// Changes whenever a keyframe is added (surfels moved, indices reassigned).
   uint64_t version() const { return version_; }
 
@@ -151,20 +161,37 @@ class LocalSurfelMap {
   int rebuilds() const { return rebuilds_; }
 
  private:
-  void insert(const std::vector<Eigen::Vector3f>& pts, double sign);
-  void rebuild(const Eigen::Vector3d& new_center);
-  void finalize_touched();
+  /// The surfels of one level whose coarsest-level cell has an even (half 0)
+  /// or odd (half 1) x index. A cell belongs to exactly one part and takes
+  /// only that part's points, so a keyframe is inserted one part per thread,
+  /// each surfel still summing its points in the order one thread would.
+  struct Part {
+    int level = 0, half = 0;
+    std::vector<MapSurfel> surfels;
+    std::vector<Match> match;
+    std::vector<uint8_t> touched_flag;
+    std::vector<int32_t> touched;  ///< local indices, since the last finalize
+  };
+  /// A point of a keyframe, relative to the centre, with its finest cell.
+  struct Located;
+  // An id is (part << kPartShift) | index in the part.
+  static constexpr int kPartShift = 27;
+  static size_t part_of(int32_t id) { return static_cast<size_t>(id >> kPartShift); }
+  static size_t local_of(int32_t id) { return static_cast<size_t>(id & ((int32_t{1} << kPartShift) - 1)); }
+
+  /// Adds (sign +1) or removes (-1) each keyframe's points, in order, part by part on the pool.
+  void insert(const std::vector<const std::vector<Eigen::Vector3f>*>& keyframes, const std::vector<double>& signs,
+              WorkerPool* pool);
+  void insert_part(Part* part, const std::vector<Located>& pts, double sign);
+  void rebuild(const Eigen::Vector3d& new_center, WorkerPool* pool);
+  void finalize(Part* part);  ///< mean, covariance and validity of the part's touched surfels
 
   GridSpec spec_;
   int max_keyframes_, min_points_;
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   bool have_center_ = false;
   std::vector<int32_t> index_;  // levels * N^3
-  std::vector<MapSurfel> surfels_;
-  std::vector<Match> match_;  ///< per surfel, what nearest_id and association read
-  std::vector<int32_t> touched_;
-  std::vector<uint8_t> touched_flag_;
-  std::vector<double> level_cell_;  // cell size of each surfel's level
+  std::vector<Part> parts_;     // 2 per level
   std::deque<std::vector<Eigen::Vector3f>> keyframes_;
   int rebuilds_ = 0;
   uint64_t version_ = 0;

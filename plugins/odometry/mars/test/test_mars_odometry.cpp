@@ -262,3 +262,37 @@ TEST(MarsOdometry, RejectsInvalidConfig) {
   EXPECT_THROW(MarsOdometry(c, Iso3::Identity()), std::invalid_argument);
   EXPECT_THROW(parse_robust_loss("tukey"), std::invalid_argument);
 }
+
+// The pool (MarsConfig::workers) splits surfel building, association, the
+// keyframe insertion and deskewing over threads; every sum is still taken in
+// one order, so the estimates are the same bit for bit for any thread count,
+// through keyframes and a recentring of the local map. A simulated flight
+// stays reproducible on any machine, and the campaign's results hold.
+TEST(MarsOdometry, EstimatesDoNotDependOnTheNumberOfWorkers) {
+  const synth::BoxWorld world = synth::box_room();
+  const synth::Flight f = fast_room_flight();
+  std::vector<std::vector<OdometryEstimate>> runs;
+  std::vector<std::vector<Vec3f>> deskewed;
+  for (int workers : {1, 2, 3}) {
+    synth::Recorder rec{&world, {}, f};
+    MarsConfig cfg;
+    cfg.workers = workers;
+    MarsOdometry odo(cfg, f.T_base_lidar);
+    runs.push_back(fly(&odo, &rec, 90).estimates);
+    deskewed.push_back(odo.deskewed_last_scan());
+    EXPECT_GE(odo.local_map().rebuilds(), 2) << "the flight should recentre the map at least once after the start";
+    EXPECT_GT(odo.keyframes_added(), 10);
+  }
+  for (size_t w = 1; w < runs.size(); ++w) {
+    ASSERT_EQ(runs[w].size(), runs[0].size());
+    for (size_t k = 0; k < runs[0].size(); ++k) {
+      const OdometryEstimate &a = runs[0][k], &b = runs[w][k];
+      ASSERT_EQ(a.pose.position, b.pose.position) << "workers " << w + 1 << ", scan " << k;
+      ASSERT_EQ(a.pose.orientation.coeffs(), b.pose.orientation.coeffs()) << "workers " << w + 1 << ", scan " << k;
+      ASSERT_EQ(a.covariance, b.covariance) << "workers " << w + 1 << ", scan " << k;
+      ASSERT_EQ(a.degenerate, b.degenerate);
+    }
+    ASSERT_EQ(deskewed[w].size(), deskewed[0].size());
+    EXPECT_TRUE(std::equal(deskewed[w].begin(), deskewed[w].end(), deskewed[0].begin()));
+  }
+}
