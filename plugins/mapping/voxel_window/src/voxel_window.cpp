@@ -457,7 +457,11 @@ void VoxelWindowMap::count_misses(size_t fresh) {
       const uint8_t before = stamps[s];
       stamps[s] = now8;
       VoxelHistory h = WindowHistory::aged(hist[s], WindowHistory::age(before, now8), n, mask);
-      if (h.seen != 0)  // observed before (the listed flag implies that)
+      // Observed within the window before: its last touch is counted at
+      // `before`. A voxel remembered without observations (only the listed
+      // flag left) is newly seen, as touch() counts it: its old stamp's count
+      // has expired already and must not be taken from again.
+      if (WindowHistory::observations(h) > 0)
         --last_touch_[before];
       else
         ++newly_seen;
@@ -485,6 +489,12 @@ Occupancy VoxelWindowMap::state(const VoxelKey& key) const {
   const VoxelHistory h = current(grid_.slot(key));
   if (WindowHistory::observations(h) == 0) return remembered(h) ? Occupancy::Occupied : Occupancy::Unknown;
   return history_.occupied(h) ? Occupancy::Occupied : Occupancy::Free;
+}
+
+size_t VoxelWindowMap::free_count() const {
+  size_t occupied_observed = 0;
+  for (const uint32_t s : occupied_) occupied_observed += WindowHistory::observations(current(s)) > 0 ? 1 : 0;
+  return observed_ - occupied_observed;
 }
 
 std::vector<std::pair<VoxelKey, Occupancy>> VoxelWindowMap::observed_voxels() const {

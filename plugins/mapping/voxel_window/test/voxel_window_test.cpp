@@ -147,6 +147,43 @@ TEST(VoxelWindow, UnobservedOccupiedVoxelIsRememberedUntilSeenAgain) {
   }
 }
 
+// The counts behind the report's free_voxels stay exact when a remembered
+// voxel (occupied, no observation left in the window) is passed by a beam
+// again: it was counted as newly observed by a hit but taken from its expired
+// stamp's count by a miss, which wrapped that count and, 256 scans later,
+// the observed total (summary.json said 18446744069414776604 free voxels).
+TEST(VoxelWindow, ObservedAndFreeCountsStayExactThroughRememberedVoxels) {
+  VoxelWindowConfig cfg;
+  cfg.remember_unobserved = true;
+  VoxelWindowMap map(cfg);
+  const Vec3 o(0.1, 0.1, 1.1);
+  auto check = [&](int scan) {
+    size_t observed = 0, free = 0;
+    for (const auto& kv : map.observed_voxels()) {
+      ++observed;
+      free += kv.second == Occupancy::Free ? 1 : 0;
+    }
+    ASSERT_EQ(map.observed_count(), observed) << "scan " << scan;
+    ASSERT_EQ(map.free_count(), free) << "scan " << scan;
+  };
+  int scan = 0;
+  for (int round = 0; round < 3; ++round) {
+    map.insert(o, {Vec3f(5.1f, 0.1f, 1.1f)});  // the crate's top: occupied
+    check(scan++);
+    for (int i = 0; i < 2 * cfg.window_scans; ++i) {  // looked away: remembered, unobserved
+      map.insert(o, {Vec3f(-3.1f, 0.1f, 1.1f)});
+      check(scan++);
+    }
+    ASSERT_GE(map.occupied_count(), 1u);
+    map.insert(o, {Vec3f(8.1f, 0.1f, 1.1f)});  // a beam through it: seen free again
+    check(scan++);
+  }
+  for (int i = 0; i < 300; ++i) {  // past the 256 scans after which a stamp comes round again
+    map.insert(o, {Vec3f(-3.1f, 0.1f, 1.1f)});
+    check(scan++);
+  }
+}
+
 TEST(VoxelWindow, ExpiredScansAreSubtractedExactly) {
   // The map after 40 scans equals a fresh map fed only the last 30 (the
   // paper's plain window: nothing remembered beyond it).

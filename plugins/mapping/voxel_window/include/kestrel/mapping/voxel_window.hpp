@@ -94,7 +94,9 @@ class VoxelWindowMap {
   size_t occupied_count() const { return occupied_.size(); }
   /// Voxels observed by at least one scan of the window.
   size_t observed_count() const { return observed_; }
-  size_t free_count() const { return observed_ - occupied_.size(); }
+  /// Observed voxels that are free: occupied ones remembered without an
+  /// observation in the window (remember_unobserved) are not among the observed.
+  size_t free_count() const;
   /// Scans in the window (at most window_scans).
   size_t window_size() const { return in_window_; }
   /// The local map's box in the map frame, m.
