@@ -35,8 +35,15 @@ constexpr double kLandedHeight = 0.15;  // m above the start height that counts 
 constexpr double kLandedTime = 1.0;     // s it must stay there, slow
 // Mapping's and planning's results are due 0.1 s and 1 s after their calls,
 // odometry's in 0.05 s, and the controller waits for it: on two cores the
-// odometry worker and the loop get the CPU first.
-constexpr int kBackgroundNice = 5;
+// odometry worker and the loop get the CPU first. On the simulated clock the
+// loop waits for every result when it is due, so a background slot's share
+// changes the wall time only, never the flight: there it gets the CPU only
+// when the loop and the odometry leave it (nice 19; the loop then waits for it
+// less often than it would wait for odometry slowed by it: indoor_gate 5.5x
+// real time against 5.1x at nice 5, A/B in one sitting). On the wall clock the
+// map must keep up on its own, so it only yields (nice 5).
+constexpr int kBackgroundNiceSimulated = 19;
+constexpr int kBackgroundNiceRealtime = 5;
 
 }  // namespace
 
@@ -44,8 +51,10 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
     : cfg_(cfg), opts_(opts), p_(p), rec_(rec), clock_(clock), sup_(cfg.supervisor),
       mission_(cfg.mission, p.hardware->initial_pose()),
       odometry_worker_(!p.contexts.at("odometry")->reads_ground_truth()),
-      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth(), kBackgroundNice),
-      planning_worker_(!p.contexts.at("planning")->reads_ground_truth(), kBackgroundNice) {
+      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth(),
+                      opts.realtime ? kBackgroundNiceRealtime : kBackgroundNiceSimulated),
+      planning_worker_(!p.contexts.at("planning")->reads_ground_truth(),
+                       opts.realtime ? kBackgroundNiceRealtime : kBackgroundNiceSimulated) {
   dt_ = cfg.timing.get_double("step");
   est_ticks_ = ticks_of(cfg.rates.estimator, dt_);
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
