@@ -67,23 +67,23 @@ bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineS
   // First-order motion inside the segment: the surfel sits dt_seg from the segment time.
   out->q = *a0 + dt_seg * at.omega.cross(*a0) + at.p + dt_seg * at.v;
   const double recheck = 0.2 * cfg.grid.cell_size(s.level);
-  int32_t& id = w->assoc_id[k];
-  if (id == -2 || (out->q - w->assoc_at[k].cast<double>()).squaredNorm() > recheck * recheck) {
-    id = map.nearest_id(s.level, out->q);
-    w->assoc_at[k] = out->q.cast<float>();
-    if (id >= 0) {
-      const LocalSurfelMap::Match& m = map.match(id);
-      w->assoc_mean[k] = m.mean;
+  WindowScan::Partner& c = w->assoc[k];
+  if (c.id == -2 || (out->q - c.at.cast<double>()).squaredNorm() > recheck * recheck) {
+    c.id = map.nearest_id(s.level, out->q);
+    c.at = out->q.cast<float>();
+    if (c.id >= 0) {
+      const LocalSurfelMap::Match& m = map.match(c.id);
+      c.mean = m.mean;
       // Rounds turn the surfel by mrad: its combined covariance is kept until it is re-associated.
       const double floor2 = cfg.surfel_noise_floor * cfg.surfel_noise_floor;
       const Eigen::Matrix3d sigma =
           m.match_cov + R0 * s.match_cov * R0.transpose() + Eigen::Matrix3d::Identity() * (2.0 * floor2);
-      w->assoc_omega[k] = sigma.inverse();
+      c.omega = sigma.inverse();
     }
   }
-  if (id < 0) return false;
-  out->omega = w->assoc_omega[k];
-  out->e = out->q - w->assoc_mean[k];
+  if (c.id < 0) return false;
+  out->omega = c.omega;
+  out->e = out->q - c.mean;
   out->d2 = out->e.dot(out->omega * out->e);
   out->w = robust_weight(cfg, out->d2);
   return true;
@@ -91,11 +91,10 @@ bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineS
 
 /// Invalidates a scan's association cache when the map changed.
 void prepare_cache(WindowScan* w, const LocalSurfelMap& map) {
-  if (w->assoc_version == map.version() && w->assoc_id.size() == w->surfels.size()) return;
-  w->assoc_id.assign(w->surfels.size(), -2);  // -2: never associated
-  w->assoc_at.assign(w->surfels.size(), Eigen::Vector3f::Zero());
-  w->assoc_mean.resize(w->surfels.size());
-  w->assoc_omega.resize(w->surfels.size());
+  if (w->assoc_version == map.version() && w->assoc.size() == w->surfels.size()) return;
+  WindowScan::Partner never;
+  never.at = Eigen::Vector3f::Zero();
+  w->assoc.assign(w->surfels.size(), never);
   w->assoc_version = map.version();
 }
 

@@ -31,10 +31,14 @@ struct WindowScan {
   std::vector<TiltObservation> tilt; ///< the IMU's up direction during the sweep (none without IMU)
   // Association cache: a surfel keeps its map partner until it moves by a
   // fraction of its cell or the map changes (rounds mostly move surfels by mm).
-  std::vector<int32_t> assoc_id;
-  std::vector<Eigen::Vector3f> assoc_at;
-  std::vector<Eigen::Vector3d> assoc_mean;   ///< the partner's mean (saves a cache miss on the map per round)
-  std::vector<Eigen::Matrix3d> assoc_omega;  ///< (Sigma_m + R Sigma_s R^T)^-1 at association
+  // One record per surfel, side by side: every round reads all of them.
+  struct Partner {
+    Eigen::Matrix3d omega;  ///< (Sigma_m + R Sigma_s R^T)^-1 at association
+    Eigen::Vector3d mean;   ///< the partner's mean (saves a cache miss on the map per round)
+    Eigen::Vector3f at;     ///< where the surfel was when associated
+    int32_t id = -2;        ///< map surfel, -1: none, -2: never associated
+  };
+  std::vector<Partner> assoc;
   uint64_t assoc_version = ~uint64_t{0};
 };
 
