@@ -60,17 +60,20 @@ class VoxelWindowPlugin final : public kestrel::Mapping {
     if (!map_) throw std::logic_error("voxel_window: insert before configure");
     if (!std::isfinite(scan.t)) throw std::invalid_argument("voxel_window: scan time stamp is not finite");
     const auto t0 = std::chrono::steady_clock::now();
+    std::unique_lock<std::mutex> map_lock(map_mutex_);
     map_->insert(scan.origin, scan.points);  // throws before touching the map on bad input
     // The nearest-obstacle index is built on the snapshot's first distance
     // query (the planner asks at 1 Hz, scans come at 10 Hz).
     kestrel::ObstacleMapPtr next = std::make_shared<kestrel::mapping::LazyObstacleMap>(
         map_->occupied_centres(), map_->config().resolution, scan.t);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const size_t occupied = map_->occupied_count();
+    const size_t memory = map_->memory_bytes();
+    map_lock.unlock();
     std::lock_guard<std::mutex> lock(mutex_);
     snapshot_ = std::move(next);
-    occupied_ = map_->occupied_count();
-    free_ = map_->free_count();
-    memory_ = map_->memory_bytes();
+    occupied_ = occupied;
+    memory_ = memory;
     insert_ms_.push_back(ms);
   }
 
@@ -80,9 +83,9 @@ class VoxelWindowPlugin final : public kestrel::Mapping {
   }
 
   void counts(size_t* occupied, size_t* free) const override {
+    *free = free_count();
     std::lock_guard<std::mutex> lock(mutex_);
     *occupied = occupied_;
-    *free = free_;
   }
 
   kestrel::Json report() const override {
@@ -96,16 +99,24 @@ class VoxelWindowPlugin final : public kestrel::Mapping {
       j["insert_max_ms"] = *std::max_element(insert_ms_.begin(), insert_ms_.end());
     }
     j["occupied_voxels"] = occupied_;
-    j["free_voxels"] = free_;
+    j["free_voxels"] = free_count();
     j["memory_bytes"] = memory_;
     return j;
   }
 
  private:
-  mutable std::mutex mutex_;  // guards the snapshot and figures read from other threads
+  /// Free voxels, counted when asked (a walk over the occupied ones: not
+  /// worth doing for every scan), between inserts.
+  size_t free_count() const {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    return map_ ? map_->free_count() : 0;
+  }
+
+  mutable std::mutex mutex_;      // guards the snapshot and figures read from other threads
+  mutable std::mutex map_mutex_;  // held while the map changes, for the figures read from it
   std::unique_ptr<VoxelWindowMap> map_;
   kestrel::ObstacleMapPtr snapshot_;
-  size_t occupied_ = 0, free_ = 0, memory_ = 0;
+  size_t occupied_ = 0, memory_ = 0;
   std::vector<double> insert_ms_;
 };
 
