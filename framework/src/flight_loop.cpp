@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -24,6 +25,13 @@ bool finite_state(const VehicleState& s) {
   return s.position.allFinite() && s.velocity.allFinite() && all_finite(s.orientation);
 }
 
+// CPU time of the calling thread, s.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // The level hover command the vehicle falls back to when nothing better is known.
 AttitudeCommand hover_command(double t) {
   AttitudeCommand c;
@@ -41,9 +49,16 @@ constexpr double kLandedTime = 1.0;     // s it must stay there, slow
 // when the loop and the odometry leave it (nice 19; the loop then waits for it
 // less often than it would wait for odometry slowed by it: indoor_gate 5.5x
 // real time against 5.1x at nice 5, A/B in one sitting). On the wall clock the
-// map must keep up on its own, so it only yields (nice 5).
+// map must keep up on its own, so it only yields (nice 5); so it does where
+// results are charged their measured compute time.
 constexpr int kBackgroundNiceSimulated = 19;
 constexpr int kBackgroundNiceRealtime = 5;
+// With charge: measured a result is due after its compute time, which must
+// then not include waiting behind the loop: those runs keep the milder nice.
+int background_nice(const PipelineConfig& cfg, const RunOptions& opts) {
+  const bool measured = cfg.timing.get_string("charge") == "measured" || opts.realtime;
+  return measured ? kBackgroundNiceRealtime : kBackgroundNiceSimulated;
+}
 
 }  // namespace
 
@@ -51,10 +66,8 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
     : cfg_(cfg), opts_(opts), p_(p), rec_(rec), clock_(clock), sup_(cfg.supervisor),
       mission_(cfg.mission, p.hardware->initial_pose()),
       odometry_worker_(!p.contexts.at("odometry")->reads_ground_truth()),
-      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth(),
-                      opts.realtime ? kBackgroundNiceRealtime : kBackgroundNiceSimulated),
-      planning_worker_(!p.contexts.at("planning")->reads_ground_truth(),
-                       opts.realtime ? kBackgroundNiceRealtime : kBackgroundNiceSimulated) {
+      mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth(), background_nice(cfg, opts)),
+      planning_worker_(!p.contexts.at("planning")->reads_ground_truth(), background_nice(cfg, opts)) {
   dt_ = cfg.timing.get_double("step");
   est_ticks_ = ticks_of(cfg.rates.estimator, dt_);
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
@@ -226,16 +239,21 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
   rq.deterministic = !measured_;
   pp.generation = plan_generation_;
   last_request_from_current_ = !pp.splice;
-  auto work = [this, pp, t]() mutable {
+  // On the planning worker of a fixed-charge simulation (nice 19, behind the
+  // odometry) the wall time says how long the plan waited for a core, not
+  // what it cost: there the plan's time is its thread's CPU time.
+  const bool cpu_time = !measured_ && !opts_.realtime;
+  auto work = [this, pp, t, cpu_time]() mutable {
     pin_clock(&t);  // the planner reads the time it was asked at, also on its own thread
     const auto w0 = Clock::now();
+    const double c0 = thread_cpu_seconds();
     try {
       pp.result = p_.planner->plan(pp.request);
     } catch (const std::exception& e) {
       pp.result.status = PlanStatus::Error;
       pp.result.reason = std::string("planner threw: ") + e.what();
     }
-    pp.result.stats.plan_time_s = since(w0);
+    pp.result.stats.plan_time_s = cpu_time ? thread_cpu_seconds() - c0 : since(w0);
     pin_clock(nullptr);
     return pp;
   };
