@@ -74,27 +74,34 @@ ScanSurfelBuilder::ScanSurfelBuilder(const GridSpec& spec) : spec_(spec) { spec_
 std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments, int min_points, WorkerPool* pool) {
   if (segments < 1) throw std::invalid_argument("scan surfels: segments must be >= 1");
   const double period = scan.period > 0.0 ? scan.period : 0.1;
-  // Counting sort of the points by time segment.
-  std::vector<int> seg_of(scan.points.size());
+  // The points by time segment: a stable counting sort, unless they already
+  // come in segment order (a spinning head's sweep does), when each segment
+  // is a run of the scan itself and no copy of the order is needed.
+  const size_t n = scan.points.size();
+  seg_of_.resize(n);
   std::vector<int> start(static_cast<size_t>(segments) + 1, 0);
-  for (size_t k = 0; k < scan.points.size(); ++k) {
+  bool in_order = true;
+  for (size_t k = 0; k < n; ++k) {
     int s = static_cast<int>(std::floor(scan.points[k].time / period * segments));
     s = std::min(std::max(s, 0), segments - 1);
-    seg_of[k] = s;
+    seg_of_[k] = s;
+    in_order = in_order && (k == 0 || s >= seg_of_[k - 1]);
     ++start[static_cast<size_t>(s) + 1];
   }
   for (int s = 0; s < segments; ++s) start[s + 1] += start[s];
-  std::vector<int> order(scan.points.size());
-  {
+  const int* order = nullptr;  // null: the identity
+  if (!in_order) {
+    order_.resize(n);
     std::vector<int> fill(start.begin(), start.end() - 1);
-    for (size_t k = 0; k < scan.points.size(); ++k) order[fill[seg_of[k]]++] = static_cast<int>(k);
+    for (size_t k = 0; k < n; ++k) order_[static_cast<size_t>(fill[static_cast<size_t>(seg_of_[k])]++)] = static_cast<int>(k);
+    order = order_.data();
   }
 
   const int threads = pool ? pool->threads() : 1;
   if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(static_cast<size_t>(threads));
   std::vector<std::vector<ScanSurfel>> per_segment(static_cast<size_t>(segments));
   auto one = [&](int s, int thread) {
-    build_segment(scan, order.data(), start[s], start[s + 1], s, min_points, &scratch_[static_cast<size_t>(thread)],
+    build_segment(scan, order, start[s], start[s + 1], s, min_points, &scratch_[static_cast<size_t>(thread)],
                   &per_segment[static_cast<size_t>(s)]);
   };
   if (pool) {
@@ -136,7 +143,7 @@ void ScanSurfelBuilder::build_segment(const Scan& scan, const int* order, int be
   const double inv_finest = 1.0 / spec_.cell_size(L - 1);
   // Each point goes into the finest cell that holds it only ...
   for (int k = begin; k < end; ++k) {
-    const LidarPoint& lp = scan.points[static_cast<size_t>(order[k])];
+    const LidarPoint& lp = scan.points[static_cast<size_t>(order ? order[k] : k)];
     const Eigen::Vector3d x(lp.x, lp.y, lp.z);
     const FinestCell fc = finest_cell(inv_finest, x);
     if (!fc.ok) continue;

@@ -109,10 +109,12 @@ class ScanSurfelBuilder {
     std::vector<std::vector<int32_t>> level_cells;  // cells ids by level
     std::vector<int64_t> touched;
   };
+  /// `order`: the points by segment, or null if the scan is in that order already.
   void build_segment(const Scan& scan, const int* order, int begin, int end, int segment, int min_points,
                      Scratch* g, std::vector<ScanSurfel>* out) const;
   GridSpec spec_;
   std::vector<Scratch> scratch_;  // one per pool thread, grids allocated on first use
+  std::vector<int> seg_of_, order_;  // per point: its segment; the points by segment (kept between sweeps)
 };
 
 /// A map surfel ready for association: mean and covariance in the map frame.

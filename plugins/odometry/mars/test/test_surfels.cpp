@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <tuple>
@@ -155,4 +157,39 @@ TEST(LocalMap, NearestIgnoresFarSurfels) {
   map.add_keyframe(pts, Eigen::Vector3d::Zero());
   EXPECT_NE(map.nearest(2, Eigen::Vector3d(0.2, 0.1, 0.1)), nullptr);
   EXPECT_EQ(map.nearest(2, Eigen::Vector3d(1.5, 0.1, 0.1)), nullptr);
+}
+
+// A sweep whose points come in time order is built from runs of the scan
+// itself; any other order is sorted by segment first (stably). Both give the
+// same surfels, bit for bit, and a pool of threads changes nothing either.
+TEST(Surfels, PointOrderAcrossSegmentsAndThreadsDoNotChangeTheSurfels) {
+  std::mt19937_64 rng(5);
+  const Scan in_order = random_scan(&rng, 40000, 7.0);  // times rise with the index
+  // The same points, the segments' runs in reverse order (each run as it was).
+  constexpr int kSegments = 16;
+  Scan mixed = in_order;
+  mixed.points.clear();
+  const size_t n = in_order.points.size();
+  for (int seg = kSegments - 1; seg >= 0; --seg)
+    for (const LidarPoint& p : in_order.points)
+      if (std::min(kSegments - 1, static_cast<int>(std::floor(p.time / in_order.period * kSegments))) == seg)
+        mixed.points.push_back(p);
+  ASSERT_EQ(mixed.points.size(), n);
+  ASSERT_NE(mixed.points.front().time, in_order.points.front().time);
+  ScanSurfelBuilder a(spec()), b(spec()), c(spec());
+  WorkerPool pool(3);
+  const auto sa = a.build(in_order, kSegments, 5);
+  const auto sb = b.build(mixed, kSegments, 5);
+  const auto sc = c.build(mixed, kSegments, 5, &pool);
+  ASSERT_GT(sa.size(), 100u);
+  ASSERT_EQ(sa.size(), sb.size());
+  ASSERT_EQ(sa.size(), sc.size());
+  for (size_t i = 0; i < sa.size(); ++i) {
+    // Within a segment the mixed scan keeps the points' order, so the sums are taken alike.
+    EXPECT_EQ(sa[i].mean, sb[i].mean) << i;
+    EXPECT_EQ(sa[i].cov, sb[i].cov) << i;
+    EXPECT_EQ(sa[i].segment, sb[i].segment) << i;
+    EXPECT_EQ(sb[i].mean, sc[i].mean) << i;
+    EXPECT_EQ(sb[i].match_cov, sc[i].match_cov) << i;
+  }
 }
