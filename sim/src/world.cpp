@@ -302,6 +302,39 @@ void World::raycast_fan(const Vec3& origin, const Vec3f* dirs, int n, float min_
     actors = many.data();
   }
   for (size_t k = 0; k < n_actors; ++k) actors[k] = spec_.actors[k].position_at(t);
+  // A LiDAR column's rays lie in one plane through the origin: an actor whose
+  // bounding sphere is off that plane (or out of range) cannot be hit by any
+  // of them, and its per-ray test is skipped. The plane is checked, not
+  // assumed: rays out of it by up to `off` (rad) widen the margin; a fan that
+  // is no plane keeps every test.
+  uint8_t skip_few[kFew];
+  std::vector<uint8_t> skip_many;
+  uint8_t* skip = skip_few;
+  if (n_actors > kFew) {
+    skip_many.resize(n_actors);
+    skip = skip_many.data();
+  }
+  for (size_t k = 0; k < n_actors; ++k) skip[k] = 0;
+  if (n_actors > 0 && n >= 2) {
+    const Vec3 d0 = dirs[0].cast<double>(), d1 = dirs[n - 1].cast<double>();
+    Vec3 normal = d0.cross(d1);
+    const double len = normal.norm();
+    if (len > 1e-3) {
+      normal /= len;
+      double off = 0.0;
+      for (int i = 0; i < n; ++i) off = std::max(off, std::abs(normal.dot(dirs[i].cast<double>())));
+      off += 1e-6;  // the float directions' rounding
+      if (off < 0.01) {
+        for (size_t k = 0; k < n_actors; ++k) {
+          const ActorSpec& a = spec_.actors[k];
+          const Vec3 c = actors[k] + Vec3(0, 0, 0.5 * a.height);  // the cylinder's middle
+          const double R = std::hypot(a.radius, 0.5 * a.height) + 1e-3;
+          const double dist = (c - origin).norm();
+          skip[k] = dist - R > max_range || std::abs(normal.dot(c - origin)) > R + off * (dist + R) ? 1 : 0;
+        }
+      }
+    }
+  }
   const bool ground = spec_.has_ground && origin.z() > spec_.ground_z;
   const float gz = float(spec_.ground_z - origin.z());
   RTCIntersectContext ctx;
@@ -354,6 +387,7 @@ void World::raycast_fan(const Vec3& origin, const Vec3f* dirs, int n, float min_
         double s;
         Vec3 nn;
         for (size_t k = 0; k < n_actors; ++k) {
+          if (skip[k]) continue;
           const ActorSpec& a = spec_.actors[k];
           const double lim = std::isfinite(r) ? double(r) : double(max_range);
           if (detail::intersect_cylinder(origin, dd, actors[k], a.radius, a.height, min_range, lim, &s, &nn)) {

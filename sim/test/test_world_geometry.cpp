@@ -249,6 +249,43 @@ TEST(RayFan, PacketsAgreeWithSingleRays) {
   EXPECT_GT(hits, 10);
 }
 
+// A LiDAR column's fan lies in one plane: raycast_fan skips the actors whose
+// bounding sphere is off it. Columns all round a person, some grazing them,
+// must still see them exactly where single rays do.
+TEST(RayFan, ColumnFansSeeAnActorAsSingleRaysDo) {
+  WorldSpec s = empty_spec();
+  s.has_ground = true;
+  ActorSpec a;
+  a.waypoints = {{0.0, Vec3(0.4, 5, 0)}};
+  s.actors.push_back(a);
+  World w(s);
+  const Vec3 o(0.1, -0.2, 1.5);
+  const Eigen::Matrix3f tilt = Eigen::AngleAxisf(0.1f, Vec3f::UnitX()).toRotationMatrix();  // a pitched vehicle
+  int actor_hits = 0, grazing_columns = 0;
+  for (int c = 0; c < 2048; ++c) {
+    const float az = float(2 * M_PI * c / 2048);
+    std::vector<Vec3f> dirs;
+    for (int r = 0; r < 64; ++r) {
+      const float el = float(-M_PI / 4 + (M_PI / 2) * r / 63);
+      dirs.push_back(tilt * Vec3f(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
+    }
+    std::vector<float> ranges(dirs.size()), cosi(dirs.size());
+    w.raycast_fan(o, dirs.data(), int(dirs.size()), 0.3f, 50.f, 0.0, ranges.data(), cosi.data());
+    int hits_here = 0;
+    for (size_t i = 0; i < dirs.size(); ++i) {
+      const auto hit = w.raycast(o, dirs[i].cast<double>().normalized(), 50.0, 0.0, 0.3);
+      ASSERT_EQ(bool(hit), std::isfinite(ranges[i])) << "column " << c << " ray " << i;
+      if (!hit) continue;
+      ASSERT_NEAR(ranges[i], hit->range, 1e-3) << "column " << c << " ray " << i;
+      if (hit->range < 6.0 && dirs[i].z() > -0.2f) ++hits_here;  // on the person, not the ground
+    }
+    actor_hits += hits_here;
+    grazing_columns += hits_here > 0 && hits_here < 20 ? 1 : 0;
+  }
+  EXPECT_GT(actor_hits, 200);
+  EXPECT_GT(grazing_columns, 0);  // the person's edges were cast too
+}
+
 TEST(WallBoxes, OpeningsSplitTheWallAndBadOnesAreRejected) {
   WallSpec wall;
   wall.from = {0, 0};
