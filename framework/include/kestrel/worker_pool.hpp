@@ -120,4 +120,13 @@ class WorkerPool {
   bool stop_ = false;
 };
 
+/// pool->parallel_for(n, fn), or every item in order on this thread if there is no pool.
+inline void parallel_for(WorkerPool* pool, int n, const std::function<void(int item, int thread)>& fn) {
+  if (pool) {
+    pool->parallel_for(n, fn);
+  } else {
+    for (int i = 0; i < n; ++i) fn(i, 0);
+  }
+}
+
 }  // namespace kestrel

@@ -3,7 +3,6 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
-#include <functional>
 #include <memory>
 #include <utility>
 
@@ -147,15 +146,6 @@ struct SmoothnessCost {
   }
 };
 
-/// Runs fn(i) for i in [0, n), on the pool if there is one.
-void for_each_item(WorkerPool* pool, int n, const std::function<void(int)>& fn) {
-  if (pool) {
-    pool->parallel_for(n, [&](int i, int) { fn(i); });
-  } else {
-    for (int i = 0; i < n; ++i) fn(i);
-  }
-}
-
 }  // namespace
 
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
@@ -203,7 +193,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
       }
     };
     const UniformSpline& current = *spline;
-    for_each_item(pool, static_cast<int>(items.size()), [&](int i) {
+    parallel_for(pool, static_cast<int>(items.size()), [&](int i, int) {
       lin[static_cast<size_t>(i)] = linearise_segment(current, items[static_cast<size_t>(i)].first,
                                                       items[static_cast<size_t>(i)].second, map, cfg);
     });
@@ -270,7 +260,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
     Association a;
   };
   std::vector<Found> found(newest.surfels.size());
-  for_each_item(pool, segments, [&](int seg) {  // associations in parallel ...
+  parallel_for(pool, segments, [&](int seg, int) {  // associations in parallel ...
     const double tau = newest.segment_time[seg];
     const SplineSample<double> at = spline->sample(tau);
     const Eigen::Matrix3d R0 = at.q.toRotationMatrix();

@@ -104,11 +104,7 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
     build_segment(scan, order, start[s], start[s + 1], s, min_points, &scratch_[static_cast<size_t>(thread)],
                   &per_segment[static_cast<size_t>(s)]);
   };
-  if (pool) {
-    pool->parallel_for(segments, one);
-  } else {
-    for (int s = 0; s < segments; ++s) one(s, 0);
-  }
+  parallel_for(pool, segments, one);
   size_t total = 0;
   for (const auto& v : per_segment) total += v.size();
   std::vector<ScanSurfel> out;
@@ -219,13 +215,8 @@ void LocalSurfelMap::insert(const std::vector<const std::vector<Eigen::Vector3f>
     };
     const int blocks = static_cast<int>((pts.size() + kBlock - 1) / kBlock);
     auto part = [&](int p, int) { insert_part(&parts_[static_cast<size_t>(p)], located, signs[k]); };
-    if (pool) {
-      pool->parallel_for(blocks, locate);
-      pool->parallel_for(static_cast<int>(parts_.size()), part);
-    } else {
-      for (int b = 0; b < blocks; ++b) locate(b, 0);
-      for (int p = 0; p < static_cast<int>(parts_.size()); ++p) part(p, 0);
-    }
+    parallel_for(pool, blocks, locate);
+    parallel_for(pool, static_cast<int>(parts_.size()), part);
   }
 }
 
@@ -313,12 +304,7 @@ void LocalSurfelMap::add_keyframe(std::vector<Eigen::Vector3f> points_map, const
   } else {
     insert({&keyframes_.back(), &dropped}, {+1.0, -1.0}, pool);
   }
-  auto part = [&](int p, int) { finalize(&parts_[static_cast<size_t>(p)]); };
-  if (pool) {
-    pool->parallel_for(static_cast<int>(parts_.size()), part);
-  } else {
-    for (int p = 0; p < static_cast<int>(parts_.size()); ++p) part(p, 0);
-  }
+  parallel_for(pool, static_cast<int>(parts_.size()), [&](int p, int) { finalize(&parts_[static_cast<size_t>(p)]); });
 }
 
 int32_t LocalSurfelMap::nearest_id(int level, const Eigen::Vector3d& q) const {
