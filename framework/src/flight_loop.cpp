@@ -53,11 +53,15 @@ constexpr double kLandedTime = 1.0;     // s it must stay there, slow
 // results are charged their measured compute time.
 constexpr int kBackgroundNiceSimulated = 19;
 constexpr int kBackgroundNiceRealtime = 5;
-// With charge: measured a result is due after its compute time, which must
-// then not include waiting behind the loop: those runs keep the milder nice.
+// Whether results are due after their measured compute time (on the vehicle
+// always), not after the slot's fixed latency.
+bool charged_measured(const PipelineConfig& cfg, const RunOptions& opts) {
+  return cfg.timing.get_string("charge") == "measured" || opts.realtime;
+}
+// A measured compute time must not include waiting behind the loop: those
+// runs keep the milder nice.
 int background_nice(const PipelineConfig& cfg, const RunOptions& opts) {
-  const bool measured = cfg.timing.get_string("charge") == "measured" || opts.realtime;
-  return measured ? kBackgroundNiceRealtime : kBackgroundNiceSimulated;
+  return charged_measured(cfg, opts) ? kBackgroundNiceRealtime : kBackgroundNiceSimulated;
 }
 
 }  // namespace
@@ -73,7 +77,7 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
   plan_ticks_ = ticks_of(cfg.rates.planner, dt_);
   ctrl_ticks_ = ticks_of(cfg.rates.controller, dt_);
-  measured_ = cfg.timing.get_string("charge") == "measured" || opts.realtime;
+  measured_ = charged_measured(cfg, opts);
   initial_ = p.hardware->initial_pose();
   T_map_odom_ = initial_.iso();
   T_base_lidar_ = p.hardware->lidar_extrinsic();
@@ -242,7 +246,7 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
   // On the planning worker of a fixed-charge simulation (nice 19, behind the
   // odometry) the wall time says how long the plan waited for a core, not
   // what it cost: there the plan's time is its thread's CPU time.
-  const bool cpu_time = !measured_ && !opts_.realtime;
+  const bool cpu_time = !measured_;
   auto work = [this, pp, t, cpu_time]() mutable {
     pin_clock(&t);  // the planner reads the time it was asked at, also on its own thread
     const auto w0 = Clock::now();
