@@ -75,7 +75,9 @@ class DivergingOdometry final : public Forwarding<Odometry> {
     return e;
   }
   void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
-  bool deskewed_last_scan(std::vector<Vec3f>* points) const override { return inner_->deskewed_last_scan(points); }
+  bool deskewed_last_scan(const Scan& scan, std::vector<Vec3f>* points) const override {
+    return inner_->deskewed_last_scan(scan, points);
+  }
 
  private:
   double at_;
@@ -117,7 +119,9 @@ class ThrowingOdometry final : public Forwarding<Odometry> {
   ThrowingOdometry(std::shared_ptr<Odometry> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
   std::optional<OdometryEstimate> on_scan(const Scan& scan) override { th_.maybe_throw(); return inner_->on_scan(scan); }
   void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
-  bool deskewed_last_scan(std::vector<Vec3f>* points) const override { return inner_->deskewed_last_scan(points); }
+  bool deskewed_last_scan(const Scan& scan, std::vector<Vec3f>* points) const override {
+    return inner_->deskewed_last_scan(scan, points);
+  }
  private:
   Thrower th_;
 };

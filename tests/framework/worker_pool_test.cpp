@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <future>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -58,6 +59,43 @@ TEST(WorkerPool, UsesItsHelperThreadsAndTheCaller) {
   });
   EXPECT_EQ(thread_slots, (std::set<int>{0, 1, 2}));
   EXPECT_TRUE(ran_on.count(std::this_thread::get_id()));  // the caller works too
+}
+
+// Two jobs on one pool would share its item counter and mix their items:
+// the second caller gets a clear error instead (a missing wait for an
+// asynchronous job is the usual cause).
+TEST(WorkerPool, RefusesASecondJobWhileOneRuns) {
+  for (int threads : {1, 2}) {
+    WorkerPool pool(threads);
+    std::promise<void> inside, release;
+    std::shared_future<void> released = release.get_future().share();
+    std::thread first([&] {
+      pool.parallel_for(2, [&](int i, int) {
+        if (i == 0) {
+          inside.set_value();
+          released.wait();
+        }
+      });
+    });
+    inside.get_future().wait();  // the first job holds the pool now
+    EXPECT_THROW(pool.parallel_for(2, [](int, int) {}), std::logic_error) << threads << " threads";
+    EXPECT_THROW(pool.parallel_for(1, [](int, int) {}), std::logic_error) << threads << " threads";
+    release.set_value();
+    first.join();
+    std::atomic<int> ran{0};
+    pool.parallel_for(3, [&](int, int) { ran.fetch_add(1); });  // free again once the first job returned
+    EXPECT_EQ(ran.load(), 3);
+  }
+  WorkerPool pool(2);  // from inside an item too
+  std::atomic<int> refused{0};
+  pool.parallel_for(2, [&](int, int) {
+    try {
+      pool.parallel_for(2, [](int, int) {});
+    } catch (const std::logic_error&) {
+      refused.fetch_add(1);
+    }
+  });
+  EXPECT_EQ(refused.load(), 2);
 }
 
 TEST(WorkerPool, OneThreadRunsInlineInOrder) {

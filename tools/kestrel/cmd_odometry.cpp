@@ -116,7 +116,7 @@ int cmd_odometry(const Args& in) {
              << (est && est->degenerate ? 1 : 0) << '\n';
     if (deskewed) {
       std::vector<Vec3f> points;
-      if (!odo->deskewed_last_scan(&points))
+      if (!odo->deskewed_last_scan(scan, &points))
         throw std::runtime_error("odometry plugin '" + plugin +
                                  "' cannot give its deskewed scan (Odometry::deskewed_last_scan), so "
                                  "--deskewed-out is not available with it");

@@ -18,6 +18,7 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -41,10 +42,18 @@ class WorkerPool {
   int threads() const { return threads_; }
 
   /// Calls fn(item, thread) for every item in [0, n), thread in [0, threads())
-  /// (for per-thread scratch), and returns when all have run. Not reentrant.
-  /// If items throw, the first exception is rethrown here after all finished.
+  /// (for per-thread scratch), and returns when all have run. If items
+  /// throw, the first exception is rethrown here after all finished.
+  /// One job at a time: a call while another runs (from another thread, or
+  /// from inside an item) throws std::logic_error instead of mixing the two.
   void parallel_for(int n, const std::function<void(int item, int thread)>& fn) {
     if (n <= 0) return;
+    if (busy_.exchange(true))
+      throw std::logic_error("WorkerPool::parallel_for: called while another job runs on the pool (one job at a time)");
+    struct Idle {
+      std::atomic<bool>& busy;
+      ~Idle() { busy.store(false); }
+    } idle{busy_};
     if (threads_ == 1 || n == 1) {
       for (int i = 0; i < n; ++i) fn(i, 0);
       return;
@@ -118,6 +127,7 @@ class WorkerPool {
   unsigned long generation_ = 0;
   std::exception_ptr error_;
   bool stop_ = false;
+  std::atomic<bool> busy_{false};  ///< a job is running (the misuse check)
 };
 
 /// pool->parallel_for(n, fn), or every item in order on this thread if there is no pool.

@@ -58,7 +58,8 @@ class GicpPlugin : public kestrel::Odometry {
 
   void on_imu(const kestrel::ImuSample& imu) override { core_->add_imu(imu); }
 
-  bool deskewed_last_scan(std::vector<kestrel::Vec3f>* points) const override {
+  bool deskewed_last_scan(const kestrel::Scan& /*scan: GICP deskews every sweep as it registers it*/,
+                          std::vector<kestrel::Vec3f>* points) const override {
     if (!core_ || !points) return false;
     *points = core_->deskewed_last_scan();
     return true;

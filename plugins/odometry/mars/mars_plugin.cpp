@@ -92,9 +92,9 @@ class MarsPlugin : public kestrel::Odometry {
 
   void on_imu(const kestrel::ImuSample& imu) override { core_->add_imu(imu); }
 
-  bool deskewed_last_scan(std::vector<kestrel::Vec3f>* points) const override {
+  bool deskewed_last_scan(const kestrel::Scan& scan, std::vector<kestrel::Vec3f>* points) const override {
     if (!core_ || !points) return false;
-    *points = core_->deskewed_last_scan();
+    *points = core_->deskewed_last_scan(scan);
     return true;
   }
 

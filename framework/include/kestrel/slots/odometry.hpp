@@ -18,8 +18,10 @@ class KESTREL_API Odometry : public Plugin {
   /// IMU samples, for plugins that use them (initial gravity, motion prior).
   virtual void on_imu(const ImuSample& /*imu*/) {}
   /// Optional: the last scan's points moved to its end time, in base_link.
+  /// `scan` is the one last given to on_scan(), again: a plugin may keep
+  /// only the sweep's poses and deskew on request (in flight no one asks).
   /// Default: not supported (returns false).
-  virtual bool deskewed_last_scan(std::vector<Vec3f>* /*points*/) const { return false; }
+  virtual bool deskewed_last_scan(const Scan& /*scan*/, std::vector<Vec3f>* /*points*/) const { return false; }
 };
 
 }  // namespace kestrel

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "degeneracy.hpp"
@@ -53,8 +54,8 @@ std::vector<TiltObservation> MarsOdometry::tilt_during(const Scan& scan) const {
 }
 
 OdometryEstimate MarsOdometry::process(const Scan& scan) {
-  odom::check_scan(scan, last_stamp_);
-  finish_map_update();  // the surfel builder and the registration share the pool with it
+  finish_map_update();  // the checks, the surfel builder and the registration share the pool with it
+  odom::check_scan(scan, last_stamp_, &pool_);
   last_stamp_ = scan.stamp;
 
   WindowScan ws;
@@ -81,7 +82,8 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
     spline_.extend_to(scan.end_time());
     window_.push_back(std::move(ws));
     last_keyframe_ = T0;
-    deskew_and_maybe_keyframe(scan, T0);
+    tabulate_sweep(scan, T0);
+    maybe_keyframe(scan, T0);
     T_start_map_ = T_map_base.inverse();
     est.pose = Pose();  // identity: the estimate is relative to the start
     est.note = "first scan: map frame initialised";
@@ -103,7 +105,8 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
   est.pose = Pose::from_iso(T_start_map_ * T_map_lidar * T_base_lidar_.inverse());
   fill_covariance(last_reg_.information, T_map_lidar, &est);
-  deskew_and_maybe_keyframe(scan, T_map_lidar);
+  tabulate_sweep(scan, T_map_lidar);
+  maybe_keyframe(scan, T_map_lidar);
   return est;
 }
 
@@ -126,51 +129,52 @@ void MarsOdometry::fill_covariance(const Mat6& info, const Iso3& T_map_lidar, Od
   est->covariance = Rs * J * cov_lidar * J.transpose() * Rs.transpose();
 }
 
-void MarsOdometry::deskew_and_maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end) {
-  // Poses on a fine time table (not per point: 1024 samples per sweep place a
-  // point within 0.1 ms of its time at any realistic rate).
-  constexpr int kTable = 1024;
-  std::vector<Iso3, Eigen::aligned_allocator<Iso3>> table(kTable);
-  const double tmax = 1.5 * scan.period;
-  // Blocks of table entries, then of points, are independent: the pool's threads share them.
-  constexpr int kTableBlock = 64;
+void MarsOdometry::tabulate_sweep(const Scan& scan, const Iso3& T_map_lidar_end) {
+  // Poses on a fine time table, not per point. Blocks of entries are
+  // independent: the pool's threads share them.
+  constexpr int kTable = SweepPoses::kTable, kTableBlock = 64;
+  sweep_.stamp = scan.stamp;
+  sweep_.points = scan.points.size();
+  sweep_.tmax = 1.5 * scan.period;
+  sweep_.poses.resize(kTable);
   pool_.parallel_for(kTable / kTableBlock, [&](int b, int) {
     for (int k = b * kTableBlock; k < (b + 1) * kTableBlock; ++k)
-      table[static_cast<size_t>(k)] = to_iso(spline_.sample(scan.stamp + tmax * (k + 0.5) / kTable));
+      sweep_.poses[static_cast<size_t>(k)] = to_iso(spline_.sample(scan.stamp + sweep_.tmax * (k + 0.5) / kTable));
   });
-  const Iso3 T_end_inv = T_map_lidar_end.inverse();
-  const Iso3 T_base_end = T_base_lidar_ * T_end_inv;
+  sweep_.T_base_end = T_base_lidar_ * T_map_lidar_end.inverse();
+}
 
+void MarsOdometry::maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end) {
   const double moved = (T_map_lidar_end.translation() - last_keyframe_.translation()).norm();
   const double turned = Eigen::AngleAxisd(last_keyframe_.rotation().transpose() * T_map_lidar_end.rotation()).angle();
   const bool keyframe = keyframes_added_ == 0 || moved > cfg_.keyframe_distance || turned > cfg_.keyframe_angle;
-
-  deskewed_.resize(scan.points.size());
-  std::vector<Eigen::Vector3f> in_map;
-  if (keyframe) in_map.resize(scan.points.size());
+  if (!keyframe) return;
+  // The keyframe's points in the map frame, each at its own time (blocks of points on the pool).
+  std::vector<Eigen::Vector3f> in_map(scan.points.size());
   constexpr size_t kPointBlock = 8192;
   const size_t n = scan.points.size();
   pool_.parallel_for(static_cast<int>((n + kPointBlock - 1) / kPointBlock), [&](int b, int) {
-    for (size_t i = static_cast<size_t>(b) * kPointBlock; i < std::min(n, static_cast<size_t>(b + 1) * kPointBlock); ++i) {
-      const LidarPoint& lp = scan.points[i];
-      const int k = std::min(kTable - 1, static_cast<int>(lp.time / tmax * kTable));
-      const Eigen::Vector3d pm = table[static_cast<size_t>(k)] * Eigen::Vector3d(lp.x, lp.y, lp.z);
-      deskewed_[i] = (T_base_end * pm).cast<float>();
-      if (keyframe) in_map[i] = pm.cast<float>();
-    }
+    for (size_t i = static_cast<size_t>(b) * kPointBlock; i < std::min(n, static_cast<size_t>(b + 1) * kPointBlock); ++i)
+      in_map[i] = sweep_.in_map(scan.points[i]).cast<float>();
   });
-  if (keyframe) {
-    // Inserting (and recentring) takes longer than registering a sweep; on
-    // its own thread it overlaps the loop's use of this estimate instead of
-    // delaying it. The next process() waits for it, so every registration
-    // sees the same map as if it had run inline.
-    const Eigen::Vector3d at = T_map_lidar_end.translation();
-    map_update_ = std::async(std::launch::async, [this, pts = std::move(in_map), at]() mutable {
-      map_.add_keyframe(std::move(pts), at, &pool_);
-    });
-    last_keyframe_ = T_map_lidar_end;
-    ++keyframes_added_;
-  }
+  // Inserting (and recentring) takes longer than registering a sweep; on
+  // its own thread it overlaps the loop's use of this estimate instead of
+  // delaying it. The next process() waits for it, so every registration
+  // sees the same map as if it had run inline.
+  const Eigen::Vector3d at = T_map_lidar_end.translation();
+  map_update_ = std::async(std::launch::async, [this, pts = std::move(in_map), at]() mutable {
+    map_.add_keyframe(std::move(pts), at, &pool_);
+  });
+  last_keyframe_ = T_map_lidar_end;
+  ++keyframes_added_;
+}
+
+std::vector<Vec3f> MarsOdometry::deskewed_last_scan(const Scan& scan) const {
+  if (sweep_.poses.empty() || scan.stamp != sweep_.stamp || scan.points.size() != sweep_.points)
+    throw std::invalid_argument("mars odometry: deskewed_last_scan() needs the scan last given to process()");
+  std::vector<Vec3f> out(scan.points.size());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = (sweep_.T_base_end * sweep_.in_map(scan.points[i])).cast<float>();
+  return out;
 }
 
 void MarsOdometry::finish_map_update() const {

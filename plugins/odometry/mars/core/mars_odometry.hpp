@@ -5,6 +5,7 @@
 // the sensor trajectory inside the window is a continuous-time B-spline so
 // every point is placed at its own time (no separate deskewing step).
 // Plain class: no plugins, clock or YAML.
+#include <algorithm>
 #include <deque>
 #include <future>
 #include <optional>
@@ -34,8 +35,11 @@ class MarsOdometry {
   /// Throws std::invalid_argument for bad input (see odom::check_scan).
   OdometryEstimate process(const Scan& scan);
 
-  /// The last scan's points moved to its end time, in base_link.
-  const std::vector<Vec3f>& deskewed_last_scan() const { return deskewed_; }
+  /// The last scan's points moved to its end time, in base_link. `scan` is
+  /// the one last given to process(): only its sensor poses are kept, since
+  /// in flight no one asks and a pass over every point per sweep is saved.
+  /// Throws std::invalid_argument for any other scan.
+  std::vector<Vec3f> deskewed_last_scan(const Scan& scan) const;
   /// The spline (sensor = LiDAR frame in map).
   const UniformSpline& spline() const { return spline_; }
   /// The local map, once the last keyframe is in it.
@@ -47,7 +51,22 @@ class MarsOdometry {
   int keyframes_added() const { return keyframes_added_; }
 
  private:
-  void deskew_and_maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end);
+  /// The sensor poses over the sweep just registered, on a fine time table.
+  struct SweepPoses {
+    static constexpr int kTable = 1024;  ///< 1024 samples place a point within 0.1 ms of its time
+    double stamp = 0.0;
+    size_t points = 0;
+    double tmax = 0.0;  ///< the table spans [stamp, stamp + tmax]
+    std::vector<Iso3, Eigen::aligned_allocator<Iso3>> poses;
+    Iso3 T_base_end = Iso3::Identity();  ///< map -> base_link at the sweep's end
+    /// A point of the sweep in the map frame, at its own time.
+    Eigen::Vector3d in_map(const LidarPoint& lp) const {
+      const int k = std::min(kTable - 1, static_cast<int>(lp.time / tmax * kTable));
+      return poses[static_cast<size_t>(k)] * Eigen::Vector3d(lp.x, lp.y, lp.z);
+    }
+  };
+  void tabulate_sweep(const Scan& scan, const Iso3& T_map_lidar_end);
+  void maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end);
   std::vector<TiltObservation> tilt_during(const Scan& scan) const;
   void fill_covariance(const Mat6& info, const Iso3& T_map_lidar_end, OdometryEstimate* est) const;
   /// Waits for the keyframe insertion under way (rethrows what it threw).
@@ -65,7 +84,7 @@ class MarsOdometry {
   bool gravity_aligned_ = false;   ///< the map frame was levelled by the IMU (tilt priors apply)
   Iso3 last_keyframe_ = Iso3::Identity();
   Iso3 T_start_map_ = Iso3::Identity();  ///< inverse of the first base pose in the internal map
-  std::vector<Vec3f> deskewed_;
+  SweepPoses sweep_;
   RegistrationResult last_reg_;
   int keyframes_added_ = 0;
   /// A keyframe goes into the map after process() has returned its estimate,

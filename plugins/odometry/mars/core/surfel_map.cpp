@@ -77,16 +77,32 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
   // The points by time segment: a stable counting sort, unless they already
   // come in segment order (a spinning head's sweep does), when each segment
   // is a run of the scan itself and no copy of the order is needed.
+  // Blocks of points on the pool, each counting its own segments.
   const size_t n = scan.points.size();
   seg_of_.resize(n);
+  constexpr size_t kBlock = 16384;
+  const int blocks = static_cast<int>((n + kBlock - 1) / kBlock);
+  std::vector<int> block_count(static_cast<size_t>(blocks) * segments, 0);
+  std::vector<char> block_in_order(static_cast<size_t>(blocks), 1);
+  parallel_for(pool, blocks, [&](int b, int) {
+    int* count = &block_count[static_cast<size_t>(b) * segments];
+    const size_t begin = static_cast<size_t>(b) * kBlock, end = std::min(n, begin + kBlock);
+    bool in_order = true;
+    for (size_t k = begin; k < end; ++k) {
+      int s = static_cast<int>(std::floor(scan.points[k].time / period * segments));
+      s = std::min(std::max(s, 0), segments - 1);
+      seg_of_[k] = s;
+      in_order = in_order && (k == begin || s >= seg_of_[k - 1]);
+      ++count[s];
+    }
+    block_in_order[static_cast<size_t>(b)] = in_order;
+  });
   std::vector<int> start(static_cast<size_t>(segments) + 1, 0);
   bool in_order = true;
-  for (size_t k = 0; k < n; ++k) {
-    int s = static_cast<int>(std::floor(scan.points[k].time / period * segments));
-    s = std::min(std::max(s, 0), segments - 1);
-    seg_of_[k] = s;
-    in_order = in_order && (k == 0 || s >= seg_of_[k - 1]);
-    ++start[static_cast<size_t>(s) + 1];
+  for (int b = 0; b < blocks; ++b) {
+    const size_t begin = static_cast<size_t>(b) * kBlock;
+    in_order = in_order && block_in_order[static_cast<size_t>(b)] && (b == 0 || seg_of_[begin] >= seg_of_[begin - 1]);
+    for (int s = 0; s < segments; ++s) start[s + 1] += block_count[static_cast<size_t>(b) * segments + s];
   }
   for (int s = 0; s < segments; ++s) start[s + 1] += start[s];
   const int* order = nullptr;  // null: the identity

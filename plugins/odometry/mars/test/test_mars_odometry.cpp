@@ -69,7 +69,9 @@ TEST(MarsOdometry, DeskewedWallIsFlat) {
   const Scan last = rec.scan(29);
   double sq_deskewed = 0, sq_raw = 0;
   int n = 0;
-  const auto& desk = odo.deskewed_last_scan();
+  const std::vector<Vec3f> desk = odo.deskewed_last_scan(last);
+  // Only the last sweep's poses are kept: another sweep is an error, not a wrong answer.
+  EXPECT_THROW(odo.deskewed_last_scan(rec.scan(28)), std::invalid_argument);
   ASSERT_EQ(desk.size(), last.points.size());
   for (size_t i = 0; i < desk.size(); ++i) {
     const Vec3 w = T_end * desk[i].cast<double>();
@@ -279,7 +281,7 @@ TEST(MarsOdometry, EstimatesDoNotDependOnTheNumberOfWorkers) {
     cfg.workers = workers;
     MarsOdometry odo(cfg, f.T_base_lidar);
     runs.push_back(fly(&odo, &rec, 90).estimates);
-    deskewed.push_back(odo.deskewed_last_scan());
+    deskewed.push_back(odo.deskewed_last_scan(rec.scan(89)));
     EXPECT_GE(odo.local_map().rebuilds(), 2) << "the flight should recentre the map at least once after the start";
     EXPECT_GT(odo.keyframes_added(), 10);
   }

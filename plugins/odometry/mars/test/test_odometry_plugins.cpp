@@ -51,13 +51,14 @@ TEST_P(OdometryPlugins, TracksWithDefaultsAndRejectsBadScans) {
   const synth::BoxWorld world = synth::box_room();
   synth::Recorder rec{&world, {}, synth::line(Vec3(0, 0, 1.5), Vec3(1, 0, 0), 0.5, 0.2)};
   std::optional<OdometryEstimate> last;
-  for (int k = 0; k < 8; ++k) last = odo->on_scan(rec.scan(k));
+  Scan sweep;
+  for (int k = 0; k < 8; ++k) last = odo->on_scan(sweep = rec.scan(k));
   ASSERT_TRUE(last.has_value());
   const Vec3 flown = rec.flight.base(0.8).translation() - rec.flight.base(0.1).translation();
   EXPECT_LT((last->pose.position - flown).norm(), 0.05);
   std::vector<Vec3f> desk;
-  EXPECT_TRUE(odo->deskewed_last_scan(&desk));
-  EXPECT_FALSE(desk.empty());
+  EXPECT_TRUE(odo->deskewed_last_scan(sweep, &desk));
+  EXPECT_EQ(desk.size(), sweep.points.size());
   Scan bad = rec.scan(8);
   bad.points[0].z = NAN;
   EXPECT_THROW(odo->on_scan(bad), std::invalid_argument);

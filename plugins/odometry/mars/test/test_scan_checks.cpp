@@ -68,3 +68,40 @@ TEST(ScanChecks, RejectsNonPositivePeriod) {
   s.period = 0.0;
   expect_message(s, std::nullopt, "period");
 }
+
+// A sweep checked in blocks on a pool names the same point as one thread
+// does: the first bad one, wherever the blocks' threads find theirs.
+TEST(ScanChecks, PooledCheckNamesTheFirstBadPoint) {
+  Scan s;
+  s.stamp = 1.0;
+  for (int i = 0; i < 100000; ++i) {
+    LidarPoint p;
+    p.x = 1.0f;
+    p.time = 0.05f;
+    s.points.push_back(p);
+  }
+  s.points[90000].z = std::nanf("");
+  s.points[70001].time = 0.2f;
+  s.points[70002].x = INFINITY;
+  kestrel::WorkerPool pool(3);
+  for (kestrel::WorkerPool* p : {static_cast<kestrel::WorkerPool*>(nullptr), &pool}) {
+    try {
+      check_scan(s, std::nullopt, p);
+      FAIL() << "expected std::invalid_argument";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("point 70001 has time 0.2"), std::string::npos) << e.what();
+    }
+  }
+  s.points[70001].time = 0.05f;
+  s.points[70002].x = 1.0f;
+  for (int run = 0; run < 20; ++run) {  // whichever thread finishes first
+    try {
+      check_scan(s, std::nullopt, &pool);
+      FAIL() << "expected std::invalid_argument";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("point 90000 has a NaN"), std::string::npos) << e.what();
+    }
+  }
+  s.points[90000].z = 0.0f;
+  EXPECT_NO_THROW(check_scan(s, 0.5, &pool));
+}
