@@ -6,6 +6,7 @@ find_path(ZSTD_INCLUDE_DIR zstd.h REQUIRED)
 find_library(ZSTD_LIBRARY zstd REQUIRED)
 find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)
+find_package(ZLIB REQUIRED)  # its CRC-32 for MCAP records
 
 add_library(kestrel_telemetry STATIC
   src/channels.cpp
@@ -20,7 +21,7 @@ add_library(kestrel_telemetry STATIC
 target_include_directories(kestrel_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(kestrel_telemetry SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${Boost_INCLUDE_DIRS}
   ${ZSTD_INCLUDE_DIR} ${LZ4_INCLUDE_DIR})
-target_link_libraries(kestrel_telemetry PUBLIC Kestrel::framework PRIVATE ${ZSTD_LIBRARY} ${LZ4_LIBRARY} Threads::Threads)
+target_link_libraries(kestrel_telemetry PUBLIC Kestrel::framework PRIVATE ${ZSTD_LIBRARY} ${LZ4_LIBRARY} ZLIB::ZLIB Threads::Threads)
 kestrel_warnings(kestrel_telemetry)
 
 if(KESTREL_BUILD_TESTS)

@@ -8,7 +8,7 @@ packages=(
   libpcl-dev liboctomap-dev libompl-dev libceres-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml
-  libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev
+  libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev zlib1g-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "kestrel/telemetry/channels.hpp"
@@ -24,6 +25,20 @@ Quat yaw_quat(double yaw) { return Quat(Eigen::AngleAxisd(std::isfinite(yaw) ? y
 J field(const char* name, int offset) { return {{"name", name}, {"offset", offset}, {"type", 7}}; }  // FLOAT32
 
 std::string dump(const J& j) { return j.dump(-1, ' ', false, J::error_handler_t::replace); }
+
+// dump(m) with m["data"] = payload, a base64 string of up to a megabyte: its
+// characters never need escaping, so it is put in the text as it is instead
+// of passing through the serializer's escaping character by character. The
+// bytes are the same as dump's.
+std::string dump_with_data(J m, const std::string& payload) {
+  static const std::string kMark = "kestrel:payload";
+  m["data"] = kMark;
+  std::string text = dump(m);
+  const size_t at = text.find("\"" + kMark + "\"");
+  if (at == std::string::npos) throw std::logic_error("flight encoder: payload mark missing from the message");
+  text.replace(at + 1, kMark.size(), payload);
+  return text;
+}
 
 // A scene entity with every array present: some viewers index them unchecked.
 J entity(double t, const std::string& id) {
@@ -113,9 +128,8 @@ void FlightEncoder::on_scan(double t, const ScanPtr& scan) {
          {"frame_id", "lidar"},
          {"pose", identity_pose()},
          {"point_stride", 16},
-         {"fields", {field("x", 0), field("y", 4), field("z", 8), field("intensity", 12)}},
-         {"data", base64(buf.data(), buf.size() * sizeof(float))}};
-  sink_.publish(topic::kScan, to_ns(t), dump(m));
+         {"fields", {field("x", 0), field("y", 4), field("z", 8), field("intensity", 12)}}};
+  sink_.publish(topic::kScan, to_ns(t), dump_with_data(std::move(m), base64(buf.data(), buf.size() * sizeof(float))));
 }
 
 void FlightEncoder::on_map(double t, const ObstacleMapPtr& map) {
@@ -126,10 +140,9 @@ void FlightEncoder::on_map(double t, const ObstacleMapPtr& map) {
          {"frame_id", "map"},
          {"pose", identity_pose()},
          {"point_stride", 12},
-         {"fields", {field("x", 0), field("y", 4), field("z", 8)}},
-         {"data", base64(c.data(), c.size() * sizeof(Vec3f))}};
+         {"fields", {field("x", 0), field("y", 4), field("z", 8)}}};
   static_assert(sizeof(Vec3f) == 12, "voxel centres are packed x, y, z floats");
-  sink_.publish(topic::kObstacles, to_ns(t), dump(m));
+  sink_.publish(topic::kObstacles, to_ns(t), dump_with_data(std::move(m), base64(c.data(), c.size() * sizeof(Vec3f))));
 }
 
 void FlightEncoder::on_plan(double t, const std::vector<Vec3>& path) {
