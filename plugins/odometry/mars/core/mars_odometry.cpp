@@ -82,7 +82,7 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
     spline_.extend_to(scan.end_time());
     window_.push_back(std::move(ws));
     last_keyframe_ = T0;
-    tabulate_sweep(scan, T0);
+    keep_sweep(scan, T0);
     maybe_keyframe(scan, T0);
     T_start_map_ = T_map_base.inverse();
     est.pose = Pose();  // identity: the estimate is relative to the start
@@ -105,7 +105,7 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
   est.pose = Pose::from_iso(T_start_map_ * T_map_lidar * T_base_lidar_.inverse());
   fill_covariance(last_reg_.information, T_map_lidar, &est);
-  tabulate_sweep(scan, T_map_lidar);
+  keep_sweep(scan, T_map_lidar);
   maybe_keyframe(scan, T_map_lidar);
   return est;
 }
@@ -129,19 +129,21 @@ void MarsOdometry::fill_covariance(const Mat6& info, const Iso3& T_map_lidar, Od
   est->covariance = Rs * J * cov_lidar * J.transpose() * Rs.transpose();
 }
 
-void MarsOdometry::tabulate_sweep(const Scan& scan, const Iso3& T_map_lidar_end) {
-  // Poses on a fine time table, not per point. Blocks of entries are
-  // independent: the pool's threads share them.
-  constexpr int kTable = SweepPoses::kTable, kTableBlock = 64;
+void MarsOdometry::keep_sweep(const Scan& scan, const Iso3& T_map_lidar_end) {
+  sweep_.spline = spline_;  // a few control points
   sweep_.stamp = scan.stamp;
   sweep_.points = scan.points.size();
   sweep_.tmax = 1.5 * scan.period;
-  sweep_.poses.resize(kTable);
-  pool_.parallel_for(kTable / kTableBlock, [&](int b, int) {
-    for (int k = b * kTableBlock; k < (b + 1) * kTableBlock; ++k)
-      sweep_.poses[static_cast<size_t>(k)] = to_iso(spline_.sample(scan.stamp + sweep_.tmax * (k + 0.5) / kTable));
-  });
   sweep_.T_base_end = T_base_lidar_ * T_map_lidar_end.inverse();
+}
+
+MarsOdometry::PoseTable::PoseTable(const Sweep& sweep, WorkerPool* pool) : tmax(sweep.tmax), poses(kSize) {
+  // Blocks of entries are independent: the pool's threads share them.
+  constexpr int kBlock = 64;
+  parallel_for(pool, kSize / kBlock, [&](int b, int) {
+    for (int k = b * kBlock; k < (b + 1) * kBlock; ++k)
+      poses[static_cast<size_t>(k)] = to_iso(sweep.spline.sample(sweep.stamp + tmax * (k + 0.5) / kSize));
+  });
 }
 
 void MarsOdometry::maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end) {
@@ -150,12 +152,13 @@ void MarsOdometry::maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end)
   const bool keyframe = keyframes_added_ == 0 || moved > cfg_.keyframe_distance || turned > cfg_.keyframe_angle;
   if (!keyframe) return;
   // The keyframe's points in the map frame, each at its own time (blocks of points on the pool).
+  const PoseTable table(sweep_, &pool_);
   std::vector<Eigen::Vector3f> in_map(scan.points.size());
   constexpr size_t kPointBlock = 8192;
   const size_t n = scan.points.size();
   pool_.parallel_for(static_cast<int>((n + kPointBlock - 1) / kPointBlock), [&](int b, int) {
     for (size_t i = static_cast<size_t>(b) * kPointBlock; i < std::min(n, static_cast<size_t>(b + 1) * kPointBlock); ++i)
-      in_map[i] = sweep_.in_map(scan.points[i]).cast<float>();
+      in_map[i] = table.in_map(scan.points[i]).cast<float>();
   });
   // Inserting (and recentring) takes longer than registering a sweep; on
   // its own thread it overlaps the loop's use of this estimate instead of
@@ -170,10 +173,11 @@ void MarsOdometry::maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end)
 }
 
 std::vector<Vec3f> MarsOdometry::deskewed_last_scan(const Scan& scan) const {
-  if (sweep_.poses.empty() || scan.stamp != sweep_.stamp || scan.points.size() != sweep_.points)
+  if (sweep_.points == 0 || scan.stamp != sweep_.stamp || scan.points.size() != sweep_.points)
     throw std::invalid_argument("mars odometry: deskewed_last_scan() needs the scan last given to process()");
+  const PoseTable table(sweep_, nullptr);
   std::vector<Vec3f> out(scan.points.size());
-  for (size_t i = 0; i < out.size(); ++i) out[i] = (sweep_.T_base_end * sweep_.in_map(scan.points[i])).cast<float>();
+  for (size_t i = 0; i < out.size(); ++i) out[i] = (sweep_.T_base_end * table.in_map(scan.points[i])).cast<float>();
   return out;
 }
 

@@ -51,21 +51,29 @@ class MarsOdometry {
   int keyframes_added() const { return keyframes_added_; }
 
  private:
-  /// The sensor poses over the sweep just registered, on a fine time table.
-  struct SweepPoses {
-    static constexpr int kTable = 1024;  ///< 1024 samples place a point within 0.1 ms of its time
+  /// The sweep just registered: the spline as it placed the sweep (later
+  /// rounds move it), from which its sensor poses are tabulated when needed.
+  struct Sweep {
+    UniformSpline spline;
     double stamp = 0.0;
     size_t points = 0;
-    double tmax = 0.0;  ///< the table spans [stamp, stamp + tmax]
-    std::vector<Iso3, Eigen::aligned_allocator<Iso3>> poses;
+    double tmax = 0.0;                   ///< the table spans [stamp, stamp + tmax]
     Iso3 T_base_end = Iso3::Identity();  ///< map -> base_link at the sweep's end
+  };
+  /// The sweep's sensor poses on a fine time table: 1024 samples place a
+  /// point within 0.1 ms of its time at any realistic rate.
+  struct PoseTable {
+    static constexpr int kSize = 1024;
+    double tmax = 0.0;
+    std::vector<Iso3, Eigen::aligned_allocator<Iso3>> poses;
+    PoseTable(const Sweep& sweep, WorkerPool* pool);
     /// A point of the sweep in the map frame, at its own time.
     Eigen::Vector3d in_map(const LidarPoint& lp) const {
-      const int k = std::min(kTable - 1, static_cast<int>(lp.time / tmax * kTable));
+      const int k = std::min(kSize - 1, static_cast<int>(lp.time / tmax * kSize));
       return poses[static_cast<size_t>(k)] * Eigen::Vector3d(lp.x, lp.y, lp.z);
     }
   };
-  void tabulate_sweep(const Scan& scan, const Iso3& T_map_lidar_end);
+  void keep_sweep(const Scan& scan, const Iso3& T_map_lidar_end);
   void maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end);
   std::vector<TiltObservation> tilt_during(const Scan& scan) const;
   void fill_covariance(const Mat6& info, const Iso3& T_map_lidar_end, OdometryEstimate* est) const;
@@ -84,7 +92,7 @@ class MarsOdometry {
   bool gravity_aligned_ = false;   ///< the map frame was levelled by the IMU (tilt priors apply)
   Iso3 last_keyframe_ = Iso3::Identity();
   Iso3 T_start_map_ = Iso3::Identity();  ///< inverse of the first base pose in the internal map
-  SweepPoses sweep_;
+  Sweep sweep_;
   RegistrationResult last_reg_;
   int keyframes_added_ = 0;
   /// A keyframe goes into the map after process() has returned its estimate,
