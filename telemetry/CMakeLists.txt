@@ -25,7 +25,8 @@ target_link_libraries(kestrel_telemetry PUBLIC Kestrel::framework PRIVATE ${ZSTD
 kestrel_warnings(kestrel_telemetry)
 
 if(KESTREL_BUILD_TESTS)
-  kestrel_add_gtest(telemetry_test SOURCES test/operator_input_test.cpp test/base64_crc_test.cpp LIBS kestrel_telemetry)
+  kestrel_add_gtest(telemetry_test SOURCES test/operator_input_test.cpp test/base64_crc_test.cpp test/encoder_test.cpp
+    LIBS kestrel_telemetry)
 endif()
 
 # The console and the MCAP log, tested with Foxglove's own JavaScript clients

@@ -16,7 +16,8 @@ RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry
   std::unique_ptr<Recorder> rec;
   if (!opts.out_dir.empty() && cfg.recorder.get_bool("enabled"))
     rec = std::make_unique<Recorder>(opts.out_dir, cfg.recorder.get_double("flush_period"),
-                                     static_cast<int>(cfg.recorder.get_int("scan_decimation")));
+                                     static_cast<int>(cfg.recorder.get_int("scan_decimation")),
+                                     background_nice(cfg, opts));
   // The one clock every module reads: simulated seconds, advanced by the loop
   // (a call running on a slot's worker thread reads the time it was made at).
   auto clock_value = std::make_shared<double>(0.0);

@@ -50,11 +50,13 @@ constexpr double kLandedTime = 1.0;     // s it must stay there, slow
 // less often than it would wait for odometry slowed by it: indoor_gate 5.5x
 // real time against 5.1x at nice 5, A/B in one sitting). On the wall clock the
 // map must keep up on its own, so it only yields (nice 5); so it does where
-// results are charged their measured compute time.
+// results are charged their measured compute time. The recorders' writers
+// take the same nice (executive.cpp, run_telemetry.cpp).
 constexpr int kBackgroundNiceSimulated = 19;
 constexpr int kBackgroundNiceRealtime = 5;
-// Whether results are due after their measured compute time (on the vehicle
-// always), not after the slot's fixed latency.
+
+}  // namespace
+
 bool charged_measured(const PipelineConfig& cfg, const RunOptions& opts) {
   return cfg.timing.get_string("charge") == "measured" || opts.realtime;
 }
@@ -63,8 +65,6 @@ bool charged_measured(const PipelineConfig& cfg, const RunOptions& opts) {
 int background_nice(const PipelineConfig& cfg, const RunOptions& opts) {
   return charged_measured(cfg, opts) ? kBackgroundNiceRealtime : kBackgroundNiceSimulated;
 }
-
-}  // namespace
 
 FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeline& p, Recorder* rec, double* clock)
     : cfg_(cfg), opts_(opts), p_(p), rec_(rec), clock_(clock), sup_(cfg.supervisor),
@@ -597,7 +597,10 @@ RunResult FlightLoop::run() {
   planning_worker_.drain();
   finish_odometry_calls(t, true);
   for (auto& [slot, ctx] : p_.contexts) ctx->flush_deferred_logs();  // calls whose results were never taken
-  observe([&](FlightObserver& o) { o.on_end(t); });  // operator console
+  observe([&](FlightObserver& o) { o.on_end(t); });  // operator console; waits for the MCAP log's queue
+  // The recording's writer may run behind the flight (background_nice): the
+  // time it takes to catch up counts in the wall time, as the MCAP log's does.
+  if (rec_) rec_->flush();
   progress(t, true);
 
   RunResult r;

@@ -1,5 +1,7 @@
 #include "kestrel/recorder.hpp"
 
+#include "kestrel/thread_nice.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -41,7 +43,7 @@ std::string encode_scan(const Scan& scan) {
 
 }  // namespace
 
-Recorder::Recorder(const std::string& dir, double flush_period_s, int scan_decimation)
+Recorder::Recorder(const std::string& dir, double flush_period_s, int scan_decimation, int nice)
     : dir_(dir), flush_period_(flush_period_s), decimation_(scan_decimation) {
   std::filesystem::create_directories(dir);
   jsonl_ = std::fopen((dir + "/flight.jsonl").c_str(), "w");
@@ -52,7 +54,10 @@ Recorder::Recorder(const std::string& dir, double flush_period_s, int scan_decim
       if (f) std::fclose(f);
     throw std::runtime_error("cannot create the flight recording in '" + dir + "'");
   }
-  thread_ = std::thread([this] { writer(); });
+  thread_ = std::thread([this, nice] {
+    if (nice != 0) nice_this_thread(nice);
+    writer();
+  });
 }
 
 Recorder::~Recorder() {

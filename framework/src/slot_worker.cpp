@@ -1,5 +1,7 @@
 #include "slot_worker.hpp"
 
+#include "kestrel/thread_nice.hpp"
+
 #include <algorithm>
 #include <cerrno>
 
@@ -18,17 +20,16 @@ void pin_clock(const double* t) { tl_pinned = t; }
 SlotWorker::SlotWorker(bool threaded, int nice) {
   if (!threaded) return;
   thread_ = std::thread([this, nice] {
-    // Linux's nice value is per thread. Raising it needs no privilege; if it
-    // fails the worker simply competes on equal terms.
-    // Relative to the process's own (a campaign may run the flight niced).
-    if (nice != 0) {
-      const auto tid = id_t(syscall(SYS_gettid));
-      errno = 0;
-      const int base = getpriority(PRIO_PROCESS, tid);
-      if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, base + nice));
-    }
+    if (nice != 0) nice_this_thread(nice);
     serve();
   });
+}
+
+void nice_this_thread(int increment) {
+  const auto tid = id_t(syscall(SYS_gettid));
+  errno = 0;
+  const int base = getpriority(PRIO_PROCESS, tid);
+  if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, base + increment));
 }
 
 SlotWorker::~SlotWorker() {

@@ -2,10 +2,15 @@
 
 #include <algorithm>
 
+#include "kestrel/thread_nice.hpp"
+
 namespace kestrel::telemetry {
 
-AsyncObserver::AsyncObserver(FlightObserver& inner, size_t capacity)
-    : inner_(inner), capacity_(capacity), worker_([this] { work(); }) {}
+AsyncObserver::AsyncObserver(FlightObserver& inner, size_t capacity, int nice)
+    : inner_(inner), capacity_(capacity), worker_([this, nice] {
+        if (nice != 0) nice_this_thread(nice);
+        work();
+      }) {}
 
 AsyncObserver::~AsyncObserver() {
   {

@@ -4,11 +4,12 @@
 
 namespace kestrel::telemetry {
 
-McapRecorder::McapRecorder(const std::string& path, McapCompression compression, size_t chunk_size, EncoderOptions enc)
+McapRecorder::McapRecorder(const std::string& path, McapCompression compression, size_t chunk_size, EncoderOptions enc,
+                           int nice)
     : writer_(path, compression, chunk_size) {
   for (const ChannelSpec& c : kestrel_channels()) ids_[c.topic] = writer_.add_json_channel(c.topic, c.schema_name, c.schema);
   encoder_ = std::make_unique<FlightEncoder>(*this, enc);
-  async_ = std::make_unique<AsyncObserver>(*encoder_, 0);
+  async_ = std::make_unique<AsyncObserver>(*encoder_, 0, nice);
 }
 
 McapRecorder::~McapRecorder() {

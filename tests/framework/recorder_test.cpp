@@ -1,5 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -145,4 +151,28 @@ TEST(Recorder, SharedScanIsRecordedAsACopiedOne) {
   const std::string ba((std::istreambuf_iterator<char>(fa)), {}), bb((std::istreambuf_iterator<char>(fb)), {});
   EXPECT_GT(ba.size(), 500u * 12);
   EXPECT_EQ(ba, bb);
+}
+
+// The writer runs at the nice value asked for (the executive gives it its
+// background threads' one, so that on two cores it yields to the flight),
+// and what it has not written yet is only late, not lost.
+TEST(Recorder, WriterRunsAtItsNiceValueAndLosesNothing) {
+  auto my_nice = [] { return getpriority(PRIO_PROCESS, id_t(syscall(SYS_gettid))); };
+  const int base = my_nice();
+  TempDir d;
+  int writer_nice = 99;
+  {
+    Recorder r(d.path(), 0.5, 1, 7);
+    for (int k = 0; k < 200; ++k) r.write("state", 0.01 * k, {{"k", k}});
+    r.write_later("map", 2.0, [&] {
+      writer_nice = my_nice();
+      return Json{{"count", 0}};
+    });
+    r.flush();
+    EXPECT_EQ(writer_nice, std::min(19, base + 7));
+    EXPECT_EQ(my_nice(), base);  // the caller's own is untouched
+  }
+  std::ifstream in(d.path() + "/flight.jsonl");
+  const auto lines = std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
+  EXPECT_EQ(lines, 201);
 }

@@ -49,7 +49,7 @@ RunTelemetry::RunTelemetry(const PipelineConfig& cfg, RunOptions& opts, std::opt
     enc.scan_every = static_cast<int>(cfg.recorder.get_int("scan_decimation"));
     mcap_ = std::make_unique<telemetry::McapRecorder>(
         opts.out_dir + "/flight.mcap", telemetry::parse_mcap_compression(cfg.recorder.get_string("mcap_compression")),
-        static_cast<size_t>(cfg.recorder.get_int("mcap_chunk_kb")) * 1024, enc);
+        static_cast<size_t>(cfg.recorder.get_int("mcap_chunk_kb")) * 1024, enc, background_nice(cfg, opts));
     opts.observers.push_back(&mcap_->observer());
   }
 }

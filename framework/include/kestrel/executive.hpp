@@ -41,6 +41,17 @@ struct RunResult {
   Json summary;         ///< what summary.json holds
 };
 
+/// Whether results are due after their measured compute time (on the
+/// vehicle always: `--realtime`, or `timing.charge: measured`), not after the
+/// slot's fixed latency.
+bool charged_measured(const PipelineConfig& cfg, const RunOptions& opts);
+/// The nice increment of the threads off the control path (mapping and
+/// planning workers, the recorders' writers): 19 on the fixed-charge
+/// simulated clock, where the loop waits for every result when it is due and
+/// their share changes the wall time only; 5 where compute is measured, since
+/// there they must keep up on their own.
+int background_nice(const PipelineConfig& cfg, const RunOptions& opts);
+
 /// Runs one flight. Throws BringUpError before anything flies; after that,
 /// faults are handled by the supervisor and reported in the result.
 RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry, const RunOptions& opts);

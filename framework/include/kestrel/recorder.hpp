@@ -35,8 +35,10 @@ constexpr double kScanTimeUnit = 2e-6;
 
 class Recorder {
  public:
-  /// Creates `dir` if needed and truncates the files.
-  Recorder(const std::string& dir, double flush_period_s, int scan_decimation);
+  /// Creates `dir` if needed and truncates the files. `nice`: the writer
+  /// thread's nice increment (it only needs to keep up on average: what it
+  /// has not written yet waits in memory, and flush() waits for it).
+  Recorder(const std::string& dir, double flush_period_s, int scan_decimation, int nice = 0);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;

@@ -15,8 +15,10 @@ namespace kestrel::telemetry {
 
 class AsyncObserver : public FlightObserver {
  public:
-  /// capacity 0: unbounded (nothing is lost; for the MCAP log).
-  AsyncObserver(FlightObserver& inner, size_t capacity);
+  /// capacity 0: unbounded (nothing is lost; for the MCAP log). `nice`: the
+  /// worker's nice increment (kestrel::background_nice for a log that only
+  /// needs to keep up on average; on_end waits for the rest).
+  AsyncObserver(FlightObserver& inner, size_t capacity, int nice = 0);
   ~AsyncObserver() override;  ///< replays what is queued, then stops the worker
   AsyncObserver(const AsyncObserver&) = delete;
   AsyncObserver& operator=(const AsyncObserver&) = delete;

@@ -13,7 +13,9 @@ namespace kestrel::telemetry {
 
 class McapRecorder : public MessageSink {
  public:
-  McapRecorder(const std::string& path, McapCompression compression, size_t chunk_size, EncoderOptions enc);
+  /// `nice`: the encoding thread's nice increment (see AsyncObserver).
+  McapRecorder(const std::string& path, McapCompression compression, size_t chunk_size, EncoderOptions enc,
+               int nice = 0);
   ~McapRecorder() override;  ///< finishes the queue and writes the summary and footer
   FlightObserver& observer() { return *async_; }
   void publish(const std::string& topic, uint64_t log_time_ns, std::string payload) override;
