@@ -12,7 +12,13 @@
 // Queries far from every obstacle would walk many empty buckets near the
 // start; a squared distance transform over the buckets (Felzenszwalb &
 // Huttenlocher's lower envelope, integers, exact) stores per bucket how far
-// the nearest non-empty bucket is, and the walk starts there.
+// the nearest non-empty bucket is, and the walk starts there. Most queries
+// (a vehicle near walls and above the mapped ground) start within a few
+// buckets of a non-empty one, where the walk's first chunks find it anyway:
+// the buckets within kNear of one are marked with the grid (a separable
+// dilation) and start from gap 0, and the transform is built only by the
+// first query elsewhere (std::call_once; any thread may ask). A start
+// earlier than the transform's only adds empty buckets to the walk.
 //
 // The walk's two inner loops (which buckets to open, which centre is
 // nearest) run sixteen lanes at a time with AVX-512 where the CPU has it,
@@ -32,6 +38,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +51,8 @@ namespace {
 // The offset table reaches kReach buckets along each axis.
 constexpr int kReach = 16;
 constexpr int kReach2 = kReach * kReach;
+// Buckets within this many of a non-empty one (on every axis) start their walk at gap 0.
+constexpr int kNear = 3;
 
 // A bucket offset from the query's bucket, seen from the query's octant of
 // that bucket, and its gap: the squared box distance between that octant
@@ -313,7 +322,14 @@ class GridObstacleMap final : public ObstacleMap {
   }
 
   void build();
-  void build_gaps();
+  void build_near();
+  void build_gaps() const;
+  /// The walk's first gap from bucket b (see gap_).
+  int first_gap(size_t b) const {
+    if (near_[b]) return 0;
+    std::call_once(gaps_built_, [this] { build_gaps(); });
+    return gap_[b];
+  }
   bool search(const Vec3& p, uint32_t* best_i) const;
 
   std::vector<Vec3f> centres_;
@@ -333,7 +349,11 @@ class GridObstacleMap final : public ObstacleMap {
   std::vector<uint32_t> start_;     // centres of bucket b (bucket_index): [start_[b], start_[b + 1]) of x_, y_, z_
   std::vector<float> x_, y_, z_;    // the centres, bucket by bucket
   std::vector<uint64_t> occupied_;  // bit b: padded bucket b holds a centre
-  std::vector<uint16_t> gap_;       // per bucket: bucket-to-bucket gap to the nearest non-empty bucket, at most kReach2
+  std::vector<uint8_t> near_;       // per bucket: a non-empty bucket lies within kNear on every axis
+  // Per bucket: bucket-to-bucket gap to the nearest non-empty bucket, at
+  // most kReach2; built on the first query that needs it (first_gap).
+  mutable std::vector<uint16_t> gap_;
+  mutable std::once_flag gaps_built_;
 };
 
 void GridObstacleMap::build() {
@@ -396,10 +416,38 @@ void GridObstacleMap::build() {
         const size_t b = bucket_index(x, y, z), pb = padded_index(x, y, z);
         if (start_[b + 1] > start_[b]) occupied_[pb >> 6] |= uint64_t(1) << (pb & 63);
       }
-  build_gaps();
+  build_near();
 }
 
-void GridObstacleMap::build_gaps() {
+void GridObstacleMap::build_near() {
+  const size_t buckets = static_cast<size_t>(n_[0]) * n_[1] * n_[2];
+  near_.resize(buckets);
+  for (size_t b = 0; b < buckets; ++b) near_[b] = start_[b + 1] > start_[b];
+  // The box dilation, one axis at a time: a bucket is marked when its line
+  // holds a marked one within kNear (a sliding count over the line).
+  const size_t stride[3] = {1, static_cast<size_t>(n_[0]), static_cast<size_t>(n_[0]) * n_[1]};
+  std::vector<uint8_t> line;
+  for (int a = 0; a < 3; ++a) {
+    const int n = n_[a];
+    if (n == 1) continue;
+    line.resize(static_cast<size_t>(n));
+    const int u = a == 0 ? 1 : 0, w = a == 2 ? 1 : 2;
+    for (int j = 0; j < n_[w]; ++j)
+      for (int i = 0; i < n_[u]; ++i) {
+        const size_t b0 = i * stride[u] + j * stride[w];
+        for (int t = 0; t < n; ++t) line[static_cast<size_t>(t)] = near_[b0 + t * stride[a]];
+        int count = 0;  // marked buckets in [t - kNear, t + kNear]
+        for (int t = 0; t < std::min(n, kNear); ++t) count += line[static_cast<size_t>(t)];
+        for (int t = 0; t < n; ++t) {
+          if (t + kNear < n) count += line[static_cast<size_t>(t + kNear)];
+          if (t - kNear - 1 >= 0) count -= line[static_cast<size_t>(t - kNear - 1)];
+          near_[b0 + t * stride[a]] = count > 0;
+        }
+      }
+  }
+}
+
+void GridObstacleMap::build_gaps() const {
   // The bucket-to-bucket gap sum max(|d| - 1, 0)^2 from bucket b to the
   // nearest non-empty bucket is the squared Euclidean distance from b to the
   // non-empty buckets grown by one bucket each way (the 3x3x3
@@ -466,7 +514,7 @@ bool GridObstacleMap::search(const Vec3& p, uint32_t* best_i) const {
     upper[a] = u - b[a] >= 0.5;
   }
   const OffsetTable& table = offset_table();
-  const int gap0 = 4 * gap_[bucket_index(b[0], b[1], b[2])];
+  const int gap0 = 4 * first_gap(bucket_index(b[0], b[1], b[2]));
   float best = std::numeric_limits<float>::infinity();
   *best_i = 0;
   // Lower bounds are lowered by `slack`: a few float rounding errors of the

@@ -164,4 +164,30 @@ TEST(LazyObstacleMap, ConcurrentFirstQueriesAgree) {
   EXPECT_EQ(wrong.load(), 0);
 }
 
+// The grid's distance transform is built by the first query far from every
+// obstacle, whichever thread asks: several threads asking far and near at
+// once all get the k-d tree's answers.
+TEST(GridObstacleMap, ConcurrentFarQueriesAgreeWhileTheGapsAreBuilt) {
+  const std::vector<Vec3f> c = crate_centres(11);
+  const ObstacleMapPtr kd = make_kdtree_obstacle_map(c, 0.25, 0.0);
+  for (int round = 0; round < 5; ++round) {  // a fresh grid each round: its gaps not built yet
+    const ObstacleMapPtr grid = make_grid_obstacle_map(c, 0.25, 0.0);
+    std::atomic<int> wrong{0};
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+      threads.emplace_back([&, t] {
+        std::mt19937 rng(200 + 10 * round + t);
+        std::uniform_real_distribution<double> u(-25, 25), high(8, 40);
+        for (int i = 0; i < 500; ++i) {
+          // Far above the crates and the floor (a walk from there needs the
+          // transform), or anywhere.
+          const Vec3 p(u(rng), u(rng), i % 2 ? high(rng) : u(rng) / 4);
+          wrong += std::abs(kd->distance(p) - grid->distance(p)) > 1e-6 * (1.0 + kd->distance(p));
+        }
+      });
+    for (std::thread& th : threads) th.join();
+    EXPECT_EQ(wrong.load(), 0) << "round " << round;
+  }
+}
+
 }  // namespace
