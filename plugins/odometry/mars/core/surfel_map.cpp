@@ -239,28 +239,11 @@ void LocalSurfelMap::insert(const std::vector<const std::vector<Eigen::Vector3f>
 void LocalSurfelMap::insert_part(Part* part, const std::vector<Located>& pts, double sign) {
   const int coarse_shift = spec_.levels - 1;
   const int32_t part_bits = static_cast<int32_t>(part - parts_.data()) << kPartShift;
-  // The part's points with their cells, in order ...
-  std::vector<std::pair<int32_t, int32_t>>& batch = part->batch;
-  batch.clear();
-  for (size_t k = 0; k < pts.size(); ++k) {
-    const Located& pt = pts[k];
+  for (const Located& pt : pts) {
     if (!pt.cell.ok || ((pt.cell.c[0] >> coarse_shift) & 1) != part->half) continue;
     const int64_t f = flat_cell(spec_, part->level, pt.cell);
-    if (f >= 0) batch.emplace_back(static_cast<int32_t>(f), static_cast<int32_t>(k));  // else outside this level's region
-  }
-  // ... then added. The cells lie scattered over the index and the part's
-  // surfels, and the cache misses, not the sums, bound this loop: a point's
-  // index entry is fetched 16 points ahead, its surfel 8 ahead. Prefetches
-  // change no result (a stale address is only a wasted fetch).
-  constexpr size_t kIndexAhead = 16, kSurfelAhead = 8;
-  for (size_t j = 0; j < batch.size(); ++j) {
-    if (j + kIndexAhead < batch.size()) __builtin_prefetch(&index_[static_cast<size_t>(batch[j + kIndexAhead].first)]);
-    if (j + kSurfelAhead < batch.size()) {
-      const int32_t ahead = index_[static_cast<size_t>(batch[j + kSurfelAhead].first)];
-      if (ahead >= 0 && local_of(ahead) < part->surfels.size()) __builtin_prefetch(&part->surfels[local_of(ahead)].stats);
-    }
-    const Located& pt = pts[static_cast<size_t>(batch[j].second)];
-    int32_t& id = index_[static_cast<size_t>(batch[j].first)];  // the part's own cell: no other thread writes it
+    if (f < 0) continue;  // outside this level's region
+    int32_t& id = index_[static_cast<size_t>(f)];  // the part's own cell: no other thread writes it
     if (id < 0) {
       if (sign < 0) continue;  // removing what was never added (cannot happen after a rebuild)
       id = part_bits | static_cast<int32_t>(part->surfels.size());

@@ -173,7 +173,6 @@ class LocalSurfelMap {
     std::vector<Match> match;
     std::vector<uint8_t> touched_flag;
     std::vector<int32_t> touched;  ///< local indices, since the last finalize
-    std::vector<std::pair<int32_t, int32_t>> batch;  ///< insert_part's scratch: (cell slot, point) of its points
   };
   /// A point of a keyframe, relative to the centre, with its finest cell.
   struct Located;
