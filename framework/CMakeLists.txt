@@ -21,6 +21,7 @@ add_library(kestrel_framework SHARED
   src/flight_guard.cpp
   src/flight_loop.cpp
   src/slot_worker.cpp
+  src/thread_nice.cpp
   src/flight_operator.cpp
   src/executive.cpp
 )

@@ -11,6 +11,31 @@
 
 namespace kestrel {
 
+namespace {
+// Mapping's and planning's results are due 0.1 s and 1 s after their calls,
+// odometry's in 0.05 s, and the controller waits for it: on two cores the
+// odometry worker and the loop get the CPU first. On the simulated clock the
+// loop waits for every result when it is due, so a background slot's share
+// changes the wall time only, never the flight: there it gets the CPU only
+// when the loop and the odometry leave it (nice 19; the loop then waits for it
+// less often than it would wait for odometry slowed by it: indoor_gate 5.5x
+// real time against 5.1x at nice 5, A/B in one sitting). On the wall clock the
+// map must keep up on its own, so it only yields (nice 5); so it does where
+// results are charged their measured compute time. The recorders' writers
+// take the same nice (run_pipeline below, run_telemetry.cpp).
+constexpr int kBackgroundNiceSimulated = 19;
+constexpr int kBackgroundNiceRealtime = 5;
+}  // namespace
+
+bool charged_measured(const PipelineConfig& cfg, const RunOptions& opts) {
+  return cfg.timing.get_string("charge") == "measured" || opts.realtime;
+}
+// A measured compute time must not include waiting behind the loop: those
+// runs keep the milder nice.
+int background_nice(const PipelineConfig& cfg, const RunOptions& opts) {
+  return charged_measured(cfg, opts) ? kBackgroundNiceRealtime : kBackgroundNiceSimulated;
+}
+
 RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry, const RunOptions& opts) {
   const uint64_t seed = opts.seed ? *opts.seed : cfg.seed;
   std::unique_ptr<Recorder> rec;

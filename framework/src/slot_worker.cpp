@@ -2,13 +2,6 @@
 
 #include "kestrel/thread_nice.hpp"
 
-#include <algorithm>
-#include <cerrno>
-
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 namespace kestrel {
 namespace {
 thread_local const double* tl_pinned = nullptr;
@@ -23,13 +16,6 @@ SlotWorker::SlotWorker(bool threaded, int nice) {
     if (nice != 0) nice_this_thread(nice);
     serve();
   });
-}
-
-void nice_this_thread(int increment) {
-  const auto tid = id_t(syscall(SYS_gettid));
-  errno = 0;
-  const int base = getpriority(PRIO_PROCESS, tid);
-  if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, base + increment));
 }
 
 SlotWorker::~SlotWorker() {
