@@ -52,6 +52,9 @@ class FaultyHardware final : public Forwarding<Hardware>, private SensorSink {
   void on_scan(ScanPtr scan) override {
     if (!lidar_off_.contains(scan->end_time())) out_->on_scan(std::move(scan));
   }
+  void on_scan_progress(const ScanProgress& p) override {
+    if (!lidar_off_.contains(p.stamp + p.period)) out_->on_scan_progress(p);
+  }
   void on_imu(const ImuSample& imu) override {
     if (!imu_nan_.contains(imu.t)) return out_->on_imu(imu);
     ImuSample bad = imu;
@@ -74,6 +77,7 @@ class DivergingOdometry final : public Forwarding<Odometry> {
     if (e && e->t >= at_) e->pose.position += offset_;
     return e;
   }
+  void on_scan_progress(const ScanProgress& p) override { inner_->on_scan_progress(p); }
   void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
   bool deskewed_last_scan(const Scan& scan, std::vector<Vec3f>* points) const override {
     return inner_->deskewed_last_scan(scan, points);
@@ -118,6 +122,7 @@ class ThrowingOdometry final : public Forwarding<Odometry> {
  public:
   ThrowingOdometry(std::shared_ptr<Odometry> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
   std::optional<OdometryEstimate> on_scan(const Scan& scan) override { th_.maybe_throw(); return inner_->on_scan(scan); }
+  void on_scan_progress(const ScanProgress& p) override { inner_->on_scan_progress(p); }
   void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
   bool deskewed_last_scan(const Scan& scan, std::vector<Vec3f>* points) const override {
     return inner_->deskewed_last_scan(scan, points);

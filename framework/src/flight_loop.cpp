@@ -97,6 +97,10 @@ void FlightLoop::handle_sensors(double t) {
   scans_.clear();
 }
 
+void FlightLoop::on_scan_progress(const ScanProgress& p) {
+  guarded(*clock_, "odometry", [&] { p_.odometry->on_scan_progress(p); });
+}
+
 // The IMU samples odometry has taken: a throw there is reported like any other.
 void FlightLoop::finish_odometry_calls(double t, bool wait) {
   while (!odometry_imu_calls_.empty()) {

@@ -20,6 +20,9 @@ class FlightLoop : public SensorSink {
 
   void on_scan(ScanPtr scan) override { scans_.push_back(std::move(scan)); }
   void on_imu(const ImuSample& imu) override { imus_.push_back(imu); }
+  /// Handed to odometry at once, on this thread: it may start on the sweep
+  /// while its worker still registers the previous one.
+  void on_scan_progress(const ScanProgress& p) override;
 
  private:
   // A call handed to a slot's worker: what it returned and how long it took.

@@ -75,12 +75,14 @@ Scan LidarModel::sweep(const World& world, const PoseFn& lidar_pose_at, double t
 }
 
 LidarModel::SweepInProgress::SweepInProgress(const LidarModel& model, double t_start, Rng& rng, uint64_t seq)
-    : model_(&model), noise_(rng()) {
+    : model_(&model), scan_(std::make_shared<Scan>()), noise_(rng()) {
   if (!std::isfinite(t_start)) throw std::invalid_argument("LidarModel::sweep: t_start is not finite");
-  scan_.seq = seq;
-  scan_.stamp = t_start;
-  scan_.period = model.config_.period();
-  scan_.points.reserve(size_t(model.config_.rings) * model.config_.columns);
+  scan_->seq = seq;
+  scan_->stamp = t_start;
+  scan_->period = model.config_.period();
+  // Every beam's return fits: the points never move while the sweep grows
+  // (progress() hands out their address).
+  scan_->points.reserve(size_t(model.config_.rings) * model.config_.columns);
 }
 
 void LidarModel::SweepInProgress::cast_before(const World& world, const PoseFn& lidar_pose_at, double t) {
@@ -88,15 +90,30 @@ void LidarModel::SweepInProgress::cast_before(const World& world, const PoseFn& 
   const int C = model_->config_.columns;
   for (; next_column_ < C; ++next_column_) {
     // The firing instant exactly as sweep() has always computed it.
-    const double t_fire = scan_.stamp + double(float(model_->column_time(next_column_)));
+    const double t_fire = scan_->stamp + double(float(model_->column_time(next_column_)));
     if (!(t_fire < t)) break;
     const Iso3 T = lidar_pose_at(t_fire);
     if (!T.matrix().allFinite()) throw std::invalid_argument("LidarModel::sweep: pose function returned a non-finite pose");
-    model_->fire_column(next_column_, world, T, scan_.stamp, noise_, scan_);
+    model_->fire_column(next_column_, world, T, scan_->stamp, noise_, *scan_);
   }
 }
 
+ScanProgress LidarModel::SweepInProgress::progress() const {
+  ScanProgress p;
+  p.seq = scan_->seq;
+  p.stamp = scan_->stamp;
+  p.period = scan_->period;
+  p.points = scan_->points.data();
+  p.count = scan_->points.size();
+  p.owner = scan_;
+  return p;
+}
+
 Scan LidarModel::SweepInProgress::finish(const World& world, const PoseFn& lidar_pose_at) {
+  return std::move(*finish_shared(world, lidar_pose_at));
+}
+
+std::shared_ptr<Scan> LidarModel::SweepInProgress::finish_shared(const World& world, const PoseFn& lidar_pose_at) {
   cast_before(world, lidar_pose_at, INFINITY);
   return std::move(scan_);
 }

@@ -149,7 +149,8 @@ void Simulator::physics_step() {
   check_collision(s);
 }
 
-void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu, const GnssFn& on_gnss) {
+void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu, const GnssFn& on_gnss,
+                        const ProgressFn& on_progress) {
   if (!std::isfinite(t_end) || t_end < t_ - kEps)
     throw std::invalid_argument("Simulator::advance: t_end " + std::to_string(t_end) + " is before the current time " +
                                 std::to_string(t_));
@@ -187,8 +188,9 @@ void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu
       ++gnss_count_;
       if (fix && on_gnss) on_gnss(*fix);
     } else if (on_scan) {
-      auto scan = std::make_shared<Scan>(sweep_->finish(*world_, pose_fn));
+      ScanPtr scan = sweep_->finish_shared(*world_, pose_fn);
       sweep_.reset();
+      progress_reported_ = 0;
       ++scan_seq_;
       on_scan(std::move(scan));
     } else {
@@ -197,7 +199,16 @@ void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu
       // in a run that kept them all.
       if (!sweep_) lidar_rng_();
       sweep_.reset();
+      progress_reported_ = 0;
       ++scan_seq_;
+    }
+  }
+  // The sweep under way, once per call, if it gained points in it.
+  if (on_progress && on_scan && sweep_ && !sweep_->complete()) {
+    ScanProgress p = sweep_->progress();
+    if (p.count > progress_reported_) {
+      progress_reported_ = p.count;
+      on_progress(p);
     }
   }
   t_ = std::max(t_, t_end);

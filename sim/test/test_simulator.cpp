@@ -79,6 +79,47 @@ TEST(Simulator, SamplesAreEmittedOnlyOnceAcrossManySmallAdvances) {
   EXPECT_THROW(sim.advance(0.5, {}, {}), std::invalid_argument);
 }
 
+// The sweep under way is reported as it is fired: each report's points are
+// final and sit where the finished scan keeps them, so that odometry can
+// start on them in another thread while the sweep goes on.
+TEST(Simulator, ProgressReportsAreTheFinishedScansFirstPoints) {
+  Simulator sim(World::load(kWorlds + "indoor_gate.yaml"), SimConfig{});
+  struct Report {
+    ScanProgress p;
+    std::vector<LidarPoint> copy;  // the points as they were when reported
+  };
+  std::vector<Report> reports;
+  std::vector<ScanPtr> scans;
+  for (int k = 1; k <= 100; ++k)  // 5 ms steps, as the flight loop takes them
+    sim.advance(
+        k * 0.005, [&](ScanPtr s) { scans.push_back(s); }, {}, {},
+        [&](const ScanProgress& p) { reports.push_back({p, std::vector<LidarPoint>(p.points, p.points + p.count)}); });
+  ASSERT_EQ(scans.size(), 5u);
+  size_t checked = 0;
+  for (const ScanPtr& s : scans) {
+    size_t last = 0, n = 0;
+    for (const Report& r : reports) {
+      if (r.p.seq != s->seq) continue;
+      ++n;
+      EXPECT_EQ(r.p.stamp, s->stamp);
+      EXPECT_EQ(r.p.period, s->period);
+      EXPECT_EQ(r.p.points, s->points.data()) << "the report points into the scan's own storage";
+      EXPECT_GT(r.p.count, last) << "only reports that add points";
+      ASSERT_LT(r.p.count, s->points.size()) << "the finished scan is delivered as a scan, not as progress";
+      last = r.p.count;
+      EXPECT_EQ(0, std::memcmp(r.copy.data(), s->points.data(), r.copy.size() * sizeof(LidarPoint)));
+      ++checked;
+    }
+    EXPECT_GE(n, 15u) << "a 0.1 s sweep in 5 ms steps is reported about 19 times";
+  }
+  EXPECT_GT(checked, 70u);
+  // Without a scan listener nothing is cast, so nothing is reported either.
+  Simulator quiet(wall_world(), SimConfig{});
+  int quiet_reports = 0;
+  quiet.advance(0.3, {}, {}, {}, [&](const ScanProgress&) { ++quiet_reports; });
+  EXPECT_EQ(quiet_reports, 0);
+}
+
 TEST(Simulator, SameSeedIsBitForBitIdentical) {
   auto world = World::load(kWorlds + "indoor_gate.yaml");
   SimConfig cfg;

@@ -1,6 +1,8 @@
 #include "kestrel/telemetry/async_observer.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <iostream>
 
 #include "kestrel/thread_nice.hpp"
 
@@ -47,9 +49,25 @@ void AsyncObserver::work() {
     Call c = std::move(q_.front());
     q_.pop_front();
     busy_ = true;
+    const bool failed = !error_.empty();
     lock.unlock();
-    c.run();
+    std::string what;
+    if (!failed) {
+      // A throw here would end the process (std::terminate) and every
+      // recording with it: the log that failed stops, nothing else.
+      try {
+        c.run();
+      } catch (const std::exception& e) {
+        what = e.what();
+      } catch (...) {
+        what = "unknown exception";
+      }
+    }
     lock.lock();
+    if (!what.empty() && error_.empty()) {
+      error_ = what;
+      std::cerr << "kestrel: warning: " << what << "; this log stops here, the flight and its other recordings go on\n";
+    }
     busy_ = false;
     if (q_.empty()) idle_.notify_all();
   }
@@ -58,6 +76,11 @@ void AsyncObserver::work() {
 void AsyncObserver::drain() {
   std::unique_lock<std::mutex> lock(mu_);
   idle_.wait(lock, [&] { return q_.empty() && !busy_; });
+}
+
+std::string AsyncObserver::error() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return error_;
 }
 
 size_t AsyncObserver::dropped() const {

@@ -85,3 +85,24 @@ TEST(AsyncObserver, WorkerRunsAtItsNiceValueAndReplaysEverything) {
   EXPECT_EQ(probe.nice[0], std::min(19, base + 6));
   EXPECT_EQ(my_nice(), base);
 }
+
+// An observer that throws on its worker (the MCAP log when the disk is full)
+// must not take the process down with it: it is stopped and its error kept,
+// and the calls after it are not replayed into a broken writer.
+TEST(AsyncObserver, ThrowingObserverIsStoppedNotTheProcess) {
+  struct Failing : FlightObserver {
+    std::mutex mu;
+    size_t states = 0;
+    void on_state(double t, const VehicleState&) override {
+      std::lock_guard<std::mutex> lock(mu);
+      ++states;
+      if (t >= 1.0) throw std::runtime_error("cannot write MCAP file 'x.mcap' (disk full?)");
+    }
+  } failing;
+  AsyncObserver async(failing, 0);
+  for (int k = 0; k < 300; ++k) async.on_state(0.01 * k, VehicleState{});
+  async.on_end(3.0);
+  EXPECT_EQ(async.error(), "cannot write MCAP file 'x.mcap' (disk full?)");
+  std::lock_guard<std::mutex> lock(failing.mu);
+  EXPECT_EQ(failing.states, 101u);  // up to the one that threw, none after
+}

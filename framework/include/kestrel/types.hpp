@@ -61,6 +61,20 @@ struct Scan {
 };
 using ScanPtr = std::shared_ptr<const Scan>;
 
+/// A sweep still being taken: the points the head has fired so far, in
+/// firing order (point times non-decreasing). They are final: the finished
+/// Scan of the same seq and stamp starts with them, at the same addresses
+/// (`points` is that scan's storage), so a consumer may read them on
+/// another thread while the sweep goes on.
+struct ScanProgress {
+  uint64_t seq = 0;
+  double stamp = 0.0;
+  double period = 0.1;
+  const LidarPoint* points = nullptr;
+  size_t count = 0;                    ///< points fired so far
+  std::shared_ptr<const void> owner;   ///< keeps `points` alive
+};
+
 /// One IMU / flight-controller sample.
 struct ImuSample {
   double t = 0.0;

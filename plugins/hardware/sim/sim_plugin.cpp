@@ -173,7 +173,8 @@ class SimHardware : public Hardware {
           ++gnss_;
           gnss_out_ << f.t << ' ' << f.position.x() << ' ' << f.position.y() << ' ' << f.position.z() << ' ' << f.sigma
                     << ' ' << f.sky << '\n';
-        });
+        },
+        [&](const ScanProgress& p) { sink.on_scan_progress(p); });
   }
 
   void deactivate() override {

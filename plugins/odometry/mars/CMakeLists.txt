@@ -31,9 +31,11 @@ if(NOT Ceres_FOUND)
 endif()
 
 add_library(kestrel_mars_core STATIC
-  core/surfel_map.cpp core/mars_config.cpp core/registration.cpp core/spline_costs.cpp core/mars_odometry.cpp)
+  core/surfel_map.cpp core/mars_config.cpp core/registration.cpp core/spline_costs.cpp core/sweep_stream.cpp
+  core/mars_odometry.cpp)
 target_include_directories(kestrel_mars_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
-target_link_libraries(kestrel_mars_core PUBLIC kestrel_odom_common Ceres::ceres Eigen3::Eigen Threads::Threads)
+target_link_libraries(kestrel_mars_core PUBLIC kestrel_odom_common Kestrel::framework Ceres::ceres Eigen3::Eigen
+  Threads::Threads)
 kestrel_warnings(kestrel_mars_core)
 
 kestrel_add_plugin(mars odometry SOURCES mars_plugin.cpp LIBS kestrel_mars_core)

@@ -44,7 +44,10 @@ kestrel::ParamSchema mars_schema() {
       .add_int("threads", d.threads, "", 1, 64, "Ceres solver threads")
       .add_int("workers", d.workers, "", 1, 64,
                "threads that build surfels, associate and deskew a sweep, the odometry's own included "
-               "(any count gives the same estimate)");
+               "(any count gives the same estimate)")
+      .add_int("stream_nice", d.stream_nice, "", 0, 19,
+               "nice increment of the thread that builds the next sweep's surfels while it is fired "
+               "(fills idle time; the estimate is the same)");
   return s;
 }
 
@@ -75,6 +78,7 @@ class MarsPlugin : public kestrel::Odometry {
     c.degeneracy_ratio = p.get_double("degeneracy_ratio");
     c.threads = static_cast<int>(p.get_int("threads"));
     c.workers = static_cast<int>(p.get_int("workers"));
+    c.stream_nice = static_cast<int>(p.get_int("stream_nice"));
     core_ = std::make_unique<kestrel::mars::MarsOdometry>(c, ctx.lidar_extrinsic());
     ctx_ = &ctx;
   }
@@ -90,6 +94,10 @@ class MarsPlugin : public kestrel::Odometry {
     return est;
   }
 
+  void on_scan_progress(const kestrel::ScanProgress& progress) override {
+    if (core_) core_->offer(progress);
+  }
+
   void on_imu(const kestrel::ImuSample& imu) override { core_->add_imu(imu); }
 
   bool deskewed_last_scan(const kestrel::Scan& scan, std::vector<kestrel::Vec3f>* points) const override {
@@ -102,7 +110,11 @@ class MarsPlugin : public kestrel::Odometry {
     kestrel::Json j = kestrel::Json::object();
     j["scans"] = times_ms_.size();
     j["degenerate_scans"] = degenerate_;
-    if (core_) j["keyframes"] = core_->keyframes_added();
+    if (core_) {
+      j["keyframes"] = core_->keyframes_added();
+      // Of scans * segments: how much surfel building the stream took off the odometry's critical path.
+      j["streamed_segments"] = core_->stream().segments_taken();
+    }
     if (!times_ms_.empty()) {
       // The tail matters as much as the median: the loop waits for the slowest
       // sweeps (keyframes, map recentring), not for the typical one.

@@ -9,6 +9,9 @@ class SensorSink {
   virtual ~SensorSink() = default;
   virtual void on_scan(ScanPtr scan) = 0;         ///< delivered at scan->end_time()
   virtual void on_imu(const ImuSample& imu) = 0;  ///< delivered at imu.t
+  /// Optional, before on_scan(): the sweep under way, as it is fired (a
+  /// simulator or a driver that streams its packets).
+  virtual void on_scan_progress(const ScanProgress& /*progress*/) {}
 };
 
 /// Slot `hardware`: the vehicle and its sensors (a real MAV, the simulator, a replay).

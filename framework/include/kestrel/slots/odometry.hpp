@@ -15,6 +15,14 @@ class KESTREL_API Odometry : public Plugin {
   /// while initialising. Throws std::invalid_argument for a scan with NaN
   /// points, no points, or a stamp older than the previous scan's.
   virtual std::optional<OdometryEstimate> on_scan(const Scan& scan) = 0;
+  /// Optional: the next sweep while it is being fired, so that a plugin can
+  /// start on its first part (MARS builds the finished segments' surfels)
+  /// instead of doing all of it once the sweep is complete. Called on the
+  /// hardware's thread, possibly while on_scan() of the previous sweep runs:
+  /// it must return at once and be safe against the other calls. on_scan()
+  /// still gets the whole sweep, and its estimate must not depend on what
+  /// was offered here, or whether anything was. Default: ignored.
+  virtual void on_scan_progress(const ScanProgress& /*progress*/) {}
   /// IMU samples, for plugins that use them (initial gravity, motion prior).
   virtual void on_imu(const ImuSample& /*imu*/) {}
   /// Optional: the last scan's points moved to its end time, in base_link.

@@ -8,6 +8,11 @@
 namespace kestrel::odom {
 
 void check_scan(const Scan& scan, std::optional<double> previous_stamp, WorkerPool* pool) {
+  check_scan(scan, previous_stamp, pool, PrecheckedPoints{});
+}
+
+void check_scan(const Scan& scan, std::optional<double> previous_stamp, WorkerPool* pool,
+                const PrecheckedPoints& pre) {
   auto fail = [&](const std::string& what) {
     std::ostringstream os;
     os.precision(9);
@@ -23,24 +28,25 @@ void check_scan(const Scan& scan, std::optional<double> previous_stamp, WorkerPo
     os << "stamp is not newer than the previous scan's (" << *previous_stamp << "): scans out of time order";
     fail(os.str());
   }
-  const float tmax = static_cast<float>(1.5 * scan.period);
-  auto bad = [&](const LidarPoint& p) {
-    return !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.time) ||
-           p.time < 0.0f || p.time > tmax;
-  };
+  const float tmax = max_point_time(scan.period);
   // The first bad point of each block; the first block with one names it.
-  constexpr size_t kBlock = 16384;
   const size_t n = scan.points.size();
-  const int blocks = static_cast<int>((n + kBlock - 1) / kBlock);
-  std::vector<size_t> first_bad(static_cast<size_t>(blocks), n);
-  parallel_for(pool, blocks, [&](int b, int) {
-    const size_t end = std::min(n, (static_cast<size_t>(b) + 1) * kBlock);
-    for (size_t k = static_cast<size_t>(b) * kBlock; k < end; ++k)
-      if (bad(scan.points[k])) {
-        first_bad[static_cast<size_t>(b)] = k;
-        return;
-      }
-  });
+  const size_t from = std::min(pre.count, n);
+  constexpr size_t kBlock = 16384;
+  const int blocks = static_cast<int>((n - from + kBlock - 1) / kBlock);
+  std::vector<size_t> first_bad(static_cast<size_t>(blocks) + 1, n);
+  if (pre.first_bad && *pre.first_bad < from) {
+    first_bad[0] = *pre.first_bad;
+  } else {
+    parallel_for(pool, blocks, [&](int b, int) {
+      const size_t begin = from + static_cast<size_t>(b) * kBlock, end = std::min(n, begin + kBlock);
+      for (size_t k = begin; k < end; ++k)
+        if (bad_point(scan.points[k], tmax)) {
+          first_bad[static_cast<size_t>(b) + 1] = k;
+          return;
+        }
+    });
+  }
   for (const size_t k : first_bad) {
     if (k == n) continue;
     const LidarPoint& p = scan.points[k];

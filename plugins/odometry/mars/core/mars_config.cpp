@@ -34,6 +34,7 @@ void MarsConfig::validate() const {
   require(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0, "degeneracy_ratio must be in (0, 1)");
   require(threads >= 1, "threads must be >= 1");
   require(workers >= 1, "workers must be >= 1");
+  require(stream_nice >= 0 && stream_nice <= 19, "stream_nice must be in [0, 19]");
 }
 
 RobustLoss parse_robust_loss(const std::string& name) {

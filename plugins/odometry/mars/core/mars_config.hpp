@@ -39,6 +39,10 @@ struct MarsConfig {
   /// Threads that build a sweep's surfels, associate and deskew it (the
   /// caller's included). Any count gives the same estimate, bit for bit.
   int workers = 2;
+  /// Nice increment of the thread that builds a streamed sweep's surfels
+  /// while the head still fires it (SweepStream): it should take idle
+  /// time, not the registration's or the flight loop's.
+  int stream_nice = 10;
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;

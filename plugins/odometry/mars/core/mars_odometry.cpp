@@ -25,7 +25,8 @@ MarsOdometry::MarsOdometry(const MarsConfig& cfg, const Iso3& T_base_lidar)
       T_base_lidar_(T_base_lidar),
       pool_((cfg.validate(), cfg.workers)),
       builder_(cfg.grid),
-      map_(cfg.grid, cfg.max_keyframes, cfg.min_surfel_points) {}
+      map_(cfg.grid, cfg.max_keyframes, cfg.min_surfel_points),
+      stream_(builder_, cfg.segments, cfg.min_surfel_points, cfg.stream_nice) {}
 
 void MarsOdometry::add_imu(const ImuSample& imu) {
   if (!std::isfinite(imu.t) || !all_finite(imu.orientation))
@@ -55,13 +56,14 @@ std::vector<TiltObservation> MarsOdometry::tilt_during(const Scan& scan) const {
 
 OdometryEstimate MarsOdometry::process(const Scan& scan) {
   finish_map_update();  // the checks, the surfel builder and the registration share the pool with it
-  odom::check_scan(scan, last_stamp_, &pool_);
+  SweepStream::Taken streamed = stream_.take(scan);  // what was done while the sweep was fired
+  odom::check_scan(scan, last_stamp_, &pool_, streamed.checked);
   last_stamp_ = scan.stamp;
 
   WindowScan ws;
   ws.stamp = scan.stamp;
   ws.period = scan.period;
-  ws.surfels = builder_.build(scan, cfg_.segments, cfg_.min_surfel_points, &pool_);
+  ws.surfels = builder_.build(scan, cfg_.segments, cfg_.min_surfel_points, &pool_, &streamed.segments);
   index_segments(&ws, cfg_.segments);
 
   OdometryEstimate est;

@@ -16,6 +16,7 @@
 #include "registration.hpp"
 #include "spline.hpp"
 #include "surfel_map.hpp"
+#include "sweep_stream.hpp"
 
 namespace kestrel::mars {
 
@@ -28,6 +29,13 @@ class MarsOdometry {
   /// aligned from them, and each later scan gets a roll/pitch prior from the
   /// samples inside its sweep (MarsConfig::imu_tilt_std).
   void add_imu(const ImuSample& imu);
+
+  /// The next sweep as it is fired (any thread, returns at once): its
+  /// finished segments' surfels are built in the background, and process()
+  /// builds only the rest. The estimate is the same with or without.
+  void offer(const ScanProgress& progress) { stream_.offer(progress); }
+  SweepStream& stream() { return stream_; }
+  const SweepStream& stream() const { return stream_; }
 
   /// Registers one sweep; returns base_link at scan.end_time() relative to
   /// base_link at the first scan (identity there), as the slot's contract
@@ -95,6 +103,7 @@ class MarsOdometry {
   Sweep sweep_;
   RegistrationResult last_reg_;
   int keyframes_added_ = 0;
+  SweepStream stream_;  // after the builder it uses
   /// A keyframe goes into the map after process() has returned its estimate,
   /// while the flight loop uses it: only the next registration needs the map.
   /// Declared last, so that it is joined before the members it uses go.

@@ -71,9 +71,15 @@ inline int64_t flat_cell(const GridSpec& s, int level, const FinestCell& f) {
 
 ScanSurfelBuilder::ScanSurfelBuilder(const GridSpec& spec) : spec_(spec) { spec_.validate(); }
 
-std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments, int min_points, WorkerPool* pool) {
+std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments, int min_points, WorkerPool* pool,
+                                                 PrebuiltSegments* prebuilt) {
   if (segments < 1) throw std::invalid_argument("scan surfels: segments must be >= 1");
-  const double period = scan.period > 0.0 ? scan.period : 0.1;
+  // Segments already built (while the sweep was fired) are taken as they are.
+  const bool pre = prebuilt && prebuilt->segments > 0 && prebuilt->segments <= segments &&
+                   prebuilt->points <= scan.points.size() &&
+                   prebuilt->surfels.size() == static_cast<size_t>(prebuilt->segments);
+  const int first_seg = pre ? prebuilt->segments : 0;
+  const size_t first = pre ? prebuilt->points : 0;
   // The points by time segment: a stable counting sort, unless they already
   // come in segment order (a spinning head's sweep does), when each segment
   // is a run of the scan itself and no copy of the order is needed.
@@ -81,16 +87,15 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
   const size_t n = scan.points.size();
   seg_of_.resize(n);
   constexpr size_t kBlock = 16384;
-  const int blocks = static_cast<int>((n + kBlock - 1) / kBlock);
+  const int blocks = static_cast<int>((n - first + kBlock - 1) / kBlock);
   std::vector<int> block_count(static_cast<size_t>(blocks) * segments, 0);
   std::vector<char> block_in_order(static_cast<size_t>(blocks), 1);
   parallel_for(pool, blocks, [&](int b, int) {
     int* count = &block_count[static_cast<size_t>(b) * segments];
-    const size_t begin = static_cast<size_t>(b) * kBlock, end = std::min(n, begin + kBlock);
+    const size_t begin = first + static_cast<size_t>(b) * kBlock, end = std::min(n, begin + kBlock);
     bool in_order = true;
     for (size_t k = begin; k < end; ++k) {
-      int s = static_cast<int>(std::floor(scan.points[k].time / period * segments));
-      s = std::min(std::max(s, 0), segments - 1);
+      const int s = segment_of(scan.points[k].time, scan.period, segments);
       seg_of_[k] = s;
       in_order = in_order && (k == begin || s >= seg_of_[k - 1]);
       ++count[s];
@@ -100,11 +105,18 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
   std::vector<int> start(static_cast<size_t>(segments) + 1, 0);
   bool in_order = true;
   for (int b = 0; b < blocks; ++b) {
-    const size_t begin = static_cast<size_t>(b) * kBlock;
+    const size_t begin = first + static_cast<size_t>(b) * kBlock;
     in_order = in_order && block_in_order[static_cast<size_t>(b)] && (b == 0 || seg_of_[begin] >= seg_of_[begin - 1]);
     for (int s = 0; s < segments; ++s) start[s + 1] += block_count[static_cast<size_t>(b) * segments + s];
   }
-  for (int s = 0; s < segments; ++s) start[s + 1] += start[s];
+  if (pre) {
+    // The rest must follow the built segments in order, or they do not apply.
+    bool follows = in_order;
+    for (int s = 0; s < first_seg && follows; ++s) follows = start[s + 1] == 0;
+    if (!follows) return build(scan, segments, min_points, pool, nullptr);
+    start[static_cast<size_t>(first_seg)] = static_cast<int>(first);
+  }
+  for (int s = first_seg; s < segments; ++s) start[s + 1] += start[s];
   const int* order = nullptr;  // null: the identity
   if (!in_order) {
     order_.resize(n);
@@ -116,11 +128,13 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
   const int threads = pool ? pool->threads() : 1;
   if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(static_cast<size_t>(threads));
   std::vector<std::vector<ScanSurfel>> per_segment(static_cast<size_t>(segments));
-  auto one = [&](int s, int thread) {
-    build_segment(scan, order, start[s], start[s + 1], s, min_points, &scratch_[static_cast<size_t>(thread)],
-                  &per_segment[static_cast<size_t>(s)]);
+  for (int s = 0; s < first_seg; ++s) per_segment[static_cast<size_t>(s)] = std::move(prebuilt->surfels[static_cast<size_t>(s)]);
+  auto one = [&](int i, int thread) {
+    const int s = first_seg + i;
+    build_segment(scan.points.data(), order, start[s], start[s + 1], s, min_points,
+                  &scratch_[static_cast<size_t>(thread)], &per_segment[static_cast<size_t>(s)]);
   };
-  parallel_for(pool, segments, one);
+  parallel_for(pool, segments - first_seg, one);
   size_t total = 0;
   for (const auto& v : per_segment) total += v.size();
   std::vector<ScanSurfel> out;
@@ -129,7 +143,7 @@ std::vector<ScanSurfel> ScanSurfelBuilder::build(const Scan& scan, int segments,
   return out;
 }
 
-void ScanSurfelBuilder::build_segment(const Scan& scan, const int* order, int begin, int end, int segment,
+void ScanSurfelBuilder::build_segment(const LidarPoint* points, const int* order, int begin, int end, int segment,
                                       int min_points, Scratch* g, std::vector<ScanSurfel>* out) const {
   const int L = spec_.levels;
   if (g->index.empty()) {
@@ -146,7 +160,7 @@ void ScanSurfelBuilder::build_segment(const Scan& scan, const int* order, int be
     int32_t& id = g->index[static_cast<size_t>(f)];
     if (id < 0) {
       id = static_cast<int32_t>(g->cells.size());
-      g->cells.push_back(BuilderCell{SurfelStats(), level, {cx, cy, cz}});
+      g->cells.push_back(Scratch::Cell{SurfelStats(), level, {cx, cy, cz}});
       g->level_cells[static_cast<size_t>(level)].push_back(id);
       g->touched.push_back(f);
     }
@@ -155,7 +169,7 @@ void ScanSurfelBuilder::build_segment(const Scan& scan, const int* order, int be
   const double inv_finest = 1.0 / spec_.cell_size(L - 1);
   // Each point goes into the finest cell that holds it only ...
   for (int k = begin; k < end; ++k) {
-    const LidarPoint& lp = scan.points[static_cast<size_t>(order ? order[k] : k)];
+    const LidarPoint& lp = points[static_cast<size_t>(order ? order[k] : k)];
     const Eigen::Vector3d x(lp.x, lp.y, lp.z);
     const FinestCell fc = finest_cell(inv_finest, x);
     if (!fc.ok) continue;
@@ -171,12 +185,12 @@ void ScanSurfelBuilder::build_segment(const Scan& scan, const int* order, int be
   // (a parent's region contains its children's, and the sums are additive).
   for (int l = L - 1; l >= 1; --l) {
     for (const int32_t id : g->level_cells[static_cast<size_t>(l)]) {
-      const BuilderCell child = g->cells[static_cast<size_t>(id)];
+      const Scratch::Cell child = g->cells[static_cast<size_t>(id)];
       const int32_t parent = cell_at(l - 1, child.c[0] >> 1, child.c[1] >> 1, child.c[2] >> 1);
       g->cells[static_cast<size_t>(parent)].stats.merge(child.stats);
     }
   }
-  for (const BuilderCell& cell : g->cells) {
+  for (const Scratch::Cell& cell : g->cells) {
     const SurfelStats& st = cell.stats;
     if (st.count >= min_points) {
       ScanSurfel sf;

@@ -7,6 +7,8 @@
 // near the map's centre (the sensor). Cells are indexed through a dense
 // array per level: lookups are O(1) and memory is fixed by the grid.
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <vector>
@@ -83,6 +85,15 @@ struct ScanSurfel {
   int segment;    ///< intra-scan time segment
 };
 
+/// The surfels of a sweep's first segments, built while the sweep was still
+/// being fired (sweep_stream.hpp): segments [0, segments) are done, and
+/// made of the points [0, points), in segment order.
+struct PrebuiltSegments {
+  int segments = 0;
+  size_t points = 0;
+  std::vector<std::vector<ScanSurfel>> surfels;  ///< per done segment
+};
+
 /// Builds the surfels of one scan in the sensor frame. The sweep is split
 /// into `segments` time slices with their own surfels, so that every surfel
 /// spans only a short time and can be placed on the spline at its own time.
@@ -94,24 +105,36 @@ class ScanSurfelBuilder {
   explicit ScanSurfelBuilder(const GridSpec& spec);
   /// Surfels with at least min_points points, grouped by segment (ascending).
   /// With a pool, the segments are built in parallel; the result is the same.
-  std::vector<ScanSurfel> build(const Scan& scan, int segments, int min_points, WorkerPool* pool = nullptr);
+  /// With `prebuilt` (taken from it), only the other segments are built; if
+  /// the scan does not continue it in segment order, it is ignored.
+  std::vector<ScanSurfel> build(const Scan& scan, int segments, int min_points, WorkerPool* pool = nullptr,
+                                PrebuiltSegments* prebuilt = nullptr);
 
- private:
-  struct BuilderCell {
-    SurfelStats stats;
-    int level;
-    int c[3];  ///< signed cell coordinates at its level (0: the cell just above the centre)
-  };
+  /// The time segment of a point, as build() assigns it.
+  static int segment_of(float time, double period, int segments) {
+    const double p = period > 0.0 ? period : 0.1;
+    const int s = static_cast<int>(std::floor(time / p * segments));
+    return std::min(std::max(s, 0), segments - 1);
+  }
   /// One thread's grid: a segment is built in it, then it is emptied again.
   struct Scratch {
+    struct Cell {
+      SurfelStats stats;
+      int level;
+      int c[3];  ///< signed cell coordinates at its level (0: the cell just above the centre)
+    };
     std::vector<int32_t> index;  // per level, N^3 entries, -1 = empty
-    std::vector<BuilderCell> cells;                 // of the segment being built
+    std::vector<Cell> cells;                        // of the segment being built
     std::vector<std::vector<int32_t>> level_cells;  // cells ids by level
     std::vector<int64_t> touched;
   };
-  /// `order`: the points by segment, or null if the scan is in that order already.
-  void build_segment(const Scan& scan, const int* order, int begin, int end, int segment, int min_points,
+  /// The surfels of one segment, made of points[order[k]] (or points[k]
+  /// without an order) for k in [begin, end), appended to out. Const: any
+  /// thread may build with its own scratch.
+  void build_segment(const LidarPoint* points, const int* order, int begin, int end, int segment, int min_points,
                      Scratch* g, std::vector<ScanSurfel>* out) const;
+
+ private:
   GridSpec spec_;
   std::vector<Scratch> scratch_;  // one per pool thread, grids allocated on first use
   std::vector<int> seg_of_, order_;  // per point: its segment; the points by segment (kept between sweeps)

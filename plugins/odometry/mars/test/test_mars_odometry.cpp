@@ -298,3 +298,97 @@ TEST(MarsOdometry, EstimatesDoNotDependOnTheNumberOfWorkers) {
     EXPECT_TRUE(std::equal(deskewed[w].begin(), deskewed[w].end(), deskewed[0].begin()));
   }
 }
+
+namespace {
+ScanProgress prefix_of(const Scan& s, double fraction) {
+  ScanProgress p;
+  p.seq = s.seq;
+  p.stamp = s.stamp;
+  p.period = s.period;
+  p.points = s.points.data();
+  p.count = static_cast<size_t>(fraction * static_cast<double>(s.points.size()));
+  return p;
+}
+}  // namespace
+
+// The next sweep offered while it is fired (as the flight loop does while the
+// odometry registers the previous one): its finished segments are built in
+// the background and only the rest when it is complete. The estimates are
+// the same bit for bit, whether the background thread finished everything
+// offered (drain) or raced the registration.
+TEST(MarsOdometry, StreamedSweepsGiveTheSameEstimatesBitForBit) {
+  const synth::BoxWorld world = synth::box_room();
+  const synth::Flight f = fast_room_flight();
+  constexpr int kScans = 40;
+  synth::Recorder rec{&world, {}, f};
+  std::vector<Scan> scans;
+  for (int k = 0; k < kScans; ++k) scans.push_back(rec.scan(k));
+  std::vector<std::vector<OdometryEstimate>> runs;
+  std::vector<uint64_t> taken;
+  for (int mode : {0, 1, 2}) {  // 0: not streamed, 1: streamed and drained, 2: streamed, racing
+    MarsOdometry odo(MarsConfig{}, f.T_base_lidar);
+    std::vector<OdometryEstimate> est;
+    for (int k = 0; k < kScans; ++k) {
+      const Scan& s = scans[static_cast<size_t>(k)];
+      if (mode > 0) {
+        odo.offer(prefix_of(s, 0.3));
+        odo.offer(prefix_of(s, 0.7));
+        odo.offer(prefix_of(s, 0.95));
+        if (mode == 1) odo.stream().drain();
+      }
+      odo.add_imu(attitude_at(rec, s));
+      est.push_back(odo.process(s));
+      // The next sweep's first part, offered while this one's keyframe may still be inserted.
+      if (mode > 0 && k + 1 < kScans) odo.offer(prefix_of(scans[static_cast<size_t>(k) + 1], 0.2));
+    }
+    runs.push_back(est);
+    taken.push_back(odo.stream().segments_taken());
+    EXPECT_GT(odo.keyframes_added(), 3);
+  }
+  EXPECT_EQ(taken[0], 0u);
+  // Offered up to 95 %: all but the last segment of each of the 16 is final.
+  EXPECT_GE(taken[1], static_cast<uint64_t>(kScans) * 14);
+  for (size_t m = 1; m < runs.size(); ++m)
+    for (size_t k = 0; k < runs[0].size(); ++k) {
+      ASSERT_EQ(runs[0][k].pose.position, runs[m][k].pose.position) << "mode " << m << ", scan " << k;
+      ASSERT_EQ(runs[0][k].pose.orientation.coeffs(), runs[m][k].pose.orientation.coeffs()) << "mode " << m;
+      ASSERT_EQ(runs[0][k].covariance, runs[m][k].covariance) << "mode " << m << ", scan " << k;
+    }
+}
+
+// A bad point in the part that was streamed is found there, and process()
+// rejects the scan naming the same point as without streaming. A streamed
+// sweep that is never processed (dropped) does not get in the way.
+TEST(MarsOdometry, StreamedBadPointIsRejectedLikeAnyOther) {
+  const synth::BoxWorld world = synth::box_room();
+  synth::Recorder rec{&world, {}, synth::line(Vec3(0, 0, 1.5), Vec3(1, 0, 0), 0.3, 0.0)};
+  const Scan s0 = rec.scan(0), s1 = rec.scan(1), s2 = rec.scan(2), s3 = rec.scan(3);
+  Scan bad = s1;
+  bad.points[200].z = std::nanf("");
+  std::string plain, streamed;
+  {
+    MarsOdometry odo(MarsConfig{}, Iso3::Identity());
+    odo.process(s0);
+    try {
+      odo.process(bad);
+    } catch (const std::invalid_argument& e) {
+      plain = e.what();
+    }
+  }
+  MarsOdometry odo(MarsConfig{}, Iso3::Identity());
+  odo.process(s0);
+  odo.offer(prefix_of(bad, 0.5));
+  odo.stream().drain();
+  try {
+    odo.process(bad);
+  } catch (const std::invalid_argument& e) {
+    streamed = e.what();
+  }
+  EXPECT_NE(plain.find("point 200 has a NaN"), std::string::npos) << plain;
+  EXPECT_EQ(streamed, plain);
+  odo.offer(prefix_of(s2, 0.6));  // dropped on the way: never processed
+  odo.offer(prefix_of(s3, 0.6));
+  odo.stream().drain();
+  EXPECT_NO_THROW(odo.process(s3));
+  EXPECT_GE(odo.stream().segments_taken(), 8u);
+}

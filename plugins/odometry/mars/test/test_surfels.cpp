@@ -193,3 +193,53 @@ TEST(Surfels, PointOrderAcrossSegmentsAndThreadsDoNotChangeTheSurfels) {
     EXPECT_EQ(sb[i].match_cov, sc[i].match_cov) << i;
   }
 }
+
+// Segments built ahead (while the sweep was fired, SweepStream) are taken as
+// they are and the rest is built around them: the same surfels, bit for bit.
+// A prefix the rest of the scan does not continue in order is ignored.
+TEST(Surfels, PrebuiltSegmentsGiveTheSameSurfels) {
+  std::mt19937_64 rng(9);
+  const Scan scan = random_scan(&rng, 40000, 7.0);  // times rise with the index
+  constexpr int kSegments = 16, kDone = 11;
+  ScanSurfelBuilder whole(spec()), rest(spec());
+  WorkerPool pool(2);
+  const auto expected = whole.build(scan, kSegments, 5, &pool);
+  // Segments [0, kDone) one by one, each with its own run of points.
+  auto prebuild = [&](const Scan& s) {
+    PrebuiltSegments pre;
+    ScanSurfelBuilder::Scratch scratch;
+    size_t begin = 0;
+    for (int seg = 0; seg < kDone; ++seg) {
+      size_t end = begin;
+      while (end < s.points.size() && ScanSurfelBuilder::segment_of(s.points[end].time, s.period, kSegments) == seg)
+        ++end;
+      pre.surfels.emplace_back();
+      rest.build_segment(s.points.data(), nullptr, static_cast<int>(begin), static_cast<int>(end), seg, 5, &scratch,
+                         &pre.surfels.back());
+      begin = end;
+    }
+    pre.segments = kDone;
+    pre.points = begin;
+    return pre;
+  };
+  PrebuiltSegments pre = prebuild(scan);
+  ASSERT_GT(pre.points, scan.points.size() / 2);
+  const auto got = rest.build(scan, kSegments, 5, &pool, &pre);
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].mean, expected[i].mean) << i;
+    EXPECT_EQ(got[i].match_cov, expected[i].match_cov) << i;
+    EXPECT_EQ(got[i].segment, expected[i].segment) << i;
+    EXPECT_EQ(got[i].time, expected[i].time) << i;
+  }
+  // A point of a built segment after the prefix: the prefix was not the whole
+  // segment, so it is ignored and everything is built (sorted) again.
+  Scan late = scan;
+  std::swap(late.points[pre.points - 10], late.points[pre.points + 10]);
+  PrebuiltSegments stale = prebuild(scan);  // of the scan before the swap: claims the same prefix
+  ScanSurfelBuilder fresh(spec());
+  const auto want = fresh.build(late, kSegments, 5);
+  const auto have = rest.build(late, kSegments, 5, &pool, &stale);
+  ASSERT_EQ(have.size(), want.size());
+  for (size_t i = 0; i < have.size(); ++i) EXPECT_EQ(have[i].mean, want[i].mean) << i;
+}

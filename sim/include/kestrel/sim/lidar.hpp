@@ -75,12 +75,17 @@ class LidarModel {
     /// pose function must already give its final answer there.
     void cast_before(const World& world, const PoseFn& lidar_pose_at, double t);
     bool complete() const { return next_column_ == model_->config_.columns; }
+    /// The points fired so far. They stay where they are (the storage is
+    /// reserved for a full sweep) and become the finished scan's first points.
+    ScanProgress progress() const;
     /// The finished scan; fires what is left first.
     Scan finish(const World& world, const PoseFn& lidar_pose_at);
+    /// The same, in the storage progress() pointed into.
+    std::shared_ptr<Scan> finish_shared(const World& world, const PoseFn& lidar_pose_at);
 
    private:
     const LidarModel* model_;
-    Scan scan_;
+    std::shared_ptr<Scan> scan_;
     NoiseStream noise_;
     int next_column_ = 0;
   };

@@ -45,6 +45,7 @@ class Simulator : public GroundTruthSource {
   using ScanFn = std::function<void(ScanPtr)>;
   using ImuFn = std::function<void(const ImuSample&)>;
   using GnssFn = std::function<void(const GnssFix&)>;
+  using ProgressFn = std::function<void(const ScanProgress&)>;
   /// base_link pose in map as a function of time (kinematic mode).
   using MotionFn = std::function<Pose(double t)>;
 
@@ -63,8 +64,10 @@ class Simulator : public GroundTruthSource {
   /// a scan at the end of its sweep, IMU and GNSS at their instants, in time
   /// order. Callbacks may be empty; without on_scan no rays are cast (the
   /// random streams stay as if they had been). Throws std::invalid_argument
-  /// if t_end < time().
-  void advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu, const GnssFn& on_gnss = {});
+  /// if t_end < time(). With on_progress (and on_scan), the sweep under way
+  /// is reported once at the end of the call if columns were fired in it.
+  void advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu, const GnssFn& on_gnss = {},
+               const ProgressFn& on_progress = {});
   /// The latest low-level command, held until the next one. A command with a
   /// NaN or infinite field is rejected (the previous one stays in force) and
   /// counted in rejected_commands().
@@ -117,6 +120,7 @@ class Simulator : public GroundTruthSource {
   /// The sweep of scan_seq_ + 1, cast as far as the vehicle's path is known
   /// while someone listens for scans.
   std::optional<LidarModel::SweepInProgress> sweep_;
+  size_t progress_reported_ = 0;  ///< points of sweep_ already reported to on_progress
   uint64_t imu_count_ = 0;
   Vec3 imu_last_velocity_ = Vec3::Zero();  ///< truth velocity at the previous IMU sample (dynamic mode)
   uint64_t gnss_count_ = 0;

@@ -3,10 +3,13 @@
 // replayed, in order, on a worker thread. With a capacity, a worker that falls
 // behind loses the oldest droppable calls (sweeps, states...) instead of
 // slowing the flight; the start and end of a flight are never dropped.
+// An inner observer that throws (the MCAP log on a full disk) is stopped,
+// with one warning: the flight and its other recordings go on.
 #include <condition_variable>
 #include <deque>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "kestrel/flight_observer.hpp"
@@ -35,6 +38,8 @@ class AsyncObserver : public FlightObserver {
   /// Blocks until everything queued so far has been replayed.
   void drain();
   size_t dropped() const;
+  /// What the inner observer threw, if it did (it is then called no more).
+  std::string error() const;
 
  private:
   struct Call {
@@ -51,6 +56,7 @@ class AsyncObserver : public FlightObserver {
   std::deque<Call> q_;
   bool stop_ = false, busy_ = false;
   size_t dropped_ = 0;
+  std::string error_;  ///< set once: the inner observer failed
   std::thread worker_;
 };
 
