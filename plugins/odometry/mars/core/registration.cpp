@@ -14,9 +14,12 @@ void index_segments(WindowScan* w, int segments) {
   w->segment_begin.assign(static_cast<size_t>(segments) + 1, 0);
   w->segment_time.assign(static_cast<size_t>(segments), 0.0);
   std::vector<double> tsum(static_cast<size_t>(segments), 0.0);
+  w->placed.clear();
+  w->placed.reserve(w->surfels.size());
   for (const ScanSurfel& s : w->surfels) {
     ++w->segment_begin[static_cast<size_t>(s.segment) + 1];
     tsum[static_cast<size_t>(s.segment)] += s.time;
+    w->placed.push_back({s.mean, s.time, s.level});
   }
   for (int s = 0; s < segments; ++s) {
     const int n = w->segment_begin[s + 1];
@@ -61,7 +64,7 @@ struct Association {
 
 bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineSample<double>& at, double dt_seg,
                const LocalSurfelMap& map, const MarsConfig& cfg, Association* out, Eigen::Vector3d* a0) {
-  const ScanSurfel& s = w->surfels[k];
+  const WindowScan::Placed& s = w->placed[k];
   *a0 = R0 * s.mean;
   // First-order motion inside the segment: the surfel sits dt_seg from the segment time.
   out->q = *a0 + dt_seg * at.omega.cross(*a0) + at.p + dt_seg * at.v;
@@ -75,8 +78,9 @@ bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineS
       c.mean = m.mean;
       // Rounds turn the surfel by mrad: its combined covariance is kept until it is re-associated.
       const double floor2 = cfg.surfel_noise_floor * cfg.surfel_noise_floor;
+      const Eigen::Matrix3d& scan_cov = w->surfels[k].match_cov;  // only when re-associated
       const Eigen::Matrix3d sigma =
-          m.match_cov + R0 * s.match_cov * R0.transpose() + Eigen::Matrix3d::Identity() * (2.0 * floor2);
+          m.match_cov + R0 * scan_cov * R0.transpose() + Eigen::Matrix3d::Identity() * (2.0 * floor2);
       c.omega = sigma.inverse();
     }
   }
@@ -110,8 +114,7 @@ SegmentLinearisation linearise_segment(const UniformSpline& spline, WindowScan* 
   Eigen::Matrix3d Hrr = Eigen::Matrix3d::Zero(), Hrp = Eigen::Matrix3d::Zero(), Hpp = Eigen::Matrix3d::Zero();
   Eigen::Vector3d gr = Eigen::Vector3d::Zero(), gp = Eigen::Vector3d::Zero();
   for (int k = w->segment_begin[seg]; k < w->segment_begin[seg + 1]; ++k) {
-    const ScanSurfel& s = w->surfels[static_cast<size_t>(k)];
-    const double dts = w->stamp + s.time - tau;
+    const double dts = w->stamp + w->placed[static_cast<size_t>(k)].time - tau;
     Association a;
     Eigen::Vector3d a0;
     if (!associate(w, static_cast<size_t>(k), R0, L.at, dts, map, cfg, &a, &a0)) continue;
@@ -265,10 +268,10 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
     const SplineSample<double> at = spline->sample(tau);
     const Eigen::Matrix3d R0 = at.q.toRotationMatrix();
     for (int k = newest.segment_begin[seg]; k < newest.segment_begin[seg + 1]; ++k) {
-      const ScanSurfel& s = newest.surfels[static_cast<size_t>(k)];
       Eigen::Vector3d a0;
       Found& f = found[static_cast<size_t>(k)];
-      f.ok = associate(&newest, static_cast<size_t>(k), R0, at, newest.stamp + s.time - tau, map, cfg, &f.a, &a0);
+      f.ok = associate(&newest, static_cast<size_t>(k), R0, at, newest.stamp + newest.placed[static_cast<size_t>(k)].time - tau,
+                       map, cfg, &f.a, &a0);
     }
   });
   for (const Found& f : found) {  // ... summed in surfel order

@@ -26,6 +26,14 @@ struct WindowScan {
   double stamp = 0.0;
   double period = 0.1;
   std::vector<ScanSurfel> surfels;   ///< sorted by segment
+  /// What every round reads of each surfel, side by side (index_segments):
+  /// a ScanSurfel is three cache lines, of which a round needs 40 bytes.
+  struct Placed {
+    Eigen::Vector3d mean;
+    double time;
+    int level;
+  };
+  std::vector<Placed> placed;
   std::vector<int> segment_begin;    ///< index into surfels, size segments+1
   std::vector<double> segment_time;  ///< absolute mean time of each segment
   std::vector<TiltObservation> tilt; ///< the IMU's up direction during the sweep (none without IMU)
@@ -42,7 +50,8 @@ struct WindowScan {
   uint64_t assoc_version = ~uint64_t{0};
 };
 
-/// Splits surfels (already sorted by segment) into segments with mean times.
+/// Splits surfels (already sorted by segment) into segments with mean times,
+/// and lays out what the rounds read of them (WindowScan::placed).
 void index_segments(WindowScan* w, int segments);
 
 struct RegistrationResult {
