@@ -71,9 +71,47 @@ void mars_per_scan(benchmark::State& state) {
 #ifdef KESTREL_BENCH_WITH_GICP
 void gicp_per_scan(benchmark::State& state) { run<gicp::GicpOdometry>(state, gicp::GicpConfig{}); }
 #endif
+
+// The local map's keyframe insertion on its own: the flight's sweeps, each
+// with its true poses (at the sweep's end: the map's statistics, not the
+// deskewing, are what is timed), as keyframes every 5th sweep. Every 10th
+// keyframe moves the sensor far enough to recentre, which rebuilds the map
+// from all 10 keyframes, as the flights do about once per 10 keyframes.
+void local_map_keyframe(benchmark::State& state) {
+  std::vector<Iso3, Eigen::aligned_allocator<Iso3>> truth;
+  const auto& scans = flight_scans(&truth);
+  std::vector<std::vector<Eigen::Vector3f>> keyframes;
+  for (size_t k = 0; k < scans.size(); k += 5) {
+    std::vector<Eigen::Vector3f> pts;
+    pts.reserve(scans[k].points.size());
+    for (const LidarPoint& p : scans[k].points) pts.push_back((truth[k] * Vec3(p.x, p.y, p.z)).cast<float>());
+    keyframes.push_back(std::move(pts));
+  }
+  const mars::MarsConfig cfg;
+  WorkerPool pool(static_cast<int>(state.range(0)));
+  std::unique_ptr<mars::LocalSurfelMap> map;
+  size_t k = 0;
+  int rebuilds = 0;
+  for (auto _ : state) {
+    if (!map || k == keyframes.size()) {
+      state.PauseTiming();
+      if (map) rebuilds += map->rebuilds();
+      map = std::make_unique<mars::LocalSurfelMap>(cfg.grid, cfg.max_keyframes, cfg.min_surfel_points);
+      k = 0;
+      state.ResumeTiming();
+    }
+    // Jumps of 5 m every 10th keyframe: beyond the recentring margin.
+    const Vec3 at = truth[k * 5].translation() + Vec3(5.0 * static_cast<double>(k / 10), 0, 0);
+    map->add_keyframe(keyframes[k], at, &pool);
+    ++k;
+  }
+  state.counters["points_per_keyframe"] = static_cast<double>(keyframes[0].size());
+  state.counters["valid_surfels"] = static_cast<double>(map->valid_surfels());
+}
 }  // namespace
 
 BENCHMARK(mars_per_scan)->ArgName("workers")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(local_map_keyframe)->ArgName("workers")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(200);
 #ifdef KESTREL_BENCH_WITH_GICP
 BENCHMARK(gicp_per_scan)->Unit(benchmark::kMillisecond)->Iterations(200);
 #endif
