@@ -26,6 +26,7 @@ AsyncObserver::~AsyncObserver() {
 void AsyncObserver::push(bool droppable, std::function<void()> f) {
   {
     std::lock_guard<std::mutex> lock(mu_);
+    if (failed_) return;  // the inner observer is stopped: nothing to queue for it
     if (capacity_ > 0 && q_.size() >= capacity_) {
       auto it = std::find_if(q_.begin(), q_.end(), [](const Call& c) { return c.droppable; });
       if (it != q_.end()) {
@@ -49,8 +50,9 @@ void AsyncObserver::work() {
     Call c = std::move(q_.front());
     q_.pop_front();
     busy_ = true;
-    const bool failed = !error_.empty();
+    const bool failed = failed_;
     lock.unlock();
+    bool threw = false;
     std::string what;
     if (!failed) {
       // A throw here would end the process (std::terminate) and every
@@ -58,13 +60,16 @@ void AsyncObserver::work() {
       try {
         c.run();
       } catch (const std::exception& e) {
+        threw = true;
         what = e.what();
       } catch (...) {
+        threw = true;
         what = "unknown exception";
       }
     }
     lock.lock();
-    if (!what.empty() && error_.empty()) {
+    if (threw && !failed_) {
+      failed_ = true;
       error_ = what;
       std::cerr << "kestrel: warning: " << what << "; this log stops here, the flight and its other recordings go on\n";
     }

@@ -10,7 +10,10 @@ class SensorSink {
   virtual void on_scan(ScanPtr scan) = 0;         ///< delivered at scan->end_time()
   virtual void on_imu(const ImuSample& imu) = 0;  ///< delivered at imu.t
   /// Optional, before on_scan(): the sweep under way, as it is fired (a
-  /// simulator or a driver that streams its packets).
+  /// simulator or a driver that streams its packets). Only from inside
+  /// Hardware::advance(), on its caller's thread. The report must have an
+  /// owner, the same seq, stamp, period and storage as the Scan that
+  /// follows, growing counts, and points that never change once reported.
   virtual void on_scan_progress(const ScanProgress& /*progress*/) {}
 };
 

@@ -17,11 +17,15 @@ class KESTREL_API Odometry : public Plugin {
   virtual std::optional<OdometryEstimate> on_scan(const Scan& scan) = 0;
   /// Optional: the next sweep while it is being fired, so that a plugin can
   /// start on its first part (MARS builds the finished segments' surfels)
-  /// instead of doing all of it once the sweep is complete. Called on the
-  /// hardware's thread, possibly while on_scan() of the previous sweep runs:
-  /// it must return at once and be safe against the other calls. on_scan()
-  /// still gets the whole sweep, and its estimate must not depend on what
-  /// was offered here, or whether anything was. Default: ignored.
+  /// instead of doing all of it once the sweep is complete. The one call
+  /// not made on the odometry's worker: it comes on the flight loop's
+  /// thread, from inside Hardware::advance(), usually before on_scan() of
+  /// the previous sweep has even started, so it must return at once and be
+  /// safe against the other calls. Reports may come for sweeps that never
+  /// reach on_scan() (a LiDAR dropout, a rejected scan). A throw counts as
+  /// an odometry error. on_scan() still gets the whole sweep, and its
+  /// estimate must not depend on what was offered here, or whether
+  /// anything was. Default: ignored.
   virtual void on_scan_progress(const ScanProgress& /*progress*/) {}
   /// IMU samples, for plugins that use them (initial gravity, motion prior).
   virtual void on_imu(const ImuSample& /*imu*/) {}

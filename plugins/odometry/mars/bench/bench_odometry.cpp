@@ -107,6 +107,7 @@ void local_map_keyframe(benchmark::State& state) {
   }
   state.counters["points_per_keyframe"] = static_cast<double>(keyframes[0].size());
   state.counters["valid_surfels"] = static_cast<double>(map->valid_surfels());
+  state.counters["rebuilds"] = static_cast<double>(rebuilds + map->rebuilds());
 }
 }  // namespace
 

@@ -33,7 +33,8 @@ class MarsOdometry {
   /// The next sweep as it is fired (any thread, returns at once): its
   /// finished segments' surfels are built in the background, and process()
   /// builds only the rest. The estimate is the same with or without.
-  void offer(const ScanProgress& progress) { stream_.offer(progress); }
+  /// False: not taken in (see SweepStream::offer).
+  bool offer(const ScanProgress& progress) { return stream_.offer(progress); }
   SweepStream& stream() { return stream_; }
   const SweepStream& stream() const { return stream_; }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <utility>
 
 #include "spline_costs.hpp"
@@ -158,7 +159,11 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
   if (window.empty()) return result;
   WindowScan& newest = *window.back();
   const double t_end = newest.stamp + newest.period;
-  for (WindowScan* w : window) prepare_cache(w, map);
+  for (WindowScan* w : window) {
+    if (w->placed.size() != w->surfels.size())
+      throw std::logic_error("register_window: a window scan's surfels were not indexed (index_segments)");
+    prepare_cache(w, map);
+  }
   // The (scan, segment) pairs with surfels, in window order: each is
   // linearised on its own (it writes only its surfels' association cache).
   std::vector<std::pair<WindowScan*, int>> items;

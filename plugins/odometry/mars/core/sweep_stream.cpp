@@ -18,22 +18,27 @@ SweepStream::~SweepStream() {
     stop_ = true;
   }
   wake_.notify_all();
+  idle_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
 
-void SweepStream::offer(const ScanProgress& p) {
-  if (!p.points || p.count == 0 || !(p.period > 0.0)) return;
+bool SweepStream::offer(const ScanProgress& p) {
+  // Without an owner nothing keeps the points alive until the thread reads them.
+  if (!p.points || !p.owner || p.count == 0 || !(p.period > 0.0)) return false;
   {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (stop_) return;
+    // Called on the flight loop's thread (SCHED_FIFO under --realtime): it
+    // never waits for the stream's lock. A report dropped here only means
+    // less is built ahead; the estimate does not depend on it.
+    std::unique_lock<std::mutex> lock(mu_, std::try_to_lock);
+    if (!lock.owns_lock() || stop_) return false;
     auto same = std::find_if(sweeps_.begin(), sweeps_.end(), [&](const std::shared_ptr<Sweep>& s) {
       return s->latest.seq == p.seq && s->latest.stamp == p.stamp && s->latest.points == p.points;
     });
     if (same != sweeps_.end()) {
-      if (p.count <= (*same)->latest.count) return;
-      (*same)->latest = p;
+      if (p.count <= (*same)->latest.count) return true;
+      (*same)->latest.count = p.count;  // the rest is the same sweep's: the thread reads it unlocked
     } else {
-      if (!sweeps_.empty() && !(p.stamp > sweeps_.back()->latest.stamp)) return;  // out of time order: ignored
+      if (!sweeps_.empty() && !(p.stamp > sweeps_.back()->latest.stamp)) return false;  // out of time order: ignored
       auto s = std::make_shared<Sweep>();
       s->latest = p;
       sweeps_.push_back(std::move(s));
@@ -45,6 +50,7 @@ void SweepStream::offer(const ScanProgress& p) {
     if (!thread_.joinable()) thread_ = std::thread([this] { serve(); });
   }
   wake_.notify_one();
+  return true;
 }
 
 bool SweepStream::has_work(const Sweep& s) {
@@ -84,7 +90,12 @@ void SweepStream::serve() {
     const size_t count = s->latest.count;
     working_ = s.get();
     lock.unlock();
-    work_on(s.get(), count);
+    try {
+      work_on(s.get(), count);
+    } catch (...) {  // out of memory, say: process() builds this sweep itself
+      s->usable = false;
+    }
+    s.reset();  // a sweep dropped meanwhile is freed here, not under the lock
     lock.lock();
     working_ = nullptr;
     idle_.notify_all();
@@ -92,7 +103,8 @@ void SweepStream::serve() {
 }
 
 bool SweepStream::work_on(Sweep* s, size_t count) {
-  const LidarPoint* pts = s->latest.points;  // the same storage for every offer of the sweep
+  // Set by the sweep's first offer and never changed (later offers only raise the count).
+  const LidarPoint* pts = s->latest.points;
   const float tmax = odom::max_point_time(s->latest.period);
   if (s->seg_start.empty()) s->seg_start.push_back(0);
   for (size_t k = s->scanned; k < count; ++k) {
@@ -148,6 +160,7 @@ SweepStream::Taken SweepStream::take(const Scan& scan) {
   }
   sweeps_.erase(std::remove_if(sweeps_.begin(), sweeps_.end(), [](const std::shared_ptr<Sweep>& s) { return s->closed; }),
                 sweeps_.end());
+  idle_.notify_all();  // a drain() waiting on what was just closed
   return t;
 }
 

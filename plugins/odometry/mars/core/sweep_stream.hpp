@@ -36,18 +36,21 @@ class SweepStream {
   SweepStream(const SweepStream&) = delete;
   SweepStream& operator=(const SweepStream&) = delete;
 
-  /// Any thread; returns at once. A sweep's offers must carry growing
-  /// counts of the same storage; a newer sweep supersedes older ones that
-  /// were never taken (at most a few are kept).
-  void offer(const ScanProgress& progress);
+  /// Any thread; returns at once, without waiting for the stream's lock
+  /// (the report is dropped if the thread holds it). A sweep's offers carry
+  /// growing counts of the same storage and an owner (without one the offer
+  /// is ignored); a newer sweep supersedes older ones that were never
+  /// taken (at most a few are kept). False: not taken in.
+  bool offer(const ScanProgress& progress);
 
   struct Taken {
     PrebuiltSegments segments;   ///< empty if `scan` was not streamed (or not in order)
     odom::PrecheckedPoints checked;
   };
   /// What was done of `scan` (the streamed sweep of the same seq, stamp,
-  /// period and storage), after waiting for a segment being built. Work on
-  /// it and on every older sweep stops.
+  /// period and storage), after waiting for the segment being built, if
+  /// any (one segment: about 0.1 ms; the caller's core is free for it
+  /// meanwhile). Work on it and on every older sweep stops.
   Taken take(const Scan& scan);
 
   /// Blocks until everything offered so far that can be built is (tests).
@@ -60,7 +63,7 @@ class SweepStream {
 
  private:
   struct Sweep {
-    ScanProgress latest;                 ///< the newest offer (count grows)
+    ScanProgress latest;                 ///< the first offer; only its count grows (under the lock)
     bool closed = false;                 ///< taken or superseded: no more work
     // Written by the thread alone while it works on the sweep:
     size_t scanned = 0;                  ///< points checked and given a segment

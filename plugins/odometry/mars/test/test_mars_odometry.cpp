@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <thread>
 
 #include "flight.hpp"
 #include "mars_odometry.hpp"
@@ -307,7 +309,16 @@ ScanProgress prefix_of(const Scan& s, double fraction) {
   p.period = s.period;
   p.points = s.points.data();
   p.count = static_cast<size_t>(fraction * static_cast<double>(s.points.size()));
+  p.owner = std::shared_ptr<const void>(std::shared_ptr<const void>(), &s);  // the test keeps the scan alive
   return p;
+}
+// An offer may be turned away while the stream's thread holds its lock: retried until taken.
+void offer(MarsOdometry* odo, const ScanProgress& p) {
+  for (int tries = 0; tries < 1000000; ++tries) {
+    if (odo->offer(p)) return;
+    std::this_thread::yield();
+  }
+  ADD_FAILURE() << "offer of sweep " << p.seq << " never taken in";
 }
 }  // namespace
 
@@ -331,15 +342,15 @@ TEST(MarsOdometry, StreamedSweepsGiveTheSameEstimatesBitForBit) {
     for (int k = 0; k < kScans; ++k) {
       const Scan& s = scans[static_cast<size_t>(k)];
       if (mode > 0) {
-        odo.offer(prefix_of(s, 0.3));
-        odo.offer(prefix_of(s, 0.7));
-        odo.offer(prefix_of(s, 0.95));
+        offer(&odo, prefix_of(s, 0.3));
+        offer(&odo, prefix_of(s, 0.7));
+        offer(&odo, prefix_of(s, 0.95));
         if (mode == 1) odo.stream().drain();
       }
       odo.add_imu(attitude_at(rec, s));
       est.push_back(odo.process(s));
       // The next sweep's first part, offered while this one's keyframe may still be inserted.
-      if (mode > 0 && k + 1 < kScans) odo.offer(prefix_of(scans[static_cast<size_t>(k) + 1], 0.2));
+      if (mode > 0 && k + 1 < kScans) offer(&odo, prefix_of(scans[static_cast<size_t>(k) + 1], 0.2));
     }
     runs.push_back(est);
     taken.push_back(odo.stream().segments_taken());
@@ -377,7 +388,7 @@ TEST(MarsOdometry, StreamedBadPointIsRejectedLikeAnyOther) {
   }
   MarsOdometry odo(MarsConfig{}, Iso3::Identity());
   odo.process(s0);
-  odo.offer(prefix_of(bad, 0.5));
+  offer(&odo, prefix_of(bad, 0.5));
   odo.stream().drain();
   try {
     odo.process(bad);
@@ -386,8 +397,11 @@ TEST(MarsOdometry, StreamedBadPointIsRejectedLikeAnyOther) {
   }
   EXPECT_NE(plain.find("point 200 has a NaN"), std::string::npos) << plain;
   EXPECT_EQ(streamed, plain);
-  odo.offer(prefix_of(s2, 0.6));  // dropped on the way: never processed
-  odo.offer(prefix_of(s3, 0.6));
+  offer(&odo, prefix_of(s2, 0.6));  // dropped on the way: never processed
+  offer(&odo, prefix_of(s3, 0.6));
+  ScanProgress orphan = prefix_of(s3, 0.8);
+  orphan.owner.reset();  // nothing would keep its points alive: refused
+  EXPECT_FALSE(odo.offer(orphan));
   odo.stream().drain();
   EXPECT_NO_THROW(odo.process(s3));
   EXPECT_GE(odo.stream().segments_taken(), 8u);

@@ -71,6 +71,8 @@ class LidarModel {
    public:
     /// Takes the sweep's one draw from rng, as sweep() does.
     SweepInProgress(const LidarModel& model, double t_start, Rng& rng, uint64_t seq);
+    SweepInProgress(const SweepInProgress&) = delete;  // two copies would fill one scan
+    SweepInProgress& operator=(const SweepInProgress&) = delete;
     /// Fires every column not yet fired whose firing time is before t: the
     /// pose function must already give its final answer there.
     void cast_before(const World& world, const PoseFn& lidar_pose_at, double t);
@@ -78,7 +80,8 @@ class LidarModel {
     /// The points fired so far. They stay where they are (the storage is
     /// reserved for a full sweep) and become the finished scan's first points.
     ScanProgress progress() const;
-    /// The finished scan; fires what is left first.
+    /// The finished scan; fires what is left first. Its points move out of
+    /// the storage progress() pointed into: for sweeps nobody streamed.
     Scan finish(const World& world, const PoseFn& lidar_pose_at);
     /// The same, in the storage progress() pointed into.
     std::shared_ptr<Scan> finish_shared(const World& world, const PoseFn& lidar_pose_at);

@@ -56,7 +56,8 @@ class AsyncObserver : public FlightObserver {
   std::deque<Call> q_;
   bool stop_ = false, busy_ = false;
   size_t dropped_ = 0;
-  std::string error_;  ///< set once: the inner observer failed
+  bool failed_ = false;  ///< the inner observer threw: it is called no more
+  std::string error_;    ///< what it threw
   std::thread worker_;
 };
 
