@@ -35,6 +35,11 @@ void AsyncObserver::push(bool droppable, std::function<void()> f) {
       }
     }
     q_.push_back({droppable, std::move(f)});
+    // An unbounded log only has to keep up on average: its worker takes
+    // what piled up every kPeriod, or once kBatch calls are queued, instead
+    // of a wake-up (a context switch on each core) per call, hundreds a
+    // second. A live viewer's worker is woken at once.
+    if (capacity_ == 0 && q_.size() < kBatch) return;
   }
   cv_.notify_one();
 }
@@ -42,45 +47,52 @@ void AsyncObserver::push(bool droppable, std::function<void()> f) {
 void AsyncObserver::work() {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
-    cv_.wait(lock, [&] { return stop_ || !q_.empty(); });
+    cv_.wait_for(lock, kPeriod, [&] {
+      return stop_ || (!q_.empty() && (capacity_ > 0 || q_.size() >= kBatch || draining_ > 0));
+    });
     if (q_.empty()) {
       if (stop_) return;
       continue;
     }
-    Call c = std::move(q_.front());
-    q_.pop_front();
-    busy_ = true;
-    const bool failed = failed_;
-    lock.unlock();
-    bool threw = false;
-    std::string what;
-    if (!failed) {
-      // A throw here would end the process (std::terminate) and every
-      // recording with it: the log that failed stops, nothing else.
-      try {
-        c.run();
-      } catch (const std::exception& e) {
-        threw = true;
-        what = e.what();
-      } catch (...) {
-        threw = true;
-        what = "unknown exception";
+    while (!q_.empty()) {  // all that is queued, then sleep again
+      Call c = std::move(q_.front());
+      q_.pop_front();
+      busy_ = true;
+      const bool failed = failed_;
+      lock.unlock();
+      bool threw = false;
+      std::string what;
+      if (!failed) {
+        // A throw here would end the process (std::terminate) and every
+        // recording with it: the log that failed stops, nothing else.
+        try {
+          c.run();
+        } catch (const std::exception& e) {
+          threw = true;
+          what = e.what();
+        } catch (...) {
+          threw = true;
+          what = "unknown exception";
+        }
       }
+      lock.lock();
+      if (threw && !failed_) {
+        failed_ = true;
+        error_ = what;
+        std::cerr << "kestrel: warning: " << what << "; this log stops here, the flight and its other recordings go on\n";
+      }
+      busy_ = false;
     }
-    lock.lock();
-    if (threw && !failed_) {
-      failed_ = true;
-      error_ = what;
-      std::cerr << "kestrel: warning: " << what << "; this log stops here, the flight and its other recordings go on\n";
-    }
-    busy_ = false;
-    if (q_.empty()) idle_.notify_all();
+    idle_.notify_all();
   }
 }
 
 void AsyncObserver::drain() {
   std::unique_lock<std::mutex> lock(mu_);
+  ++draining_;
+  cv_.notify_one();  // the calls held back for a batch are due now
   idle_.wait(lock, [&] { return q_.empty() && !busy_; });
+  --draining_;
 }
 
 std::string AsyncObserver::error() const {

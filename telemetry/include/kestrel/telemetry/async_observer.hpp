@@ -5,6 +5,7 @@
 // slowing the flight; the start and end of a flight are never dropped.
 // An inner observer that throws (the MCAP log on a full disk) is stopped,
 // with one warning: the flight and its other recordings go on.
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -55,6 +56,9 @@ class AsyncObserver : public FlightObserver {
   std::condition_variable cv_, idle_;
   std::deque<Call> q_;
   bool stop_ = false, busy_ = false;
+  int draining_ = 0;  ///< drain() calls waiting: held-back calls are due
+  static constexpr size_t kBatch = 256;
+  static constexpr std::chrono::milliseconds kPeriod{50};
   size_t dropped_ = 0;
   bool failed_ = false;  ///< the inner observer threw: it is called no more
   std::string error_;    ///< what it threw
