@@ -31,3 +31,16 @@ execute_process(COMMAND ${KESTREL} report ${WORK}/actor RESULT_VARIABLE rc OUTPU
 if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/actor/replanning.png)
   message(FATAL_ERROR "kestrel report drew no replanning plot for a world with a person (${rc}):\n${out}\n${err}")
 endif()
+# The top-down view draws every obstacle the map held during the flight, not
+# only the last snapshot's (the voxel window forgets what it left behind):
+# two snapshots sharing one cell give three.
+file(MAKE_DIRECTORY ${WORK}/maps)
+file(WRITE ${WORK}/maps/flight.jsonl
+  "{\"ch\":\"truth\",\"t\":0.0,\"p\":[0,0,1],\"v\":[0,0,0]}\n"
+  "{\"ch\":\"truth\",\"t\":10.0,\"p\":[9,0,1],\"v\":[0,0,0]}\n"
+  "{\"ch\":\"map\",\"t\":5.0,\"resolution\":0.25,\"count\":2,\"centres\":[[1,1,1.5],[2,2,1.5]]}\n"
+  "{\"ch\":\"map\",\"t\":10.0,\"resolution\":0.25,\"count\":2,\"centres\":[[2,2,1.5],[8,1,1.5]]}\n")
+execute_process(COMMAND ${KESTREL} report ${WORK}/maps RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "obstacles: 3 cells mapped \\(union of 2 map snapshots\\)")
+  message(FATAL_ERROR "kestrel report did not draw the union of the map snapshots (${rc}):\n${out}\n${err}")
+endif()

@@ -55,22 +55,30 @@ def col(rows, key, i=None):
     return [r[key][i] for r in rows if r.get(key) is not None and r[key][i] is not None]
 
 
-def obstacles_from_plans(ch):
-    """The world's outline as the obstacle map saw it is not recorded densely;
-    the truth clearance is. We draw obstacles from the mapping snapshots if
-    recorded, else nothing."""
-    pts = []
-    for m in ch.get("map", []):
-        pts = m.get("centres", pts)
-    return pts
+def mapped_obstacles(ch):
+    """Every obstacle cell the map held during the flight: the union of the
+    recorded map snapshots (every 5 s). The voxel window forgets what the
+    vehicle left behind, so the last snapshot alone shows only where the
+    flight ended (outside the hall, for indoor_gate). Returns the cells and
+    how many snapshots they came from."""
+    seen, pts = set(), []
+    records = [m for m in ch.get("map", []) if m.get("centres")]
+    for m in records:
+        for c in m["centres"]:
+            key = (round(c[0], 2), round(c[1], 2), round(c[2], 2))
+            if key not in seen:
+                seen.add(key)
+                pts.append(c)
+    return pts, len(records)
 
 
-def plot_topdown(ch, out):
+def plot_topdown(ch, out, notes):
     truth = ch.get("truth") or ch.get("state", [])
     if not truth:
         return None
     fig, ax = plt.subplots(figsize=(8, 7))
-    obs = obstacles_from_plans(ch)
+    obs, snapshots = mapped_obstacles(ch)
+    notes.append(f"obstacles: {len(obs)} cells mapped (union of {snapshots} map snapshots)")
     if obs:
         # The floor is occupied too; from above it would hide every obstacle.
         # Its level is the most common height (the lowest cell is range noise
@@ -79,8 +87,12 @@ def plot_topdown(ch, out):
         for p in obs:
             levels[round(p[2], 2)] = levels.get(round(p[2], 2), 0) + 1
         floor = max(levels, key=levels.get)
-        obs = [p for p in obs if p[2] > floor + 0.4]
-        ax.scatter([p[0] for p in obs], [p[1] for p in obs], s=1, c="0.6", label="obstacles above the floor (map)")
+        # Up to 1 m above the highest point flown: the ceilings of the halls
+        # flown through would hide their walls.
+        top = max(col(truth, "p", 2)) + 1.0
+        obs = [p for p in obs if floor + 0.4 < p[2] <= top]
+        ax.scatter([p[0] for p in obs], [p[1] for p in obs], s=1, c="0.6",
+                   label=f"obstacles from the floor to {top:.1f} m (every map snapshot)")
     plans = [p for p in ch.get("plan", []) if p.get("points")]
     for p in plans:
         xs, ys = [q[0] for q in p["points"]], [q[1] for q in p["points"]]
@@ -333,10 +345,11 @@ def main(argv):
         print(f"kestrel report: {d}/flight.jsonl does not exist: not a flight recording", file=sys.stderr)
         return 1
     ch, timing, summary = load(d)
-    images = [plot_topdown(ch, d), plot_replanning(ch, d), plot_velocity(ch, d), plot_odometry(ch, d), plot_planning(ch, timing, d),
-              plot_events(ch, d)]
+    notes = []
+    images = [plot_topdown(ch, d, notes), plot_replanning(ch, d), plot_velocity(ch, d), plot_odometry(ch, d),
+              plot_planning(ch, timing, d), plot_events(ch, d)]
     page = write_html(d, summary, images, ch.get("failsafe", []))
-    print(f"report: {page} ({sum(1 for i in images if i)} plots)")
+    print(f"report: {page} ({sum(1 for i in images if i)} plots{''.join('; ' + n for n in notes)})")
     return 0
 
 
