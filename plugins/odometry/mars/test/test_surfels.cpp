@@ -33,6 +33,19 @@ Scan random_scan(std::mt19937_64* rng, int n, double extent) {
   }
   return s;
 }
+// Two builds gave the same surfels, bit for bit, in the same order.
+void expect_identical(const std::vector<ScanSurfel>& a, const std::vector<ScanSurfel>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].mean, b[i].mean) << i;
+    EXPECT_EQ(a[i].cov, b[i].cov) << i;
+    EXPECT_EQ(a[i].match_cov, b[i].match_cov) << i;
+    EXPECT_EQ(a[i].time, b[i].time) << i;
+    EXPECT_EQ(a[i].level, b[i].level) << i;
+    EXPECT_EQ(a[i].count, b[i].count) << i;
+    EXPECT_EQ(a[i].segment, b[i].segment) << i;
+  }
+}
 }  // namespace
 
 TEST(Surfels, MeanAndCovarianceMatchDirectComputation) {
@@ -182,16 +195,9 @@ TEST(Surfels, PointOrderAcrossSegmentsAndThreadsDoNotChangeTheSurfels) {
   const auto sb = b.build(mixed, kSegments, 5);
   const auto sc = c.build(mixed, kSegments, 5, &pool);
   ASSERT_GT(sa.size(), 100u);
-  ASSERT_EQ(sa.size(), sb.size());
-  ASSERT_EQ(sa.size(), sc.size());
-  for (size_t i = 0; i < sa.size(); ++i) {
-    // Within a segment the mixed scan keeps the points' order, so the sums are taken alike.
-    EXPECT_EQ(sa[i].mean, sb[i].mean) << i;
-    EXPECT_EQ(sa[i].cov, sb[i].cov) << i;
-    EXPECT_EQ(sa[i].segment, sb[i].segment) << i;
-    EXPECT_EQ(sb[i].mean, sc[i].mean) << i;
-    EXPECT_EQ(sb[i].match_cov, sc[i].match_cov) << i;
-  }
+  // Within a segment the mixed scan keeps the points' order, so the sums are taken alike.
+  expect_identical(sa, sb);
+  expect_identical(sb, sc);
 }
 
 // Segments built ahead (while the sweep was fired, SweepStream) are taken as
@@ -224,22 +230,12 @@ TEST(Surfels, PrebuiltSegmentsGiveTheSameSurfels) {
   };
   PrebuiltSegments pre = prebuild(scan);
   ASSERT_GT(pre.points, scan.points.size() / 2);
-  const auto got = rest.build(scan, kSegments, 5, &pool, &pre);
-  ASSERT_EQ(got.size(), expected.size());
-  for (size_t i = 0; i < got.size(); ++i) {
-    EXPECT_EQ(got[i].mean, expected[i].mean) << i;
-    EXPECT_EQ(got[i].match_cov, expected[i].match_cov) << i;
-    EXPECT_EQ(got[i].segment, expected[i].segment) << i;
-    EXPECT_EQ(got[i].time, expected[i].time) << i;
-  }
+  expect_identical(rest.build(scan, kSegments, 5, &pool, &pre), expected);
   // A point of a built segment after the prefix: the prefix was not the whole
   // segment, so it is ignored and everything is built (sorted) again.
   Scan late = scan;
   std::swap(late.points[pre.points - 10], late.points[pre.points + 10]);
   PrebuiltSegments stale = prebuild(scan);  // of the scan before the swap: claims the same prefix
   ScanSurfelBuilder fresh(spec());
-  const auto want = fresh.build(late, kSegments, 5);
-  const auto have = rest.build(late, kSegments, 5, &pool, &stale);
-  ASSERT_EQ(have.size(), want.size());
-  for (size_t i = 0; i < have.size(); ++i) EXPECT_EQ(have[i].mean, want[i].mean) << i;
+  expect_identical(rest.build(late, kSegments, 5, &pool, &stale), fresh.build(late, kSegments, 5));
 }
