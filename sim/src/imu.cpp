@@ -56,6 +56,7 @@ ImuSample ImuModel::measure(const TruthState& truth, Rng& rng) {
   const double ang = attitude_error_.norm();
   const Quat err = ang > 0 ? Quat(Eigen::AngleAxisd(ang, attitude_error_ / ang)) : Quat::Identity();
   s.orientation = (Quat(Eigen::AngleAxisd(yaw_drift_, Vec3::UnitZ())) * q * err).normalized();
+  s.orientation_std = config_.attitude_noise;  // what a flight controller reports of its own estimate
   return s;
 }
 

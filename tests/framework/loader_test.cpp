@@ -26,8 +26,8 @@ using NullContext = kestrel::testing::RecordingContext;
 TEST(Loader, WrongAbiVersionIsRejectedBeforeAnythingElse) {
   PluginRegistry r({broken("bad_abi")}, false);
   EXPECT_TRUE(r.plugins().empty());
-  EXPECT_EQ(problem_of(r), "plugin ABI version 999 does not match this framework's ABI version 2; rebuild the plugin "
-                           "against this Kestrel");
+  EXPECT_EQ(problem_of(r), "plugin ABI version 999 does not match this framework's ABI version " +
+                               std::to_string(kAbiVersion) + "; rebuild the plugin against this Kestrel");
   EXPECT_NE(r.problems()[0].library.find("libkestrel_planning_bad_abi.so"), std::string::npos);
 }
 

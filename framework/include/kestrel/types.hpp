@@ -81,6 +81,12 @@ struct ImuSample {
   Vec3 specific_force = Vec3::Zero();    ///< body frame, m/s^2 (reads +g up at rest)
   Vec3 angular_velocity = Vec3::Zero();  ///< body frame, rad/s
   Quat orientation = Quat::Identity();   ///< fused attitude body->map (yaw may drift slowly)
+  /// False for a bare IMU (a recording's gyro and accelerometer alone):
+  /// `orientation` is then meaningless and no consumer may use it.
+  bool has_orientation = true;
+  /// Roll/pitch accuracy of `orientation` as its source reports it (1 sigma,
+  /// rad); 0: not reported (a consumer falls back on its own setting).
+  double orientation_std = 0.0;
 };
 
 /// Output of an odometry plugin, at the scan rate.

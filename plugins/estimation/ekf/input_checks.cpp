@@ -18,6 +18,9 @@ std::string check_imu(const ImuSample& imu) {
   if (!std::isfinite(imu.t)) return "IMU time stamp is not finite";
   if (!imu.specific_force.allFinite()) return "IMU specific force is not finite";
   if (!imu.angular_velocity.allFinite()) return "IMU angular velocity is not finite";
+  if (!imu.has_orientation)
+    return "IMU sample without an orientation: this filter takes the flight controller's fused attitude as "
+           "its orientation and cannot run on a bare IMU";
   if (!all_finite(imu.orientation)) return "IMU orientation is not finite or has zero norm";
   return {};
 }

@@ -13,7 +13,9 @@ class KESTREL_API Odometry : public Plugin {
   ~Odometry() override;
   /// Registers one sweep. Returns the pose at scan.end_time(), or nullopt
   /// while initialising. Throws std::invalid_argument for a scan with NaN
-  /// points, no points, or a stamp older than the previous scan's.
+  /// point times, no points, or a stamp older than the previous scan's, and
+  /// for NaN coordinates unless the plugin drops them as missing returns
+  /// (a real sensor's organised cloud has them; `mars` drops and counts them).
   virtual std::optional<OdometryEstimate> on_scan(const Scan& scan) = 0;
   /// Optional: the next sweep while it is being fired, so that a plugin can
   /// start on its first part (MARS builds the finished segments' surfels)
@@ -34,6 +36,22 @@ class KESTREL_API Odometry : public Plugin {
   /// only the sweep's poses and deskew on request (in flight no one asks).
   /// Default: not supported (returns false).
   virtual bool deskewed_last_scan(const Scan& /*scan*/, std::vector<Vec3f>* /*points*/) const { return false; }
+  /// Optional: registers `source` onto `target` as a problem of its own,
+  /// outside the sequence that on_scan() builds (call it on a fresh
+  /// instance: a plugin may reset its sequence state). `initial` is the
+  /// guess of T_target_source: base_link at source.stamp in base_link at
+  /// target.stamp, the target held still. Returns the refined
+  /// T_target_source (covariance and degenerate flag as on_scan()'s), or
+  /// nullopt if the plugin does not offer it: the offline tools then feed
+  /// both scans to on_scan(), the source moved by the guess. With
+  /// `source_in_target`, also the source's points in the target frame, each
+  /// placed at its own time, index-aligned with source.points. Throws
+  /// std::invalid_argument for bad scans, as on_scan().
+  virtual std::optional<OdometryEstimate> register_scans(const Scan& /*target*/, const Scan& /*source*/,
+                                                         const Pose& /*initial*/,
+                                                         std::vector<Vec3f>* /*source_in_target*/) {
+    return std::nullopt;
+  }
 };
 
 }  // namespace kestrel
