@@ -6,7 +6,7 @@
 # tools/scanio: the kestrel CLI needs it whether or not this folder is built.
 set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/include)
 
-add_library(kestrel_odom_common STATIC common/scan_checks.cpp common/degeneracy.cpp)
+add_library(kestrel_odom_common STATIC common/scan_checks.cpp common/degeneracy.cpp common/input_filter.cpp)
 target_include_directories(kestrel_odom_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common ${_kestrel_inc})
 target_link_libraries(kestrel_odom_common PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_odom_common)
@@ -17,7 +17,7 @@ target_link_libraries(kestrel_odom_synth PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_odom_synth)
 
 if(KESTREL_BUILD_TESTS)
-  kestrel_add_gtest(odom_eval_test SOURCES test/test_eval.cpp test/test_scan_checks.cpp
+  kestrel_add_gtest(odom_eval_test SOURCES test/test_eval.cpp test/test_scan_checks.cpp test/test_input_filter.cpp
     LIBS kestrel_odom_eval kestrel_odom_common kestrel_odom_synth)
 endif()
 
@@ -32,7 +32,7 @@ endif()
 
 add_library(kestrel_mars_core STATIC
   core/surfel_map.cpp core/mars_config.cpp core/registration.cpp core/spline_costs.cpp core/sweep_stream.cpp
-  core/mars_odometry.cpp)
+  core/mars_odometry.cpp core/coarse_align.cpp core/pair_registration.cpp)
 target_include_directories(kestrel_mars_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(kestrel_mars_core PUBLIC kestrel_odom_common Kestrel::framework Ceres::ceres Eigen3::Eigen
   Threads::Threads)
@@ -64,7 +64,7 @@ endif()
 
 kestrel_add_gtest(mars_test
   SOURCES test/test_surfels.cpp test/test_spline.cpp test/test_spline_costs.cpp test/test_registration.cpp
-    test/test_mars_odometry.cpp
+    test/test_mars_odometry.cpp test/test_pair_registration.cpp
   LIBS kestrel_mars_core kestrel_odom_synth kestrel_odom_eval)
 
 if(KESTREL_BUILD_BENCH)

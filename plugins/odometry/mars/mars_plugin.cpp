@@ -5,6 +5,7 @@
 
 #include "kestrel/slots/odometry.hpp"
 #include "mars_odometry.hpp"
+#include "pair_registration.hpp"
 
 namespace {
 
@@ -16,6 +17,17 @@ kestrel::ParamSchema mars_schema() {
   s.add_int("levels", d.grid.levels, "", 1, 8, "surfel map resolutions; each finer level halves cell size and extent")
       .add_double("coarsest_cell", d.grid.coarsest_cell, "m", 0.05, 10.0, "surfel cell side at the coarsest level")
       .add_int("cells_per_axis", d.grid.cells_per_axis, "", 8, 256, "cells per axis on every level (even)")
+      .add_bool("drop_invalid", d.input.drop_invalid,
+                "drop non-finite, zero and repeated returns instead of rejecting the sweep")
+      .add_double("min_range", d.input.min_range, "m", 0.0, 10.0, "returns nearer than this are dropped (OS0: 0.3 m)")
+      .add_vector("self_filter_min", {d.input.self_min.x(), d.input.self_min.y(), d.input.self_min.z()}, "m", 3,
+                  std::nullopt, std::nullopt,
+                  "airframe box in base_link, lower corner: returns inside it are the vehicle's own (no box if "
+                  "any coordinate exceeds self_filter_max's)")
+      .add_vector("self_filter_max", {d.input.self_max.x(), d.input.self_max.y(), d.input.self_max.z()}, "m", 3,
+                  std::nullopt, std::nullopt, "airframe box in base_link, upper corner")
+      .add_double("voxel_downsample", d.input.voxel, "m", 0.0, 5.0,
+                  "keep one return per voxel of this size before building surfels (0: all)")
       .add_int("window_scans", d.window_scans, "", 1, 20, "scans registered together in the sliding window (the MARS authors' 3)")
       .add_double("knot_spacing", d.knot_spacing, "s", 0.01, 1.0, "continuous-time spline knot spacing")
       .add_int("segments", d.segments, "", 1, 128, "intra-scan time segments with their own surfels")
@@ -32,13 +44,25 @@ kestrel::ParamSchema mars_schema() {
                   "(0: always run all iterations)")
       .add_double("convergence_rotation", d.convergence_rotation, "rad", 0.0, 1.0,
                   "rotation part of the rounds' early exit (see convergence_position)")
+      .add_int("basin_steps", d.basin_steps, "", 0, 100,
+               "Gauss-Newton steps per level of the coarse-to-fine alignment that brings a poor prediction "
+               "into the rounds' basin (0: none)")
+      .add_double("basin_radius", d.basin_radius, "m", 0.05, 20.0,
+                  "association search radius of the coarse alignment on the coarsest level")
       .add_double("surfel_noise_floor", d.surfel_noise_floor, "m", 0.001, 1.0, "std added to surfel covariances")
       .add_double("smoothness_position", d.smoothness_position, "m", 1e-4, 10.0,
                   "std of the spline's second difference (motion prior), position")
       .add_double("smoothness_rotation", d.smoothness_rotation, "rad", 1e-4, 10.0,
                   "std of the spline's second difference (motion prior), rotation")
+      .add_double("smoothness_loss", d.smoothness_loss, "", 0.0, 100.0,
+                  "Huber scale of the motion prior in its sigmas: beyond it the data win (0: quadratic, as in flight)")
       .add_double("imu_tilt_std", d.imu_tilt_std, "rad", 0.0, 1.0,
                   "std of the IMU's roll/pitch as a prior on the trajectory (0: LiDAR only)")
+      .add_bool("imu_rotation_prediction", d.imu_rotation_prediction,
+                "predict the rotation between sweeps from the gyro instead of a constant rate")
+      .add_double("residual_correlation", d.residual_correlation, "", 1.0, 1000.0,
+                  "surfel residuals that count as one independent measurement in the reported covariance "
+                  "(calibrated by NEES on simulated pairs)")
       .add_double("degeneracy_ratio", d.degeneracy_ratio, "", 1e-6, 0.99,
                   "min/max information eigenvalue ratio below which geometry is degenerate")
       .add_int("threads", d.threads, "", 1, 64, "Ceres solver threads")
@@ -58,6 +82,13 @@ class MarsPlugin : public kestrel::Odometry {
     c.grid.levels = static_cast<int>(p.get_int("levels"));
     c.grid.coarsest_cell = p.get_double("coarsest_cell");
     c.grid.cells_per_axis = static_cast<int>(p.get_int("cells_per_axis"));
+    c.input.drop_invalid = p.get_bool("drop_invalid");
+    c.input.min_range = p.get_double("min_range");
+    const std::vector<double>& lo = p.get_vector("self_filter_min");
+    const std::vector<double>& hi = p.get_vector("self_filter_max");
+    c.input.self_min = kestrel::Vec3(lo[0], lo[1], lo[2]);
+    c.input.self_max = kestrel::Vec3(hi[0], hi[1], hi[2]);
+    c.input.voxel = p.get_double("voxel_downsample");
     c.window_scans = static_cast<int>(p.get_int("window_scans"));
     c.knot_spacing = p.get_double("knot_spacing");
     c.segments = static_cast<int>(p.get_int("segments"));
@@ -71,15 +102,22 @@ class MarsPlugin : public kestrel::Odometry {
     c.solver_iterations = static_cast<int>(p.get_int("solver_iterations"));
     c.convergence_position = p.get_double("convergence_position");
     c.convergence_rotation = p.get_double("convergence_rotation");
+    c.basin_steps = static_cast<int>(p.get_int("basin_steps"));
+    c.basin_radius = p.get_double("basin_radius");
+    c.smoothness_loss = p.get_double("smoothness_loss");
     c.surfel_noise_floor = p.get_double("surfel_noise_floor");
     c.smoothness_position = p.get_double("smoothness_position");
     c.smoothness_rotation = p.get_double("smoothness_rotation");
     c.imu_tilt_std = p.get_double("imu_tilt_std");
+    c.imu_rotation_prediction = p.get_bool("imu_rotation_prediction");
+    c.residual_correlation = p.get_double("residual_correlation");
     c.degeneracy_ratio = p.get_double("degeneracy_ratio");
     c.threads = static_cast<int>(p.get_int("threads"));
     c.workers = static_cast<int>(p.get_int("workers"));
     c.stream_nice = static_cast<int>(p.get_int("stream_nice"));
     core_ = std::make_unique<kestrel::mars::MarsOdometry>(c, ctx.lidar_extrinsic());
+    cfg_ = c;
+    T_base_lidar_ = ctx.lidar_extrinsic();
     ctx_ = &ctx;
   }
 
@@ -106,6 +144,20 @@ class MarsPlugin : public kestrel::Odometry {
     return true;
   }
 
+  std::optional<kestrel::OdometryEstimate> register_scans(const kestrel::Scan& target, const kestrel::Scan& source,
+                                                         const kestrel::Pose& initial,
+                                                         std::vector<kestrel::Vec3f>* source_in_target) override {
+    const kestrel::mars::PairRegistration r =
+        kestrel::mars::register_pair(cfg_, T_base_lidar_, target, source, initial.iso(), source_in_target);
+    kestrel::OdometryEstimate est;
+    est.t = source.stamp;
+    est.pose = kestrel::Pose::from_iso(r.T_target_source);
+    est.covariance = r.covariance;
+    est.degenerate = r.degenerate;
+    est.note = r.note;
+    return est;
+  }
+
   kestrel::Json report() const override {
     kestrel::Json j = kestrel::Json::object();
     j["scans"] = times_ms_.size();
@@ -114,6 +166,10 @@ class MarsPlugin : public kestrel::Odometry {
       j["keyframes"] = core_->keyframes_added();
       // Of scans * segments: how much surfel building the stream took off the odometry's critical path.
       j["streamed_segments"] = core_->stream().segments_taken();
+      // Sweeps whose prediction was outside the rounds' basin (coarse_align.hpp).
+      j["coarse_corrections"] = core_->coarse_corrections();
+      const kestrel::odom::FilterCounts& f = core_->filtered();
+      j["dropped_returns"] = {{"invalid", f.invalid}, {"near", f.near}, {"airframe", f.airframe}, {"voxel", f.voxel}};
     }
     if (!times_ms_.empty()) {
       // The tail matters as much as the median: the loop waits for the slowest
@@ -129,6 +185,8 @@ class MarsPlugin : public kestrel::Odometry {
 
  private:
   std::unique_ptr<kestrel::mars::MarsOdometry> core_;
+  MarsConfig cfg_;
+  kestrel::Iso3 T_base_lidar_ = kestrel::Iso3::Identity();
   kestrel::Context* ctx_ = nullptr;
   std::vector<double> times_ms_;
   int degenerate_ = 0;

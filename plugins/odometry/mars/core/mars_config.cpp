@@ -14,6 +14,7 @@ bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
 void MarsConfig::validate() const {
   grid.validate();
+  input.validate();
   require(window_scans >= 1 && window_scans <= 20, "window_scans must be in [1, 20]");
   require(positive(knot_spacing), "knot_spacing must be > 0");
   require(segments >= 1 && segments <= 128, "segments must be in [1, 128]");
@@ -28,9 +29,13 @@ void MarsConfig::validate() const {
           "convergence_position must be >= 0 (0: run every round)");
   require(std::isfinite(convergence_rotation) && convergence_rotation >= 0.0,
           "convergence_rotation must be >= 0 (0: run every round)");
+  require(basin_steps >= 0 && basin_steps <= 100, "basin_steps must be in [0, 100] (0: no coarse alignment)");
+  require(positive(basin_radius), "basin_radius must be > 0");
+  require(std::isfinite(smoothness_loss) && smoothness_loss >= 0.0, "smoothness_loss must be >= 0 (0: quadratic)");
   require(positive(surfel_noise_floor), "surfel_noise_floor must be > 0");
   require(positive(smoothness_position) && positive(smoothness_rotation), "smoothness std must be > 0");
   require(std::isfinite(imu_tilt_std) && imu_tilt_std >= 0.0, "imu_tilt_std must be >= 0 (0 disables the IMU prior)");
+  require(std::isfinite(residual_correlation) && residual_correlation >= 1.0, "residual_correlation must be >= 1");
   require(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0, "degeneracy_ratio must be in (0, 1)");
   require(threads >= 1, "threads must be >= 1");
   require(workers >= 1, "workers must be >= 1");

@@ -3,6 +3,7 @@
 // validated in one place (validate()).
 #include <string>
 
+#include "input_filter.hpp"
 #include "surfel_map.hpp"
 
 namespace kestrel::mars {
@@ -11,6 +12,7 @@ enum class RobustLoss { Cauchy, Huber, None };
 
 struct MarsConfig {
   GridSpec grid;                  ///< resolutions and levels of scan and map surfels
+  odom::InputFilterConfig input;  ///< returns dropped before anything else (input_filter.hpp)
   // Window, rounds and keyframe spacing are the MARS authors' own settings
   // for the DRZ Living Lab (the paper's odometry figure): AIS-Bonn/
   // lidar_mars_registration, config/drz.cfg: scene_map_window 3,
@@ -38,10 +40,30 @@ struct MarsConfig {
   /// run into the cap instead).
   double convergence_position = 2e-4;  ///< m
   double convergence_rotation = 2e-5;  ///< rad
+  /// The convergence basin (coarse_align.hpp): Gauss-Newton steps of the
+  /// rigid coarse-to-fine alignment per level, at most (0: no coarse stage),
+  /// and the association search radius on the coarsest level.
+  int basin_steps = 30;
+  double basin_radius = 2.0;  ///< m
   double surfel_noise_floor = 0.01;  ///< m, std added to every surfel covariance
   double smoothness_position = 0.005;  ///< m, std of the spline's second difference (motion prior)
   double smoothness_rotation = 0.005;  ///< rad, same for rotation
-  double imu_tilt_std = 0.01;     ///< rad, std of the IMU's roll/pitch as a prior on the spline (0: LiDAR only)
+  /// Huber scale of the motion prior, in its sigmas (0: quadratic, the
+  /// default). Beyond it the prior's pull stays constant, so a sweep whose
+  /// data disagree with the predicted motion (a bump in a recording) follows
+  /// the data. Off in flight: the MAV's own accelerations reach 3 sigmas of
+  /// the 5 mm prior, and a Huber prior there let the window's trajectory
+  /// wander (indoor_gate seed 7 failed on an odometry jump); large prediction
+  /// errors are the coarse alignment's (coarse_align.hpp).
+  double smoothness_loss = 0.0;
+  double imu_tilt_std = 0.01;     ///< rad, std of the IMU's roll/pitch as a prior on the spline, where the source reports none (0: LiDAR only)
+  /// The rotation between sweeps predicted by integrating the gyro (the MARS
+  /// authors' orientation compensation) instead of a constant rate.
+  bool imu_rotation_prediction = true;
+  /// How many surfel residuals count as one independent measurement, for
+  /// the reported covariance only (registration.cpp): the errors made on
+  /// independent simulated pairs (mean NEES) match the covariance with it.
+  double residual_correlation = 4.0;
   double degeneracy_ratio = 0.02; ///< min/max information eigenvalue below which a direction is degenerate
   int threads = 1;                ///< Ceres threads
   /// Threads that build a sweep's surfels, associate and deskew it (the

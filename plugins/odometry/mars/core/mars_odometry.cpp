@@ -11,12 +11,6 @@
 namespace kestrel::mars {
 
 namespace {
-Iso3 to_iso(const SplineSample<double>& s) {
-  Iso3 T = Iso3::Identity();
-  T.linear() = s.q.normalized().toRotationMatrix();
-  T.translation() = s.p;
-  return T;
-}
 
 }  // namespace
 
@@ -29,8 +23,9 @@ MarsOdometry::MarsOdometry(const MarsConfig& cfg, const Iso3& T_base_lidar)
       stream_(builder_, cfg.segments, cfg.min_surfel_points, cfg.stream_nice) {}
 
 void MarsOdometry::add_imu(const ImuSample& imu) {
-  if (!std::isfinite(imu.t) || !all_finite(imu.orientation))
-    throw std::invalid_argument("mars odometry: IMU sample with non-finite time or orientation");
+  if (!std::isfinite(imu.t) || !imu.angular_velocity.allFinite() || !imu.specific_force.allFinite() ||
+      (imu.has_orientation && !all_finite(imu.orientation)))
+    throw std::invalid_argument("mars odometry: IMU sample with a non-finite time, rate, force or orientation");
   if (!imu_.empty() && imu.t < imu_.back().t) imu_.clear();  // time went back: start over
   imu_.push_back(imu);
   // A sweep lasts 0.1 s: one second of samples is plenty, and bounded.
@@ -43,20 +38,73 @@ std::vector<TiltObservation> MarsOdometry::tilt_during(const Scan& scan) const {
   // Every sample inside the sweep (the spline is only valid up to its end):
   // one instant alone would let the spline bend there and nowhere else.
   for (const ImuSample& s : imu_) {
-    if (s.t < scan.stamp || s.t > scan.end_time()) continue;
+    if (!s.has_orientation || s.t < scan.stamp || s.t > scan.end_time()) continue;
     TiltObservation o;
     o.time = s.t;
     const Eigen::Matrix3d R_map_lidar = s.orientation.normalized().toRotationMatrix() * T_base_lidar_.rotation();
     o.up_lidar = R_map_lidar.transpose() * Eigen::Vector3d::UnitZ();
+    // As strong as the source says its attitude is.
+    o.inv_std = 1.0 / (s.orientation_std > 0.0 ? s.orientation_std : cfg_.imu_tilt_std);
     out.push_back(o);
   }
   for (TiltObservation& o : out) o.weight = 1.0 / std::sqrt(static_cast<double>(out.size()));
   return out;
 }
 
-OdometryEstimate MarsOdometry::process(const Scan& scan) {
+std::optional<Eigen::Matrix3d> MarsOdometry::initial_attitude() const {
+  // The flight controller's attitude, where there is one ...
+  for (auto it = imu_.rbegin(); it != imu_.rend(); ++it)
+    if (it->has_orientation) return it->orientation.normalized().toRotationMatrix();
+  // ... else roll and pitch from the accelerometer (at rest it reads +g up),
+  // averaged over the last 0.2 s; yaw is arbitrary and set to zero.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (auto it = imu_.rbegin(); it != imu_.rend() && imu_.back().t - it->t <= 0.2; ++it, ++n) f += it->specific_force;
+  if (n == 0 || !(f.norm() > 1e-6)) return std::nullopt;
+  const Eigen::Vector3d up_body = f.normalized();
+  // The rotation taking the body's measured up onto the map's +z, without yaw.
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(up_body, Eigen::Vector3d::UnitZ());
+  return q.toRotationMatrix();
+}
+
+void MarsOdometry::predict_rotation(double t_from) {
+  // The gyro's rotation from t_from (the last registered instant) to the
+  // time of each control point past it replaces the constant-rate
+  // extrapolation: a hard yaw or a jolt between sweeps is then no
+  // prediction error at all. That includes the control points the last
+  // sweep ended on: their knots lie past its data, which barely held them.
+  if (!cfg_.imu_rotation_prediction) return;
+  if (imu_.empty() || imu_.front().t > t_from || imu_.back().t <= t_from) return;
+  const Eigen::Matrix3d R_bl = T_base_lidar_.rotation();
+  const Eigen::Quaterniond q_from = spline_.sample(t_from).q.normalized();
+  for (long j = spline_.first_index(); j < spline_.end_index(); ++j) {
+    // Control point j of a uniform cubic B-spline carries knot j - 1.
+    const double tj = spline_.t0() + spline_.dt() * static_cast<double>(j - 1);
+    if (tj <= t_from + 1e-9) continue;
+    // Body rotation from t_from to tj, each sample's rate held until the
+    // next (the last one's beyond the data: the spline's last control point
+    // carries a knot past the sweep's end).
+    Eigen::Quaterniond dq = Eigen::Quaterniond::Identity();
+    for (size_t k = 0; k < imu_.size(); ++k) {
+      const double a = std::max(t_from, imu_[k].t);
+      const double b = std::min(tj, k + 1 < imu_.size() ? imu_[k + 1].t : tj);
+      if (b <= a) continue;
+      dq = dq * so3_exp<double>(Eigen::Vector3d(imu_[k].angular_velocity * (b - a)));
+    }
+    const Eigen::Quaterniond dq_lidar(R_bl.transpose() * dq.toRotationMatrix() * R_bl);
+    spline_.at(j).q = (q_from * dq_lidar).normalized();
+  }
+}
+
+OdometryEstimate MarsOdometry::process(const Scan& raw) {
   finish_map_update();  // the checks, the surfel builder and the registration share the pool with it
-  SweepStream::Taken streamed = stream_.take(scan);  // what was done while the sweep was fired
+  SweepStream::Taken streamed = stream_.take(raw);  // what was done while the sweep was fired
+  // Returns no registration should use (input_filter.hpp). The streamed
+  // surfels were built from all of them, so they are built anew then.
+  Scan kept;
+  const bool dropped = odom::filter_scan(raw, cfg_.input, T_base_lidar_, &kept, &filtered_);
+  if (dropped) streamed = SweepStream::Taken{};
+  const Scan& scan = dropped ? kept : raw;
   odom::check_scan(scan, last_stamp_, &pool_, streamed.checked);
   last_stamp_ = scan.stamp;
 
@@ -71,8 +119,8 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
   if (spline_.size() == 0) {
     // First sweep: the map frame starts at base_link, gravity aligned by the IMU's attitude.
     Iso3 T_map_base = Iso3::Identity();
-    if (!imu_.empty()) {
-      T_map_base.linear() = imu_.back().orientation.normalized().toRotationMatrix();
+    if (const std::optional<Eigen::Matrix3d> R = initial_attitude()) {
+      T_map_base.linear() = *R;
       gravity_aligned_ = true;
     }
     const Iso3 T0 = T_map_base * T_base_lidar_;
@@ -84,7 +132,7 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
     spline_.extend_to(scan.end_time());
     window_.push_back(std::move(ws));
     last_keyframe_ = T0;
-    keep_sweep(scan, T0);
+    keep_sweep(raw, T0);
     maybe_keyframe(scan, T0);
     T_start_map_ = T_map_base.inverse();
     est.pose = Pose();  // identity: the estimate is relative to the start
@@ -92,22 +140,35 @@ OdometryEstimate MarsOdometry::process(const Scan& scan) {
     return est;
   }
 
+  const double registered_until = spline_.t_max();  // the previous sweep's end
   spline_.extend_to(scan.end_time());
+  predict_rotation(registered_until);
   ws.tilt = tilt_during(scan);
   window_.push_back(std::move(ws));
   while (static_cast<int>(window_.size()) > cfg_.window_scans) window_.pop_front();
   // Control points that also shape the trajectory before the window stay fixed.
   double u;
   const long first_free = spline_.locate(window_.front().stamp, &u) + 3;
+  const SplineSample<double> predicted = spline_.sample(scan.end_time());
+  // A prediction outside the rounds' basin is brought into it first.
+  last_coarse_ = coarse_align(spline_, window_.back(), map_, cfg_, false, &pool_);
+  if (last_coarse_.moved > 0.0 || last_coarse_.turned > 0.0) {
+    apply_correction(&spline_, first_free, last_coarse_.correction);
+    ++coarse_corrections_;
+  }
   std::vector<WindowScan*> win;
   for (auto& w : window_) win.push_back(&w);
   last_reg_ = register_window(&spline_, win, map_, cfg_, first_free, &pool_);
   spline_.drop_before(window_.front().stamp);
 
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
+  last_prediction_error_ = {(T_map_lidar.translation() - predicted.p).norm(),
+                            Eigen::AngleAxisd(predicted.q.normalized().toRotationMatrix().transpose() *
+                                              T_map_lidar.rotation())
+                                .angle()};
   est.pose = Pose::from_iso(T_start_map_ * T_map_lidar * T_base_lidar_.inverse());
   fill_covariance(last_reg_.information, T_map_lidar, &est);
-  keep_sweep(scan, T_map_lidar);
+  keep_sweep(raw, T_map_lidar);
   maybe_keyframe(scan, T_map_lidar);
   return est;
 }

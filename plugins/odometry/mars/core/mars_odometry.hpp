@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "coarse_align.hpp"
 #include "kestrel/types.hpp"
 #include "mars_config.hpp"
 #include "registration.hpp"
@@ -57,6 +58,15 @@ class MarsOdometry {
     return map_;
   }
   const RegistrationResult& last_registration() const { return last_reg_; }
+  /// The coarse alignment of the last sweep (identity: the prediction was in the rounds' basin).
+  const CoarseAlignment& last_coarse() const { return last_coarse_; }
+  /// Sweeps whose prediction the coarse alignment corrected.
+  int coarse_corrections() const { return coarse_corrections_; }
+  /// How far the last sweep's registration moved its predicted end pose
+  /// (m, rad): the prediction's error, as far as the data tell.
+  std::pair<double, double> last_prediction_error() const { return last_prediction_error_; }
+  /// Returns the input filter dropped, over all sweeps.
+  const odom::FilterCounts& filtered() const { return filtered_; }
   int keyframes_added() const { return keyframes_added_; }
 
  private:
@@ -85,6 +95,10 @@ class MarsOdometry {
   void keep_sweep(const Scan& scan, const Iso3& T_map_lidar_end);
   void maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end);
   std::vector<TiltObservation> tilt_during(const Scan& scan) const;
+  /// The first sweep's attitude: the IMU's fused one, else roll and pitch from its accelerometer.
+  std::optional<Eigen::Matrix3d> initial_attitude() const;
+  /// Sets the rotation of every control point whose knot is past t_from from the gyro.
+  void predict_rotation(double t_from);
   void fill_covariance(const Mat6& info, const Iso3& T_map_lidar_end, OdometryEstimate* est) const;
   /// Waits for the keyframe insertion under way (rethrows what it threw).
   void finish_map_update() const;
@@ -103,6 +117,10 @@ class MarsOdometry {
   Iso3 T_start_map_ = Iso3::Identity();  ///< inverse of the first base pose in the internal map
   Sweep sweep_;
   RegistrationResult last_reg_;
+  CoarseAlignment last_coarse_;
+  int coarse_corrections_ = 0;
+  odom::FilterCounts filtered_;
+  std::pair<double, double> last_prediction_error_{0.0, 0.0};
   int keyframes_added_ = 0;
   SweepStream stream_;  // after the builder it uses
   /// A keyframe goes into the map after process() has returned its estimate,

@@ -227,7 +227,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
           const long i = spline->locate(o.time, &u);
           if (i + 3 < first_free) continue;  // the prior would only act on fixed control points
           auto* cost =
-              new TiltPriorAnalyticCost(TiltPriorCost{u, spline->dt(), o.weight / cfg.imu_tilt_std, o.up_lidar});
+              new TiltPriorAnalyticCost(TiltPriorCost{u, spline->dt(), o.weight * o.inv_std, o.up_lidar});
           double* b[8];
           segment_blocks(i, b);
           problem.AddResidualBlock(cost, nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
@@ -238,7 +238,10 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
       if (!problem.HasParameterBlock(spline->at(j).q.coeffs().data())) continue;
       add_blocks(j - 2, 3);
       auto* cost = new SmoothnessCost{1.0 / cfg.smoothness_position, 1.0 / cfg.smoothness_rotation};
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothnessCost, 6, 4, 3, 4, 3, 4, 3>(cost), nullptr,
+      // Huber on the squared norm in sigmas: quadratic up to smoothness_loss sigmas, then linear.
+      ceres::LossFunction* loss =
+          cfg.smoothness_loss > 0.0 ? new ceres::HuberLoss(cfg.smoothness_loss) : nullptr;
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothnessCost, 6, 4, 3, 4, 3, 4, 3>(cost), loss,
                                spline->at(j - 2).q.coeffs().data(), spline->at(j - 2).p.data(),
                                spline->at(j - 1).q.coeffs().data(), spline->at(j - 1).p.data(),
                                spline->at(j).q.coeffs().data(), spline->at(j).p.data());
@@ -279,15 +282,36 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
                        map, cfg, &f.a, &a0);
     }
   });
-  for (const Found& f : found) {  // ... summed in surfel order
+  // Each point is summed into a surfel on every level that reaches it, so
+  // summing every level's residuals counts it several times over and the
+  // covariance comes out several times too confident. As in the MARS
+  // authors' adaptive level selection, the information takes each place
+  // from its finest level only: a coarser surfel counts only outside the
+  // region of the next finer level (every level's region is centred on the
+  // sensor, as the scan's grid is).
+  const GridSpec& grid = cfg.grid;
+  auto covered_by_finer = [&](const WindowScan::Placed& s) {
+    if (s.level + 1 >= grid.levels) return false;
+    const double half = 0.5 * grid.side(s.level + 1);
+    return s.mean.cwiseAbs().maxCoeff() < half;
+  };
+  for (size_t k = 0; k < found.size(); ++k) {  // ... summed in surfel order
+    const Found& f = found[k];
     ++result.newest_surfels;
     if (!f.ok) continue;
+    ++result.associations;
+    if (covered_by_finer(newest.placed[k])) continue;
     Eigen::Matrix<double, 3, 6> D;
     D.block<3, 3>(0, 0).setIdentity();
     D.block<3, 3>(0, 3) = -hat<double>(Eigen::Vector3d(f.a.q - end.p));
     result.information.noalias() += D.transpose() * (f.a.w * f.a.omega) * D;
-    ++result.associations;
   }
+  // Nor are the residuals independent: a surfel's mean is off by where in
+  // its cell the points fell, much the same way for its neighbours on one
+  // structure. Measured over independent simulated pairs (NEES, test_pair_
+  // registration), the information overstates what a sweep knows by about
+  // cfg.residual_correlation.
+  result.information /= cfg.residual_correlation;
   return result;
 }
 

@@ -21,6 +21,14 @@
 
 namespace kestrel::mars {
 
+/// A spline sample's pose (sensor in map) as an isometry.
+inline Iso3 to_iso(const SplineSample<double>& s) {
+  Iso3 T = Iso3::Identity();
+  T.linear() = s.q.normalized().toRotationMatrix();
+  T.translation() = s.p;
+  return T;
+}
+
 /// One sweep in the registration window.
 struct WindowScan {
   double stamp = 0.0;

@@ -354,14 +354,28 @@ int32_t LocalSurfelMap::nearest_id(int level, const Eigen::Vector3d& q) const {
     const int iy = base[1] + ((c & 2) ? step[1] : 0);
     const int iz = base[2] + ((c & 4) ? step[2] : 0);
     if (ix < 0 || iy < 0 || iz < 0 || ix >= n || iy >= n || iz >= n) continue;
-    const int32_t id = index_[static_cast<size_t>(spec_.slot(level, ix, iy, iz))];
-    if (id < 0) continue;
-    const double d2 = (match(id).mean - q).squaredNorm();  // infinite if invalid
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = id;
-    }
+    keep_nearer(index_[static_cast<size_t>(spec_.slot(level, ix, iy, iz))], q, &best, &best_d2);
   }
+  return best;
+}
+
+int32_t LocalSurfelMap::nearest_id_within(int level, const Eigen::Vector3d& q, double radius) const {
+  const int n = spec_.cells_per_axis;
+  const double cell = spec_.cell_size(level);
+  const Eigen::Vector3d f = (q - center_) / cell + Eigen::Vector3d::Constant(n / 2);
+  const double reach = radius / cell;
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    if (!(std::abs(f[a]) < 1e6)) return -1;
+    lo[a] = std::max(0, static_cast<int>(std::floor(f[a] - reach)));
+    hi[a] = std::min(n - 1, static_cast<int>(std::floor(f[a] + reach)));
+  }
+  int32_t best = -1;
+  double best_d2 = radius * radius;
+  for (int ix = lo[0]; ix <= hi[0]; ++ix)
+    for (int iy = lo[1]; iy <= hi[1]; ++iy)
+      for (int iz = lo[2]; iz <= hi[2]; ++iz)
+        keep_nearer(index_[static_cast<size_t>(spec_.slot(level, ix, iy, iz))], q, &best, &best_d2);
   return best;
 }
 

@@ -168,6 +168,9 @@ class LocalSurfelMap {
   }
   /// Same as an index for surfel(), or -1. Indices stay valid until version() changes.
   int32_t nearest_id(int level, const Eigen::Vector3d& q) const;
+  /// The surfel nearest to q at `level` within `radius` (every cell that
+  /// reaches), or -1: the wider search of the coarse alignment (coarse_align.hpp).
+  int32_t nearest_id_within(int level, const Eigen::Vector3d& q, double radius) const;
   const MapSurfel& surfel(int32_t id) const { return parts_[part_of(id)].surfels[local_of(id)]; }
   /// What association needs of a valid surfel, side by side: nearest_id has
   /// just read the mean, so the match covariance is (nearly) in cache too,
@@ -210,6 +213,15 @@ class LocalSurfelMap {
   void insert_part(Part* part, const std::vector<Located>& pts, double sign);
   void rebuild(const Eigen::Vector3d& new_center, WorkerPool* pool);
   void finalize(Part* part);  ///< mean, covariance and validity of the part's touched surfels
+  /// Makes `id` the best if its surfel is nearer q than *best_d2 (an invalid one never is).
+  void keep_nearer(int32_t id, const Eigen::Vector3d& q, int32_t* best, double* best_d2) const {
+    if (id < 0) return;
+    const double d2 = (match(id).mean - q).squaredNorm();  // infinite if invalid
+    if (d2 < *best_d2) {
+      *best_d2 = d2;
+      *best = id;
+    }
+  }
 
   GridSpec spec_;
   int max_keyframes_, min_points_;

@@ -18,6 +18,9 @@ struct TiltObservation {
   /// 1/sqrt(n) for n observations of one sweep: the IMU's attitude error is
   /// correlated over far longer than a sweep, so n samples are worth one.
   double weight = 1.0;
+  /// 1 / the attitude's roll/pitch std: as the source reports it
+  /// (ImuSample::orientation_std), else MarsConfig::imu_tilt_std.
+  double inv_std = 100.0;
 };
 
 /// Residual (R(t)^T e_z - up_lidar) / std through the exact spline rotation

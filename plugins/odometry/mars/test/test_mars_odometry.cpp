@@ -235,7 +235,9 @@ TEST(MarsOdometry, OpenFieldIsReportedDegenerate) {
 TEST(MarsOdometry, RejectsBadInputAndRecovers) {
   const synth::BoxWorld world = synth::box_room();
   synth::Recorder rec{&world, {}, synth::line(Vec3(0, 0, 1.5), Vec3(1, 0, 0), 0.3, 0.0)};
-  MarsOdometry odo(MarsConfig{}, Iso3::Identity());
+  MarsConfig strict;
+  strict.input.drop_invalid = false;  // a NaN is then the driver's error, not a missing return
+  MarsOdometry odo(strict, Iso3::Identity());
   odo.process(rec.scan(0));
   Scan s1 = rec.scan(1);
   Scan nan_scan = s1;
@@ -251,6 +253,24 @@ TEST(MarsOdometry, RejectsBadInputAndRecovers) {
   ImuSample bad;
   bad.orientation.coeffs().setConstant(NAN);
   EXPECT_THROW(odo.add_imu(bad), std::invalid_argument);
+  bad.has_orientation = false;  // a bare IMU's orientation is not looked at
+  EXPECT_NO_THROW(odo.add_imu(bad));
+}
+
+// With the defaults a real sensor needs, the same NaN is a missing return:
+// dropped and counted, and the sweep registered.
+TEST(MarsOdometry, DropsInvalidReturnsByDefault) {
+  const synth::BoxWorld world = synth::box_room();
+  synth::Recorder rec{&world, {}, synth::line(Vec3(0, 0, 1.5), Vec3(1, 0, 0), 0.3, 0.0)};
+  MarsOdometry odo(MarsConfig{}, Iso3::Identity());
+  odo.process(rec.scan(0));
+  Scan s1 = rec.scan(1);
+  s1.points[100].x = std::nanf("");
+  s1.points[200].x = s1.points[200].y = s1.points[200].z = 0.0f;
+  s1.points[301] = s1.points[300];
+  EXPECT_NO_THROW(odo.process(s1));
+  EXPECT_EQ(odo.filtered().invalid, 3u);
+  EXPECT_EQ(odo.deskewed_last_scan(s1).size(), s1.points.size());  // index-aligned with what was given
 }
 
 TEST(MarsOdometry, RejectsInvalidConfig) {
@@ -382,8 +402,10 @@ TEST(MarsOdometry, StreamedBadPointIsRejectedLikeAnyOther) {
   Scan bad = s1;
   bad.points[200].z = std::nanf("");
   std::string plain, streamed;
+  MarsConfig strict;
+  strict.input.drop_invalid = false;  // the NaN is rejected, not dropped
   {
-    MarsOdometry odo(MarsConfig{}, Iso3::Identity());
+    MarsOdometry odo(strict, Iso3::Identity());
     odo.process(s0);
     try {
       odo.process(bad);
@@ -391,7 +413,7 @@ TEST(MarsOdometry, StreamedBadPointIsRejectedLikeAnyOther) {
       plain = e.what();
     }
   }
-  MarsOdometry odo(MarsConfig{}, Iso3::Identity());
+  MarsOdometry odo(strict, Iso3::Identity());
   odo.process(s0);
   offer(&odo, prefix_of(bad, 0.5));
   odo.stream().drain();
@@ -410,4 +432,96 @@ TEST(MarsOdometry, StreamedBadPointIsRejectedLikeAnyOther) {
   odo.stream().drain();
   EXPECT_NO_THROW(odo.process(s3));
   EXPECT_GE(odo.stream().segments_taken(), 8u);
+}
+
+namespace {
+// Hovering in the room, then a hard yaw: the rate steps from 0 to 2.5 rad/s
+// within 50 ms at t = 1 s, as a gust or a pilot's stick would make it.
+double hard_yaw_rate(double t) {
+  const double s = std::clamp((t - 1.0) / 0.05, 0.0, 1.0);
+  return 2.5 * s * s * (3.0 - 2.0 * s);
+}
+double hard_yaw_angle(double t) {
+  // The integral of hard_yaw_rate, in 1 ms steps (exact enough for a test).
+  double a = 0.0;
+  for (double u = 0.0005; u < t; u += 0.001) a += hard_yaw_rate(u) * 0.001;
+  return a;
+}
+synth::Flight hard_yaw_flight() {
+  synth::Flight f;
+  f.base = [](double t) {
+    Iso3 T = Iso3::Identity();
+    T.translation() = Vec3(0.0, 0.0, 1.5);
+    T.linear() = Eigen::AngleAxisd(hard_yaw_angle(t), Vec3::UnitZ()).toRotationMatrix();
+    return T;
+  };
+  f.T_base_lidar = mount();
+  return f;
+}
+struct HardYawRun {
+  double yaw_error = 0.0;         ///< rad, at the last sweep
+  double worst_prediction = 0.0;  ///< rad, the largest turn a registration had to add to its prediction
+};
+HardYawRun fly_hard_yaw(bool gyro) {
+  const synth::BoxWorld world = synth::box_room();
+  synth::Recorder rec{&world, {}, hard_yaw_flight()};
+  MarsConfig cfg;
+  cfg.imu_rotation_prediction = gyro;
+  MarsOdometry odo(cfg, mount());
+  HardYawRun run;
+  for (int k = 0; k < 18; ++k) {
+    const Scan s = rec.scan(k);
+    // The IMU at 200 Hz up to the sweep's end: the true rate and attitude.
+    for (int i = 0; i < 20; ++i) {
+      ImuSample imu;
+      imu.t = s.stamp + 0.005 * (i + 1);
+      imu.angular_velocity = Vec3(0, 0, hard_yaw_rate(imu.t));
+      imu.orientation = Quat(rec.flight.base(imu.t).rotation());
+      odo.add_imu(imu);
+    }
+    const OdometryEstimate e = odo.process(s);
+    const Iso3 d = rec.flight.base(0.0).inverse() * rec.flight.base(e.t);
+    run.yaw_error = Eigen::AngleAxisd(d.rotation().transpose() * e.pose.iso().rotation()).angle();
+    if (k > 0) run.worst_prediction = std::max(run.worst_prediction, odo.last_prediction_error().second);
+  }
+  return run;
+}
+}  // namespace
+
+// The gyro's rotation between sweeps is the prediction: through a hard yaw
+// (0.25 rad more per sweep than a constant rate predicts) the registration
+// has about a degree to add to it, where the constant rate is off by most of
+// the jump (and the coarse alignment has to find it in the data).
+TEST(MarsOdometry, GyroPredictsAHardYaw) {
+  const HardYawRun with = fly_hard_yaw(true);
+  const HardYawRun without = fly_hard_yaw(false);
+  std::printf("hard yaw: with gyro final error %.3f deg, worst prediction %.2f deg; constant rate %.3f deg, %.2f deg\n",
+              with.yaw_error * 180 / M_PI, with.worst_prediction * 180 / M_PI, without.yaw_error * 180 / M_PI,
+              without.worst_prediction * 180 / M_PI);
+  EXPECT_LT(with.yaw_error, 0.5 * M_PI / 180);
+  EXPECT_LT(with.worst_prediction, 2.0 * M_PI / 180);  // the spline's control points only approximate the turn
+  EXPECT_GT(without.worst_prediction, 5.0 * M_PI / 180);
+  EXPECT_LT(with.worst_prediction, 0.25 * without.worst_prediction);
+}
+
+// The accelerometer levels the first sweep where the IMU gives no attitude.
+TEST(MarsOdometry, BareImuLevelsTheMapFromTheAccelerometer) {
+  const synth::BoxWorld world = synth::box_room();
+  synth::Flight f = fast_room_flight();
+  const Iso3 tilt(Eigen::AngleAxisd(0.2, Vec3::UnitX()));
+  f.base = [b = f.base, tilt](double t) { return b(t) * tilt; };
+  synth::Recorder rec{&world, {}, f};
+  MarsConfig cfg;
+  MarsOdometry bare(cfg, mount());
+  ImuSample imu;
+  imu.t = 0.0;
+  imu.has_orientation = false;
+  imu.specific_force = rec.flight.base(0.0).rotation().transpose() * Vec3(0, 0, 9.81);  // at rest: +g up
+  bare.add_imu(imu);
+  bare.process(rec.scan(0));
+  // The map's up is the world's: the first sensor pose carries the 0.2 rad roll.
+  const Eigen::Matrix3d R0 = bare.spline().sample(0.0).q.toRotationMatrix() * mount().rotation().transpose();
+  const Vec3 up_in_base = R0.transpose() * Vec3::UnitZ();
+  const Vec3 truth = rec.flight.base(0.0).rotation().transpose() * Vec3::UnitZ();
+  EXPECT_LT(std::acos(std::min(1.0, up_in_base.dot(truth))), 0.01);
 }

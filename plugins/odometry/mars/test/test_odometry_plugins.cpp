@@ -60,7 +60,7 @@ TEST_P(OdometryPlugins, TracksWithDefaultsAndRejectsBadScans) {
   EXPECT_TRUE(odo->deskewed_last_scan(sweep, &desk));
   EXPECT_EQ(desk.size(), sweep.points.size());
   Scan bad = rec.scan(8);
-  bad.points[0].z = NAN;
+  bad.points[0].time = NAN;  // a NaN coordinate may be a missing return (mars drops those); a NaN time never is
   EXPECT_THROW(odo->on_scan(bad), std::invalid_argument);
   EXPECT_THROW(odo->on_scan(rec.scan(2)), std::invalid_argument);  // older than the last
   EXPECT_TRUE(odo->report().contains("median_scan_ms"));

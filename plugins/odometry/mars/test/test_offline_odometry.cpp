@@ -10,6 +10,7 @@
 
 #include "cli_runner.hpp"
 #include "flight.hpp"
+#include "imu_file.hpp"
 #include "pose_file.hpp"
 #include "sequence.hpp"
 
@@ -137,4 +138,106 @@ TEST(OfflineOdometry, UnknownOrOutOfRangeParametersAreRejected) {
   r = run_cli(base + "--params " + dir + "/params.yaml");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("window_scans: 0 is outside"), std::string::npos) << r.output;
+}
+
+namespace {
+std::string vec_words(const Iso3& T) {
+  const Quat q(T.rotation());
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", T.translation().x(), T.translation().y(),
+                T.translation().z(), q.x(), q.y(), q.z(), q.w());
+  return buf;
+}
+// The "x y z qx qy qz qw:" line kestrel register prints.
+Iso3 printed_pose(const std::string& out) {
+  const size_t at = out.find("x y z qx qy qz qw:");
+  EXPECT_NE(at, std::string::npos) << out;
+  double v[7] = {0, 0, 0, 0, 0, 0, 1};
+  if (at != std::string::npos)
+    std::sscanf(out.c_str() + at, "x y z qx qy qz qw: %lf %lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4],
+                &v[5], &v[6]);
+  Iso3 T = Iso3::Identity();
+  T.linear() = Quat(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
+  T.translation() = Vec3(v[0], v[1], v[2]);
+  return T;
+}
+}  // namespace
+
+// kestrel register: two sweeps of the room from known poses, a guess 0.5 m
+// and 10 degrees off, through the CLI and the loader, for each plugin.
+TEST(RegisterCli, TwoSweepsFromAGuessOffByHalfAMetreAndTenDegrees) {
+  const synth::BoxWorld world = synth::box_room();
+  Iso3 A = Iso3::Identity(), B = Iso3::Identity();
+  A.translation() = Vec3(-2, 0, 1.5);
+  B.translation() = Vec3(-1.4, 0.3, 1.55);
+  B.linear() = Eigen::AngleAxisd(0.2, Vec3::UnitZ()).toRotationMatrix();
+  synth::Flight fa, fb;
+  fa.base = [A](double) { return A; };
+  fb.base = [B](double) { return B; };
+  synth::Recorder ra{&world, {}, fa}, rb{&world, {}, fb};
+  rb.rng.seed(3);
+  const std::string dir = temp_dir("register");
+  scanio::write_scan(dir + "/target.pcd", ra.scan(0));
+  scanio::write_scan(dir + "/source.pcd", rb.scan(0));
+  const Iso3 truth = A.inverse() * B;
+  Iso3 off = Iso3::Identity();
+  off.linear() = Eigen::AngleAxisd(10 * M_PI / 180, Vec3::UnitZ()).toRotationMatrix();
+  off.translation() = Vec3(0.3, -0.4, 0.0);
+  for (const std::string plugin : {"mars", "gicp"}) {
+    if (!plugin_built(plugin)) continue;
+    const auto r = run_cli("register " + dir + "/target.pcd " + dir + "/source.pcd --plugin " + plugin +
+                           " --initial " + vec_words(truth * off) + " --aligned-out " + dir + "/aligned_" + plugin +
+                           ".pcd");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("register_scans"), std::string::npos) << r.output;  // the plugin's own pair registration
+    const Iso3 d = truth.inverse() * printed_pose(r.output);
+    EXPECT_LT(d.translation().norm(), 0.03) << plugin << "\n" << r.output;
+    EXPECT_LT(Eigen::AngleAxisd(d.rotation()).angle(), 0.3 * M_PI / 180) << plugin << "\n" << r.output;
+    EXPECT_TRUE(fs::exists(dir + "/aligned_" + plugin + ".pcd"));
+  }
+}
+
+TEST(RegisterCli, BadArgumentsAreNamed) {
+  const std::string dir = temp_dir("register_bad");
+  EXPECT_NE(run_cli("register " + dir + "/a.pcd --plugin mars").status, 0);
+  const auto few = run_cli("register a.pcd b.pcd --plugin mars --initial 1 2 3");
+  EXPECT_NE(few.status, 0);
+  EXPECT_NE(few.output.find("--initial takes 7 numbers"), std::string::npos) << few.output;
+  const auto word = run_cli("register a.pcd b.pcd --plugin mars --initial 1 2 3 0 0 x 1");
+  EXPECT_NE(word.output.find("'x' is not a finite number"), std::string::npos) << word.output;
+  const auto missing = run_cli("register " + dir + "/none.pcd " + dir + "/none2.pcd --plugin mars");
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.output.find("none.pcd"), std::string::npos) << missing.output;
+}
+
+// kestrel odometry --imu: the sequence's IMU file is read and handed over; a
+// malformed one stops the run before any scan, naming the line.
+TEST(OfflineOdometry, ImuFileIsUsedAndItsErrorsAreNamed) {
+  if (!plugin_built("mars")) GTEST_SKIP() << "mars not built";
+  const synth::BoxWorld world = synth::box_room();
+  synth::Recorder rec = fast_flight(&world);
+  const std::string dir = temp_dir("imu_seq");
+  write_sequence(&rec, 6, dir + "/scans", scanio::ScanFormat::Bin);
+  std::vector<ImuSample> imu;
+  for (int i = 0; i <= 60; ++i) {
+    ImuSample s;
+    s.t = 0.01 * i;
+    const Iso3 a = rec.flight.base(s.t), b = rec.flight.base(s.t + 1e-3);
+    const Eigen::AngleAxisd w(a.rotation().transpose() * b.rotation());
+    s.angular_velocity = w.axis() * (w.angle() / 1e-3);
+    s.specific_force = a.rotation().transpose() * Vec3(0, 0, 9.81);
+    s.has_orientation = false;
+    imu.push_back(s);
+  }
+  scanio::write_imu_file(dir + "/imu.txt", imu);
+  const auto ok = run_cli("odometry --plugin mars --scans " + dir + "/scans --out " + dir + "/poses.txt --imu " + dir +
+                          "/imu.txt --quiet");
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  EXPECT_NE(ok.output.find("IMU samples used: 61 of 61"), std::string::npos) << ok.output;
+  std::ofstream(dir + "/bad_imu.txt") << "0 0 0 0 0 0 9.8\n0.01 0 0 0 0 9.8\n";
+  const auto bad = run_cli("odometry --plugin mars --scans " + dir + "/scans --out " + dir + "/poses2.txt --imu " +
+                           dir + "/bad_imu.txt --quiet");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("bad_imu.txt', line 2"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir + "/poses2.txt"));
 }

@@ -1,0 +1,190 @@
+#include "coarse_align.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace kestrel::mars {
+
+namespace {
+
+using Mat6d = Eigen::Matrix<double, 6, 6>;
+using Vec6d = Eigen::Matrix<double, 6, 1>;
+
+/// A direction is frozen only when far weaker than the degeneracy flag's
+/// threshold: a street is weak along its axis (eigenvalue ratio about 0.02
+/// on KITTI) yet still tells where along it the sweep belongs.
+constexpr double kRemapRatio = 0.1;
+/// In flight: a coarsest-level correction below these is within that
+/// level's own bias, and the prediction is kept (see coarse_align()).
+constexpr double kSuspectShift = 0.4;              ///< of the coarsest cell
+constexpr double kSuspectTurn = 2.0 * M_PI / 180;  ///< rad
+
+/// A scan surfel placed in the map frame by the spline (before the correction).
+struct Placed {
+  Eigen::Vector3d x;
+  Eigen::Matrix3d cov;  ///< match covariance, map frame
+};
+
+struct Normal {
+  Mat6d H = Mat6d::Zero();
+  Vec6d g = Vec6d::Zero();
+  int n = 0;
+  double weight = 0.0;  ///< sum of the robust weights: how much of the sweep fits
+};
+
+/// The normal equations of one step at `level`, for correction (R, t) about
+/// `pivot`: y = R (x - pivot) + pivot + t, perturbed on the left about the pivot.
+Normal linearise(const std::vector<Placed>& surfels, const LocalSurfelMap& map, int level, double radius,
+                 double widen, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Eigen::Vector3d& pivot,
+                 const MarsConfig& cfg, WorkerPool* pool) {
+  constexpr int kBlock = 256;
+  const int blocks = static_cast<int>((surfels.size() + kBlock - 1) / kBlock);
+  std::vector<Normal> part(static_cast<size_t>(blocks));
+  const double c2 = cfg.loss_scale * cfg.loss_scale;
+  const double floor2 = cfg.surfel_noise_floor * cfg.surfel_noise_floor;
+  const bool wide = radius > cfg.grid.cell_size(level) * 1.0001;
+  parallel_for(pool, blocks, [&](int b, int) {
+    Normal& N = part[static_cast<size_t>(b)];
+    const size_t end = std::min(surfels.size(), static_cast<size_t>(b + 1) * kBlock);
+    for (size_t k = static_cast<size_t>(b) * kBlock; k < end; ++k) {
+      const Placed& s = surfels[k];
+      const Eigen::Vector3d a = R * (s.x - pivot);
+      const Eigen::Vector3d y = a + pivot + t;
+      const int32_t id = wide ? map.nearest_id_within(level, y, radius) : map.nearest_id(level, y);
+      if (id < 0) continue;
+      const LocalSurfelMap::Match& m = map.match(id);
+      const Eigen::Matrix3d sigma =
+          m.match_cov + R * s.cov * R.transpose() + Eigen::Matrix3d::Identity() * (widen * widen + 2.0 * floor2);
+      const Eigen::Matrix3d omega = sigma.inverse();
+      const Eigen::Vector3d e = y - m.mean;
+      const double d2 = e.dot(omega * e);
+      const double w = cfg.loss == RobustLoss::None ? 1.0 : c2 / (c2 + d2);  // Cauchy (IRLS)
+      Eigen::Matrix<double, 3, 6> D;
+      D.block<3, 3>(0, 0) = -hat<double>(a);
+      D.block<3, 3>(0, 3).setIdentity();
+      const Eigen::Matrix<double, 6, 3> DtW = D.transpose() * (w * omega);
+      N.H.noalias() += DtW * D;
+      N.g.noalias() += DtW * e;
+      ++N.n;
+      N.weight += w;
+    }
+  });
+  Normal sum;
+  for (const Normal& N : part) {  // in block order: the same sum for any pool
+    sum.H += N.H;
+    sum.g += N.g;
+    sum.n += N.n;
+    sum.weight += N.weight;
+  }
+  return sum;
+}
+
+}  // namespace
+
+CoarseAlignment coarse_align(const UniformSpline& spline, const WindowScan& scan, const LocalSurfelMap& map,
+                             const MarsConfig& cfg, bool every_level, WorkerPool* pool) {
+  CoarseAlignment out;
+  const GridSpec& grid = cfg.grid;
+  if (cfg.basin_steps <= 0 || scan.surfels.empty()) return out;
+  // Every surfel at its segment's pose on the spline, grouped by level.
+  std::vector<std::vector<Placed>> by_level(static_cast<size_t>(grid.levels));
+  const int segments = static_cast<int>(scan.segment_time.size());
+  for (int seg = 0; seg < segments; ++seg) {
+    if (scan.segment_begin[seg + 1] == scan.segment_begin[seg]) continue;
+    const SplineSample<double> at = spline.sample(scan.segment_time[seg]);
+    const Eigen::Matrix3d R0 = at.q.normalized().toRotationMatrix();
+    for (int k = scan.segment_begin[seg]; k < scan.segment_begin[seg + 1]; ++k) {
+      const ScanSurfel& s = scan.surfels[static_cast<size_t>(k)];
+      by_level[static_cast<size_t>(s.level)].push_back({R0 * s.mean + at.p, R0 * s.match_cov * R0.transpose()});
+    }
+  }
+  const SplineSample<double> end = spline.sample(scan.stamp + scan.period);
+  const Eigen::Vector3d pivot = end.p;  // rotations about the sensor: the best conditioned
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (int level = 0; level < grid.levels; ++level) {
+    const std::vector<Placed>& surfels = by_level[static_cast<size_t>(level)];
+    const double cell = grid.cell_size(level);
+    if (surfels.size() < 6) continue;
+    const double radius = level == 0 ? std::max(cfg.basin_radius, cell) : cell;
+    for (int step = 0; step < cfg.basin_steps; ++step) {
+      const Normal N = linearise(surfels, map, level, radius, 0.5 * cell, R, t, pivot, cfg, pool);
+      ++out.steps;
+      out.associations = N.n;
+      out.fit = N.weight;
+      if (N.n < 6) break;
+      // Only the directions the geometry constrains move (solution
+      // remapping). Rotations are measured as the arc at the surfels'
+      // typical range L, so that eigenvalues of rotation and translation
+      // compare in one unit (else every translation looks degenerate next
+      // to a rotation levered by tens of metres).
+      const double L = std::sqrt(std::max(N.H.topLeftCorner<3, 3>().trace(), 1e-12) /
+                                 std::max(N.H.bottomRightCorner<3, 3>().trace(), 1e-12));
+      Vec6d scale;
+      scale << Eigen::Vector3d::Constant(1.0 / std::max(L, 1e-3)), Eigen::Vector3d::Ones();
+      const Mat6d Hs = scale.asDiagonal() * N.H * scale.asDiagonal();
+      const Vec6d gs = scale.asDiagonal() * N.g;
+      Eigen::SelfAdjointEigenSolver<Mat6d> es(Hs);
+      const Vec6d ev = es.eigenvalues();
+      if (!(ev(5) > 0.0)) break;
+      Vec6d delta = Vec6d::Zero();
+      for (int i = 0; i < 6; ++i) {
+        if (ev(i) < kRemapRatio * cfg.degeneracy_ratio * ev(5)) continue;
+        const Vec6d v = es.eigenvectors().col(i);
+        delta -= v * (v.dot(gs) / ev(i));
+      }
+      delta = scale.asDiagonal() * delta;
+      const Eigen::Matrix3d dR = so3_exp<double>(Eigen::Vector3d(delta.head<3>())).toRotationMatrix();
+      R = dR * R;
+      t = dR * t + delta.tail<3>();
+      const double step_t = delta.tail<3>().norm(), step_r = delta.head<3>().norm();
+      // Converged on this level: the step is far below the level's resolution.
+      if (step_t < 0.01 * cell && step_r < 0.001 * cell / grid.coarsest_cell) break;
+    }
+    out.moved = t.norm();
+    out.turned = Eigen::AngleAxisd(R).angle();
+    // In flight the prediction is nearly always good, and the coarsest
+    // level's own answer is biased by a good part of its cell (its cells cut
+    // a sweep and the map differently: on indoor_gate it "corrects" a
+    // millimetre-good prediction by 4 cm at the median, 0.33 m at the 99th
+    // percentile). Only beyond that envelope is the prediction suspect.
+    if (!every_level && level == 0 && out.moved < kSuspectShift * cell && out.turned < kSuspectTurn) {
+      R.setIdentity();
+      t.setZero();
+      out.moved = out.turned = 0.0;
+      return out;
+    }
+  }
+  // ... and then only an alignment that fits the finest level better than
+  // the prediction does replaces it.
+  if (!every_level) {
+    const int finest_level = grid.levels - 1;
+    const std::vector<Placed>& fine = by_level[static_cast<size_t>(finest_level)];
+    const double f_cell = grid.cell_size(finest_level);
+    const double fit_corrected =
+        linearise(fine, map, finest_level, f_cell, 0.5 * f_cell, R, t, pivot, cfg, pool).weight;
+    const double fit_predicted = linearise(fine, map, finest_level, f_cell, 0.5 * f_cell, Eigen::Matrix3d::Identity(),
+                                           Eigen::Vector3d::Zero(), pivot, cfg, pool)
+                                     .weight;
+    if (!(fit_corrected > fit_predicted)) {
+      out.moved = out.turned = 0.0;
+      return out;
+    }
+  }
+  out.correction = Iso3::Identity();
+  out.correction.linear() = R;
+  out.correction.translation() = pivot + t - R * pivot;
+  return out;
+}
+
+void apply_correction(UniformSpline* spline, long first_free, const Iso3& correction) {
+  const Eigen::Quaterniond dq(correction.rotation());
+  for (long j = std::max(first_free, spline->first_index()); j < spline->end_index(); ++j) {
+    ControlPoint& c = spline->at(j);
+    c.q = (dq * c.q).normalized();
+    c.p = correction * c.p;
+  }
+}
+
+}  // namespace kestrel::mars
