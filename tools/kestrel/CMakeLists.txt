@@ -1,5 +1,15 @@
+# What the offline commands share with the tests that check them: plugin
+# parameters, the offline Context, two scans registered with any plugin.
+add_library(kestrel_offline STATIC offline_support.cpp scan_pair.cpp)
+target_include_directories(kestrel_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kestrel_offline PUBLIC Kestrel::framework PRIVATE yaml-cpp)
+target_compile_definitions(kestrel_offline PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
+kestrel_warnings(kestrel_offline)
+
 add_executable(kestrel
   main.cpp
+  cmd_register.cpp
   cmd_run.cpp
   run_telemetry.cpp
   cmd_validate.cpp
@@ -21,9 +31,8 @@ add_executable(kestrel
   map_poses.cpp
   map_writers.cpp
   offline_progress.cpp
-  offline_support.cpp
 )
-target_link_libraries(kestrel PRIVATE Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
+target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
 target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py

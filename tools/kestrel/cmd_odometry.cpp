@@ -15,6 +15,7 @@
 #include "kestrel/slots/odometry.hpp"
 #include "offline_progress.hpp"
 #include "offline_support.hpp"
+#include "imu_file.hpp"
 #include "sequence.hpp"
 #include "tum_io.hpp"
 
@@ -23,7 +24,7 @@ namespace kestrel::cli {
 namespace {
 constexpr const char* kUsage =
     "usage: kestrel odometry --plugin NAME --scans DIR --out POSES.txt [--params FILE] [key=value ...]\n"
-    "                        [--deskewed-out DIR] [--period S] [--timing FILE.csv] [--quiet]";
+    "                        [--imu FILE] [--deskewed-out DIR] [--period S] [--timing FILE.csv] [--quiet]";
 
 // The plugin's deskewed points (base_link at the scan's end) back in the
 // LiDAR frame of the input, all at the reference time.
@@ -51,6 +52,7 @@ int cmd_odometry(const Args& in) {
   const std::string deskew_dir = take_option(args, "--deskewed-out");
   const std::string period_text = take_option(args, "--period");
   const std::string timing_file = take_option(args, "--timing");
+  const std::string imu_file = take_option(args, "--imu");
   const bool quiet = take_flag(args, "--quiet");
   if (plugin.empty() || scans_dir.empty() || out.empty()) throw std::invalid_argument(kUsage);
   for (const std::string& a : args)
@@ -60,6 +62,7 @@ int cmd_odometry(const Args& in) {
 
   // Everything that can be checked is checked before the first scan.
   const scanio::ScanSequence seq(scans_dir, period);
+  const std::vector<ImuSample> imu = imu_file.empty() ? std::vector<ImuSample>() : scanio::read_imu_file(imu_file);
   PluginRegistry reg;
   const PluginInfo& info = reg.find("odometry", plugin);
   if (info.flags & kNeedsGroundTruth)
@@ -94,9 +97,18 @@ int cmd_odometry(const Args& in) {
   if (!quiet)
     std::fprintf(stderr, "kestrel odometry: %s over %zu .%s scans in %s\n", plugin.c_str(), seq.size(),
                  scanio::to_string(seq.format()), scans_dir.c_str());
+  size_t next_imu = 0;
   for (size_t i = 0; i < seq.size(); ++i) {
     const Scan scan = seq.read(i);
     ctx.t = scan.end_time();
+    // Every IMU sample up to the sweep's end first, as the flight loop hands them over.
+    for (; next_imu < imu.size() && imu[next_imu].t <= scan.end_time(); ++next_imu) {
+      try {
+        odo->on_imu(imu[next_imu]);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error("IMU file '" + imu_file + "', sample " + std::to_string(next_imu + 1) + ": " + e.what());
+      }
+    }
     const auto w0 = std::chrono::steady_clock::now();
     const double c0 = cpu_ms();
     std::optional<OdometryEstimate> est;
@@ -137,6 +149,7 @@ int cmd_odometry(const Args& in) {
               percentile(wall_ms, 0.5), percentile(wall_ms, 0.95), percentile(wall_ms, 1.0),
               percentile(cpu_ms_list, 0.5));
   std::printf("  degenerate scans: %d\n", degenerate);
+  if (!imu.empty()) std::printf("  IMU samples used: %zu of %zu\n", next_imu, imu.size());
   if (ctx.suppressed() > 0) std::printf("  (%d further plugin messages not shown)\n", ctx.suppressed());
   if (deskewed) std::printf("  deskewed scans in %s\n", deskew_dir.c_str());
   std::printf("  plugin report: %s\n", odo->report().dump().c_str());

@@ -22,6 +22,7 @@ int cmd_odometry(const Args& args);
 int cmd_eval_poses(const Args& args);
 int cmd_export_sequence(const Args& args);
 int cmd_map(const Args& args);
+int cmd_register(const Args& args);
 /// Path of kestrel_report.py (source tree or install), "" if missing.
 std::string report_script();
 /// Writes report.html and PNGs into a recording folder; returns the exit status.

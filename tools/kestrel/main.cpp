@@ -47,8 +47,10 @@ void usage(std::ostream& os) {
         "  campaign --merge DIR... --out DIR   merge the shards of a campaign\n"
         "  report DIR              plots and an HTML page of a recorded flight\n"
         "  docs                    print the configuration reference (docs/configuration.md)\n"
-        "  odometry --plugin NAME --scans DIR --out POSES [--deskewed-out DIR] [key=value ...]\n"
+        "  odometry --plugin NAME --scans DIR --out POSES [--imu FILE] [--deskewed-out DIR] [key=value ...]\n"
         "                          run an odometry plugin over a scan sequence (docs/offline-tools.md)\n"
+        "  register TARGET SOURCE --plugin NAME [--initial x y z qx qy qz qw] [--aligned-out FILE] [key=value ...]\n"
+        "                          register two scans with an odometry plugin, print T_target_source\n"
         "  eval-poses REFERENCE ESTIMATE [--plot OUT.png]   ATE, RPE and drift of a trajectory\n"
         "  export-sequence RECORDING --out DIR [--format pcd|ply|bin]   a flight's sweeps as a scan sequence\n"
         "  map --plugin NAME --scans DIR (--poses POSES | --odometry NAME) [--out DIR] [key=value ...]\n"
@@ -100,6 +102,7 @@ int main(int argc, char** argv) {
     if (verb == "eval-poses") return cmd_eval_poses(args);
     if (verb == "export-sequence") return cmd_export_sequence(args);
     if (verb == "map") return cmd_map(args);
+    if (verb == "register") return cmd_register(args);
     if (verb == "-h" || verb == "--help" || verb == "help") {
       usage(std::cout);
       return 0;

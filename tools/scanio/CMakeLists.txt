@@ -13,7 +13,8 @@ target_include_directories(kestrel_odom_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(kestrel_odom_eval PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_odom_eval)
 
-set(_scanio_sources scans/scan_file.cpp scans/bin_format.cpp scans/sequence.cpp scans/recording_stream.cpp)
+set(_scanio_sources scans/scan_file.cpp scans/bin_format.cpp scans/sequence.cpp scans/recording_stream.cpp
+  scans/imu_file.cpp)
 set(_scanio_pcl OFF)
 if(KESTREL_WITH_PCL)
   find_package(PCL 1.10 QUIET COMPONENTS common io)
@@ -37,7 +38,7 @@ endif()
 kestrel_warnings(kestrel_scanio)
 
 if(KESTREL_BUILD_TESTS)
-  kestrel_add_gtest(scanio_test SOURCES test/test_scan_files.cpp test/test_pose_files.cpp
+  kestrel_add_gtest(scanio_test SOURCES test/test_scan_files.cpp test/test_pose_files.cpp test/test_imu_file.cpp
     LIBS kestrel_scanio Kestrel::framework)
   # The offline commands through the CLI (exit codes and messages).
   kestrel_add_gtest(offline_cli_test SOURCES test/test_offline_cli.cpp LIBS kestrel_scanio)

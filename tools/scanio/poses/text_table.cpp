@@ -40,6 +40,26 @@ void read_table(const std::string& path, const std::string& kind, size_t columns
   }
 }
 
+std::vector<double> parse_numbers(const std::string& text, const std::string& where) {
+  std::string line = text;
+  for (char& c : line)
+    if (c == ',' || c == '\t' || c == '\r') c = ' ';
+  std::istringstream is(line);
+  std::vector<double> v;
+  for (std::string w; is >> w;) {
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(w, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != w.size() || !std::isfinite(x)) throw std::invalid_argument(where + "'" + w + "' is not a finite number");
+    v.push_back(x);
+  }
+  return v;
+}
+
 size_t first_row_columns(const std::string& path, const std::string& kind, int* lineno) {
   std::ifstream in = open(path, kind);
   std::string line;

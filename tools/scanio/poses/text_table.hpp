@@ -19,6 +19,10 @@ struct TableRow {
 void read_table(const std::string& path, const std::string& kind, size_t columns, const std::string& layout,
                 const std::function<void(const TableRow&)>& row);
 
+/// The numbers of one line of text, separated by spaces, tabs or commas.
+/// Throws std::invalid_argument "<where>'<word>' is not a finite number".
+std::vector<double> parse_numbers(const std::string& text, const std::string& where);
+
 /// The number of values on the first data line (0 for a file without one).
 /// Throws std::invalid_argument if the file cannot be opened.
 size_t first_row_columns(const std::string& path, const std::string& kind, int* lineno);

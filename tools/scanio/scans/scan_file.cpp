@@ -87,7 +87,7 @@ Scan read_scan(const std::string& path, const ReadOptions& opt, std::optional<do
   s.points = std::move(c.points);
   if (c.time.empty()) {
     s.stamp = stamp.value_or(default_stamp);
-    time_by_azimuth(&s);
+    if (opt.azimuth_times) time_by_azimuth(&s);
     return s;
   }
   const double tmin = *std::min_element(c.time.begin(), c.time.end());

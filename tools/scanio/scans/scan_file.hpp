@@ -38,6 +38,10 @@ struct CloudFile {
 struct ReadOptions {
   double period = 0.1;                  ///< s, sweep duration
   BinLayout bin_layout = BinLayout::Xyzi;
+  /// Without a time field: each point timed by its azimuth (a raw sweep of a
+  /// spinning sensor), or false: all at the stamp (a cloud taken at one
+  /// instant or already deskewed, a submap).
+  bool azimuth_times = true;
 };
 
 /// Reads one file into a Scan with times relative to its stamp. `stamp` (for
