@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "kestrel/slots/odometry.hpp"
+#include "kestrel/testing/recording_context.hpp"
 #include "real_lidar.hpp"
 
 namespace kestrel::real_data {
@@ -182,6 +184,53 @@ TEST_P(RealRegistration, KittiSubmapSeenFromAKnownDisplacement) {
 
 INSTANTIATE_TEST_SUITE_P(Plugins, RealRegistration, ::testing::Values("mars", "gicp"),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+// The case that showed the problem first: `kestrel odometry` over two
+// sweeps, the second seen from a pose moved by a known amount, from rest.
+// mars predicts no motion and its spline cannot jump; the coarse alignment
+// finds the jump and the trajectory restarts at the second sweep. That
+// sweep is then alone on its trajectory, its pose read at its end, where
+// the spline's velocity is not yet pinned by a next sweep: 10 cm, not the
+// 5 cm of a pair registration (measured: 1.6-7.9 cm, 0.04-0.47 deg).
+TEST(RealSequence, MarsFromRestRecoversAKnownJump) {
+  KESTREL_REQUIRE_REAL_DATA(dir);
+  const std::vector<Motion> jumps = {{{0.2, 0.0, 0.0}, {0, 0, 1}, 0.0},
+                                     {{0.3, 0.0, 0.0}, {0, 0, 1}, 0.0},
+                                     {{0.0, 0.0, 0.0}, {0, 0, 1}, 10 * kDeg},
+                                     {{0.45, -0.2, 0.05}, {0, 0, 1}, 3 * kDeg},
+                                     {{0.7, 0.5, 0.1}, {0.1, 0.1, 1.0}, 15 * kDeg}};
+  static PluginRegistry registry;
+  double worst_p = 0, worst_r = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Scan cloud = read_cloud(dir + "/newer_college_06/deskewed_0" + std::to_string(i) + ".pcd");
+    for (const Motion& m : jumps) {
+      const Iso3 D = make_pose(m.t, m.axis, m.angle);
+      Scan first, second;
+      split_and_move(cloud, D, &first, &second);
+      first.stamp = 0.0;
+      second.stamp = 0.1;
+      second.seq = 1;
+      std::shared_ptr<Odometry> odo = registry.create<Odometry>("odometry", std::string("mars"));
+      kestrel::testing::RecordingContext ctx;
+      const PluginInfo& info = registry.find("odometry", std::string("mars"));
+      odo->configure(Params::defaults(*info.schema), ctx);
+      odo->activate();
+      odo->on_scan(first);
+      const std::optional<OdometryEstimate> est = odo->on_scan(second);
+      ASSERT_TRUE(est.has_value());
+      const PoseError e = error_of(est->pose.iso(), D);
+      std::printf("  %s sequence deskewed_0%d, jump %.2f m %4.1f deg: error %6.3f m %6.3f deg\n", std::string("mars").c_str(), i,
+                  m.t.norm(), std::abs(m.angle) / kDeg, e.position, e.rotation / kDeg);
+      EXPECT_LT(e.position, 0.10) << "deskewed_0" << i << " jump " << m.t.transpose();
+      EXPECT_LT(e.rotation, 0.5 * kDeg) << "deskewed_0" << i << " jump " << m.t.transpose();
+      worst_p = std::max(worst_p, e.position);
+      worst_r = std::max(worst_r, e.rotation);
+    }
+  }
+  std::printf("%s two-sweep sequences from rest, 3 sweeps x %zu jumps: worst error %.3f m, %.3f deg\n",
+              std::string("mars").c_str(), jumps.size(), worst_p, worst_r / kDeg);
+}
+
 
 // (b) Newer College: one raw (motion-distorted) OS1 sweep registered, in
 // continuous time, onto its own deskewed cloud from the 180-degree frame

@@ -17,8 +17,12 @@ using Vec6d = Eigen::Matrix<double, 6, 1>;
 constexpr double kRemapRatio = 0.1;
 /// In flight: a coarsest-level correction below these is within that
 /// level's own bias, and the prediction is kept (see coarse_align()).
-constexpr double kSuspectShift = 0.4;              ///< of the coarsest cell
-constexpr double kSuspectTurn = 2.0 * M_PI / 180;  ///< rad
+constexpr double kSuspectShift = 0.1;              ///< of the coarsest cell
+constexpr double kSuspectTurn = 1.0 * M_PI / 180;  ///< rad
+/// ... and above them, the full alignment replaces the prediction only if
+/// it fits the sweep this much better: where the prediction was right, both
+/// fit about alike (the finer levels undo the coarse level's bias).
+constexpr double kBetterFit = 1.2;
 
 /// A scan surfel placed in the map frame by the spline (before the correction).
 struct Placed {
@@ -148,7 +152,8 @@ CoarseAlignment coarse_align(const UniformSpline& spline, const WindowScan& scan
     // level's own answer is biased by a good part of its cell (its cells cut
     // a sweep and the map differently: on indoor_gate it "corrects" a
     // millimetre-good prediction by 4 cm at the median, 0.33 m at the 99th
-    // percentile). Only beyond that envelope is the prediction suspect.
+    // percentile). Below a tenth of its cell the prediction is kept; above,
+    // the fit decides.
     if (!every_level && level == 0 && out.moved < kSuspectShift * cell && out.turned < kSuspectTurn) {
       R.setIdentity();
       t.setZero();
@@ -156,18 +161,21 @@ CoarseAlignment coarse_align(const UniformSpline& spline, const WindowScan& scan
       return out;
     }
   }
-  // ... and then only an alignment that fits the finest level better than
-  // the prediction does replaces it.
+  // ... and then only an alignment that fits the sweep better than the
+  // prediction does replaces it: the robust weights summed over every level
+  // (a sparse sweep may have no fine surfels at all).
   if (!every_level) {
-    const int finest_level = grid.levels - 1;
-    const std::vector<Placed>& fine = by_level[static_cast<size_t>(finest_level)];
-    const double f_cell = grid.cell_size(finest_level);
-    const double fit_corrected =
-        linearise(fine, map, finest_level, f_cell, 0.5 * f_cell, R, t, pivot, cfg, pool).weight;
-    const double fit_predicted = linearise(fine, map, finest_level, f_cell, 0.5 * f_cell, Eigen::Matrix3d::Identity(),
-                                           Eigen::Vector3d::Zero(), pivot, cfg, pool)
-                                     .weight;
-    if (!(fit_corrected > fit_predicted)) {
+    double fit_corrected = 0.0, fit_predicted = 0.0;
+    for (int level = 0; level < grid.levels; ++level) {
+      const std::vector<Placed>& surfels = by_level[static_cast<size_t>(level)];
+      const double cell = grid.cell_size(level);
+      // Unwidened: how many surfels fit within their own few-centimetre spread.
+      fit_corrected += linearise(surfels, map, level, cell, 0.0, R, t, pivot, cfg, pool).weight;
+      fit_predicted += linearise(surfels, map, level, cell, 0.0, Eigen::Matrix3d::Identity(),
+                                 Eigen::Vector3d::Zero(), pivot, cfg, pool)
+                           .weight;
+    }
+    if (!(fit_corrected > kBetterFit * fit_predicted)) {
       out.moved = out.turned = 0.0;
       return out;
     }

@@ -46,9 +46,11 @@ struct CoarseAlignment {
 /// Aligns `scan` (its surfels placed on `spline` at their segments' times)
 /// to `map`, on every level (`every_level`: a pair registration). In flight
 /// (`every_level` false) the prediction is kept unless the coarsest level
-/// finds it off by more than that level's own bias (0.4 of its cell or 2
-/// degrees), and then the alignment replaces it only if it fits the finest
-/// level better: a good prediction costs one level of a few steps. With
+/// finds it off by more than a tenth of its cell or a degree, and then the
+/// alignment replaces it only if it fits the sweep 1.2 times better
+/// (robust weights of the unwidened residuals on every level): where the
+/// prediction was right both fit alike, as the finer levels undo the coarse
+/// level's bias. A good prediction costs one level of a few steps. With
 /// cfg.basin_steps 0 it returns the identity. Deterministic for any pool
 /// size (sums in a fixed order).
 CoarseAlignment coarse_align(const UniformSpline& spline, const WindowScan& scan, const LocalSurfelMap& map,

@@ -148,17 +148,28 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   while (static_cast<int>(window_.size()) > cfg_.window_scans) window_.pop_front();
   // Control points that also shape the trajectory before the window stay fixed.
   double u;
-  const long first_free = spline_.locate(window_.front().stamp, &u) + 3;
+  long first_free = spline_.locate(window_.front().stamp, &u) + 3;
   const SplineSample<double> predicted = spline_.sample(scan.end_time());
-  // A prediction outside the rounds' basin is brought into it first.
+  // A prediction outside the rounds' basin is found by the coarse alignment.
   last_coarse_ = coarse_align(spline_, window_.back(), map_, cfg_, false, &pool_);
   if (last_coarse_.moved > 0.0 || last_coarse_.turned > 0.0) {
-    apply_correction(&spline_, first_free, last_coarse_.correction);
+    // It acts only on errors of decimetres or degrees within one sweep,
+    // far beyond what the motion prior lets the trajectory do between two
+    // (tens of m/s^2): a stretch of dropped sweeps, a bump, a recording that
+    // starts in motion or jumps. The trajectory cannot bend that far and
+    // still be smooth, so it starts afresh at this sweep, at the corrected
+    // pose, every control point free; the map stays.
+    restart_at(scan, last_coarse_.correction * to_iso(predicted));
+    first_free = spline_.first_index();
     ++coarse_corrections_;
   }
   std::vector<WindowScan*> win;
   for (auto& w : window_) win.push_back(&w);
-  last_reg_ = register_window(&spline_, win, map_, cfg_, first_free, &pool_);
+  // A restarted trajectory has nothing to lean on yet: its rounds run until
+  // they settle, as a pair registration's do.
+  MarsConfig round_cfg = cfg_;
+  if (first_free == spline_.first_index()) round_cfg.iterations = std::max(cfg_.iterations, 10);
+  last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_);
   spline_.drop_before(window_.front().stamp);
 
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
@@ -171,6 +182,18 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   keep_sweep(raw, T_map_lidar);
   maybe_keyframe(scan, T_map_lidar);
   return est;
+}
+
+void MarsOdometry::restart_at(const Scan& scan, const Iso3& T_map_lidar) {
+  WindowScan newest = std::move(window_.back());
+  window_.clear();
+  window_.push_back(std::move(newest));
+  spline_ = UniformSpline(scan.stamp, cfg_.knot_spacing);
+  ControlPoint c;
+  c.q = Quat(T_map_lidar.rotation());
+  c.p = T_map_lidar.translation();
+  for (int k = 0; k < 4; ++k) spline_.push_back(c);
+  spline_.extend_to(scan.end_time());
 }
 
 void MarsOdometry::fill_covariance(const Mat6& info, const Iso3& T_map_lidar, OdometryEstimate* est) const {

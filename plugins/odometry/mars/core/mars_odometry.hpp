@@ -60,7 +60,8 @@ class MarsOdometry {
   const RegistrationResult& last_registration() const { return last_reg_; }
   /// The coarse alignment of the last sweep (identity: the prediction was in the rounds' basin).
   const CoarseAlignment& last_coarse() const { return last_coarse_; }
-  /// Sweeps whose prediction the coarse alignment corrected.
+  /// Sweeps whose prediction the coarse alignment found beyond the motion
+  /// model: the trajectory restarted there (restart_at).
   int coarse_corrections() const { return coarse_corrections_; }
   /// How far the last sweep's registration moved its predicted end pose
   /// (m, rad): the prediction's error, as far as the data tell.
@@ -93,6 +94,8 @@ class MarsOdometry {
     }
   };
   void keep_sweep(const Scan& scan, const Iso3& T_map_lidar_end);
+  /// A new trajectory from this sweep on (the newest window scan alone), held at T_map_lidar.
+  void restart_at(const Scan& scan, const Iso3& T_map_lidar);
   void maybe_keyframe(const Scan& scan, const Iso3& T_map_lidar_end);
   std::vector<TiltObservation> tilt_during(const Scan& scan) const;
   /// The first sweep's attitude: the IMU's fused one, else roll and pitch from its accelerometer.
