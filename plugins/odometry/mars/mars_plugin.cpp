@@ -168,6 +168,7 @@ class MarsPlugin : public kestrel::Odometry {
       j["streamed_segments"] = core_->stream().segments_taken();
       // Sweeps whose prediction was outside the rounds' basin (coarse_align.hpp).
       j["coarse_corrections"] = core_->coarse_corrections();
+      j["coarse_checks"] = core_->coarse_checks();
       const kestrel::odom::FilterCounts& f = core_->filtered();
       j["dropped_returns"] = {{"invalid", f.invalid}, {"near", f.near}, {"airframe", f.airframe}, {"voxel", f.voxel}};
     }

@@ -15,14 +15,22 @@ using Vec6d = Eigen::Matrix<double, 6, 1>;
 /// threshold: a street is weak along its axis (eigenvalue ratio about 0.02
 /// on KITTI) yet still tells where along it the sweep belongs.
 constexpr double kRemapRatio = 0.1;
-/// In flight: a coarsest-level correction below these is within that
-/// level's own bias, and the prediction is kept (see coarse_align()).
+/// In flight: a correction the second level finds below these is within
+/// its own bias, and the prediction is kept (see coarse_align()).
 constexpr double kSuspectShift = 0.1;              ///< of the coarsest cell
 constexpr double kSuspectTurn = 1.0 * M_PI / 180;  ///< rad
+/// The same on the coarsest level itself, above its bias (its 99th
+/// percentile on indoor_gate: 0.33 m, 0.9 deg).
+constexpr double kSuspectFarShift = 0.4;              ///< of the coarsest cell
+constexpr double kSuspectFarTurn = 3.0 * M_PI / 180;  ///< rad
 /// ... and above them, the full alignment replaces the prediction only if
 /// it fits the sweep this much better: where the prediction was right, both
 /// fit about alike (the finer levels undo the coarse level's bias).
 constexpr double kBetterFit = 1.2;
+/// Steps of the quick look: a real prediction error shows in the first
+/// (Gauss-Newton takes most of it at once), the level's bias creeps.
+constexpr int kQuickSteps = 3;
+constexpr size_t kQuickSurfels = 400;  ///< about as many coarsest-level surfels the quick look uses
 
 /// A scan surfel placed in the map frame by the spline (before the correction).
 struct Placed {
@@ -91,33 +99,41 @@ CoarseAlignment coarse_align(const UniformSpline& spline, const WindowScan& scan
   CoarseAlignment out;
   const GridSpec& grid = cfg.grid;
   if (cfg.basin_steps <= 0 || scan.surfels.empty()) return out;
-  // Every surfel at its segment's pose on the spline, grouped by level.
-  std::vector<std::vector<Placed>> by_level(static_cast<size_t>(grid.levels));
+  // The surfels at their segments' poses on the spline, grouped by level;
+  // `stride` > 1 takes every stride-th surfel of `only_level` alone.
   const int segments = static_cast<int>(scan.segment_time.size());
-  for (int seg = 0; seg < segments; ++seg) {
-    if (scan.segment_begin[seg + 1] == scan.segment_begin[seg]) continue;
-    const SplineSample<double> at = spline.sample(scan.segment_time[seg]);
-    const Eigen::Matrix3d R0 = at.q.normalized().toRotationMatrix();
-    for (int k = scan.segment_begin[seg]; k < scan.segment_begin[seg + 1]; ++k) {
-      const ScanSurfel& s = scan.surfels[static_cast<size_t>(k)];
-      by_level[static_cast<size_t>(s.level)].push_back({R0 * s.mean + at.p, R0 * s.match_cov * R0.transpose()});
+  std::vector<SplineSample<double>> seg_pose(static_cast<size_t>(segments));
+  for (int seg = 0; seg < segments; ++seg)
+    if (scan.segment_begin[seg + 1] != scan.segment_begin[seg]) seg_pose[static_cast<size_t>(seg)] = spline.sample(scan.segment_time[seg]);
+  auto place = [&](int only_level, size_t stride) {
+    std::vector<std::vector<Placed>> by_level(static_cast<size_t>(grid.levels));
+    size_t seen = 0;
+    for (int seg = 0; seg < segments; ++seg) {
+      if (scan.segment_begin[seg + 1] == scan.segment_begin[seg]) continue;
+      const SplineSample<double>& at = seg_pose[static_cast<size_t>(seg)];
+      const Eigen::Matrix3d R0 = at.q.normalized().toRotationMatrix();
+      for (int k = scan.segment_begin[seg]; k < scan.segment_begin[seg + 1]; ++k) {
+        const ScanSurfel& sf = scan.surfels[static_cast<size_t>(k)];
+        if (only_level >= 0 && (sf.level != only_level || seen++ % stride != 0)) continue;
+        by_level[static_cast<size_t>(sf.level)].push_back({R0 * sf.mean + at.p, R0 * sf.match_cov * R0.transpose()});
+      }
     }
-  }
+    return by_level;
+  };
   const SplineSample<double> end = spline.sample(scan.stamp + scan.period);
   const Eigen::Vector3d pivot = end.p;  // rotations about the sensor: the best conditioned
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  for (int level = 0; level < grid.levels; ++level) {
-    const std::vector<Placed>& surfels = by_level[static_cast<size_t>(level)];
+  // Gauss-Newton steps on one level until they are far below its resolution.
+  auto align_level = [&](int level, double radius, int max_steps, const std::vector<Placed>& surfels) {
     const double cell = grid.cell_size(level);
-    if (surfels.size() < 6) continue;
-    const double radius = level == 0 ? std::max(cfg.basin_radius, cell) : cell;
-    for (int step = 0; step < cfg.basin_steps; ++step) {
+    if (surfels.size() < 6) return;
+    for (int step = 0; step < max_steps; ++step) {
       const Normal N = linearise(surfels, map, level, radius, 0.5 * cell, R, t, pivot, cfg, pool);
       ++out.steps;
       out.associations = N.n;
       out.fit = N.weight;
-      if (N.n < 6) break;
+      if (N.n < 6) return;
       // Only the directions the geometry constrains move (solution
       // remapping). Rotations are measured as the arc at the surfels'
       // typical range L, so that eigenvalues of rotation and translation
@@ -131,7 +147,7 @@ CoarseAlignment coarse_align(const UniformSpline& spline, const WindowScan& scan
       const Vec6d gs = scale.asDiagonal() * N.g;
       Eigen::SelfAdjointEigenSolver<Mat6d> es(Hs);
       const Vec6d ev = es.eigenvalues();
-      if (!(ev(5) > 0.0)) break;
+      if (!(ev(5) > 0.0)) return;
       Vec6d delta = Vec6d::Zero();
       for (int i = 0; i < 6; ++i) {
         if (ev(i) < kRemapRatio * cfg.degeneracy_ratio * ev(5)) continue;
@@ -144,27 +160,57 @@ CoarseAlignment coarse_align(const UniformSpline& spline, const WindowScan& scan
       t = dR * t + delta.tail<3>();
       const double step_t = delta.tail<3>().norm(), step_r = delta.head<3>().norm();
       // Converged on this level: the step is far below the level's resolution.
-      if (step_t < 0.01 * cell && step_r < 0.001 * cell / grid.coarsest_cell) break;
+      if (step_t < 0.01 * cell && step_r < 0.001 * cell / grid.coarsest_cell) return;
     }
-    out.moved = t.norm();
-    out.turned = Eigen::AngleAxisd(R).angle();
-    // In flight the prediction is nearly always good, and the coarsest
-    // level's own answer is biased by a good part of its cell (its cells cut
-    // a sweep and the map differently: on indoor_gate it "corrects" a
+  };
+  if (!every_level) {
+    // In flight the prediction is nearly always good, and a coarse level's
+    // own answer is biased by a good part of its cell (its cells cut a sweep
+    // and the map differently: on indoor_gate the coarsest "corrects" a
     // millimetre-good prediction by 4 cm at the median, 0.33 m at the 99th
-    // percentile). Below a tenth of its cell the prediction is kept; above,
-    // the fit decides.
-    if (!every_level && level == 0 && out.moved < kSuspectShift * cell && out.turned < kSuspectTurn) {
+    // percentile). Quick looks (three steps, every k-th surfel, matched
+    // within one cell) keep the prediction when they find it within their
+    // level's bias; otherwise the full alignment runs and the fit decides.
+    auto suspect = [&](int look, double shift, double turn) {
+      size_t n = 0;
+      for (const ScanSurfel& sf : scan.surfels) n += sf.level == look ? 1 : 0;
+      const std::vector<std::vector<Placed>> some = place(look, std::max<size_t>(1, n / kQuickSurfels));
       R.setIdentity();
       t.setZero();
-      out.moved = out.turned = 0.0;
+      align_level(look, grid.cell_size(look), std::min(cfg.basin_steps, kQuickSteps), some[static_cast<size_t>(look)]);
+      return t.norm() >= shift || Eigen::AngleAxisd(R).angle() >= turn;
+    };
+    // The second level (half the bias) sees errors of a decimetre or a
+    // degree within its 0.5 m reach; the coarsest (1 m reach) those beyond.
+    // A sparse sweep may have next to no second-level surfels: the coarsest
+    // then looks for both.
+    size_t second_count = 0;
+    for (const ScanSurfel& sf : scan.surfels) second_count += sf.level == 1 ? 1 : 0;
+    const int second = grid.levels > 1 && second_count >= kQuickSurfels / 4 ? 1 : 0;
+    if (!suspect(second, kSuspectShift * grid.cell_size(0), kSuspectTurn) &&
+        (second == 0 || !suspect(0, kSuspectFarShift * grid.cell_size(0), kSuspectFarTurn)))
       return out;
-    }
+    R.setIdentity();
+    t.setZero();
   }
+  out.full = true;
+  const std::vector<std::vector<Placed>> by_level = place(-1, 1);
+  for (int level = 0; level < grid.levels; ++level)
+    align_level(level, level == 0 ? std::max(cfg.basin_radius, grid.cell_size(0)) : grid.cell_size(level),
+                cfg.basin_steps, by_level[static_cast<size_t>(level)]);
+  out.moved = t.norm();
+  out.turned = Eigen::AngleAxisd(R).angle();
   // ... and then only an alignment that fits the sweep better than the
   // prediction does replaces it: the robust weights summed over every level
   // (a sparse sweep may have no fine surfels at all).
   if (!every_level) {
+    // The finer levels brought it back to (about) the prediction: the
+    // coarsest level's answer was its bias, and the rounds take it from here.
+    const double finest = grid.cell_size(grid.levels - 1);
+    if (t.norm() < 0.25 * finest && Eigen::AngleAxisd(R).angle() < 0.25 * finest / 10.0) {
+      out.moved = out.turned = 0.0;
+      return out;
+    }
     double fit_corrected = 0.0, fit_predicted = 0.0;
     for (int level = 0; level < grid.levels; ++level) {
       const std::vector<Placed>& surfels = by_level[static_cast<size_t>(level)];

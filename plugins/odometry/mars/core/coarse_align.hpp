@@ -35,6 +35,7 @@ struct CoarseAlignment {
   /// the map frame: x_map' = correction * x_map.
   Iso3 correction = Iso3::Identity();
   int steps = 0;         ///< Gauss-Newton steps over all levels
+  bool full = false;     ///< every level ran (in flight: the quick look found the prediction suspect)
   int associations = 0;  ///< of the last step
   /// Sum of the last step's robust weights (on the finest level that ran):
   /// how much of the sweep fits the map, to compare alignments from several guesses.

@@ -152,6 +152,7 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   const SplineSample<double> predicted = spline_.sample(scan.end_time());
   // A prediction outside the rounds' basin is found by the coarse alignment.
   last_coarse_ = coarse_align(spline_, window_.back(), map_, cfg_, false, &pool_);
+  coarse_checks_ += last_coarse_.full ? 1 : 0;
   if (last_coarse_.moved > 0.0 || last_coarse_.turned > 0.0) {
     // It acts only on errors of decimetres or degrees within one sweep,
     // far beyond what the motion prior lets the trajectory do between two

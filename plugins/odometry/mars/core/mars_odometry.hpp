@@ -63,6 +63,8 @@ class MarsOdometry {
   /// Sweeps whose prediction the coarse alignment found beyond the motion
   /// model: the trajectory restarted there (restart_at).
   int coarse_corrections() const { return coarse_corrections_; }
+  /// Sweeps whose prediction the quick look found suspect (the full alignment ran).
+  int coarse_checks() const { return coarse_checks_; }
   /// How far the last sweep's registration moved its predicted end pose
   /// (m, rad): the prediction's error, as far as the data tell.
   std::pair<double, double> last_prediction_error() const { return last_prediction_error_; }
@@ -122,6 +124,7 @@ class MarsOdometry {
   RegistrationResult last_reg_;
   CoarseAlignment last_coarse_;
   int coarse_corrections_ = 0;
+  int coarse_checks_ = 0;
   odom::FilterCounts filtered_;
   std::pair<double, double> last_prediction_error_{0.0, 0.0};
   int keyframes_added_ = 0;
