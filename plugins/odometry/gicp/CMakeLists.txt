@@ -9,8 +9,9 @@ if(NOT PCL_FOUND)
   return()
 endif()
 
-# PCL lives in this one translation unit (it compiles slowly).
-add_library(kestrel_gicp_core STATIC core/gicp_odometry.cpp)
+add_library(kestrel_gicp_core STATIC
+  core/gicp_config.cpp core/scan_matcher.cpp core/constant_velocity.cpp core/gicp_odometry.cpp core/gicp_pair.cpp)
+# PCL is included by core/scan_matcher.cpp alone (it compiles slowly).
 target_include_directories(kestrel_gicp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_include_directories(kestrel_gicp_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(kestrel_gicp_core PRIVATE ${PCL_DEFINITIONS})
@@ -18,7 +19,7 @@ target_link_libraries(kestrel_gicp_core PUBLIC kestrel_odom_common Eigen3::Eigen
 kestrel_warnings(kestrel_gicp_core)
 # Eigen's umeyama, instantiated inside PCL's registration headers, trips GCC 12's
 # -Warray-bounds (a known false positive on SSE loads); our code is clean without it.
-target_compile_options(kestrel_gicp_core PRIVATE -Wno-array-bounds)
+set_source_files_properties(core/scan_matcher.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 
 kestrel_add_plugin(gicp odometry SOURCES gicp_plugin.cpp LIBS kestrel_gicp_core)
 
