@@ -525,3 +525,52 @@ TEST(MarsOdometry, BareImuLevelsTheMapFromTheAccelerometer) {
   const Vec3 truth = rec.flight.base(0.0).rotation().transpose() * Vec3::UnitZ();
   EXPECT_LT(std::acos(std::min(1.0, up_in_base.dot(truth))), 0.01);
 }
+
+// The covariance in flight: each sweep's estimate is a registration against
+// the local map, so its error is measured against the truth moved by the
+// error of the map's newest keyframe (the map's own drift is no error of
+// this sweep's). Over the fast room flight the mean NEES of that error is
+// of the reported covariance's size: over-confident by at most two, and
+// pessimistic by at most four (measured: 1.9; with residual_correlation 1,
+// every residual independent, 7.5; counting every level too, as before,
+// doubled the NEES on the pairs of test_pair_registration). In flight the
+// window's other sweeps, the motion prior and the IMU's tilt prior add
+// information a sweep's own surfels do not count (measured: 1.9, where
+// independent pairs give 6.5). Consecutive sweeps share a keyframe, so the
+// errors are correlated and the band is wider than a chi-square interval.
+TEST(MarsOdometry, CovarianceMatchesTheErrorsInFlight) {
+  const synth::BoxWorld world = synth::box_room();
+  synth::Recorder rec{&world, {}, fast_room_flight()};
+  MarsConfig cfg;
+  cfg.keyframe_distance = 0.5;
+  MarsOdometry odo(cfg, mount());
+  Iso3 anchor_est = Iso3::Identity(), anchor_true = Iso3::Identity();
+  const double t0 = 0.1;  // the first sweep's end: the estimates' origin
+  const Iso3 T_true0 = rec.flight.base(t0);
+  double sum = 0;
+  int n = 0, keyframes = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Scan s = rec.scan(k);
+    odo.add_imu(attitude_at(rec, s));
+    const OdometryEstimate e = odo.process(s);
+    const Iso3 est = e.pose.iso(), truth = T_true0.inverse() * rec.flight.base(e.t);
+    if (odo.keyframes_added() != keyframes) {  // this sweep anchors the map from now on
+      keyframes = odo.keyframes_added();
+      anchor_est = est;
+      anchor_true = truth;
+      continue;
+    }
+    const Iso3 expected = anchor_est * anchor_true.inverse() * truth;
+    Eigen::Matrix<double, 6, 1> err;
+    err.head<3>() = est.translation() - expected.translation();
+    const Eigen::AngleAxisd d(est.rotation() * expected.rotation().transpose());
+    err.tail<3>() = d.angle() * d.axis();
+    sum += err.dot(e.covariance.ldlt().solve(err));
+    ++n;
+  }
+  ASSERT_GT(n, 20);
+  const double mean = sum / n;
+  std::printf("in flight: mean NEES %.2f over %d sweeps between %d keyframes (honest: 6)\n", mean, n, keyframes);
+  EXPECT_GT(mean, 6.0 / 4.0) << "the covariance is too pessimistic in flight";
+  EXPECT_LT(mean, 6.0 * 2.0) << "the covariance is too confident in flight";
+}
