@@ -124,12 +124,8 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
       gravity_aligned_ = true;
     }
     const Iso3 T0 = T_map_base * T_base_lidar_;
-    spline_ = UniformSpline(scan.stamp, cfg_.knot_spacing);
-    ControlPoint c;
-    c.q = Quat(T0.rotation());
-    c.p = T0.translation();
-    for (int k = 0; k < 4; ++k) spline_.push_back(c);
-    spline_.extend_to(scan.end_time());
+    spline_ = UniformSpline::held_at(scan.stamp, cfg_.knot_spacing, Quat(T0.rotation()), T0.translation(),
+                                     scan.end_time());
     window_.push_back(std::move(ws));
     last_keyframe_ = T0;
     keep_sweep(raw, T0);
@@ -189,12 +185,8 @@ void MarsOdometry::restart_at(const Scan& scan, const Iso3& T_map_lidar) {
   WindowScan newest = std::move(window_.back());
   window_.clear();
   window_.push_back(std::move(newest));
-  spline_ = UniformSpline(scan.stamp, cfg_.knot_spacing);
-  ControlPoint c;
-  c.q = Quat(T_map_lidar.rotation());
-  c.p = T_map_lidar.translation();
-  for (int k = 0; k < 4; ++k) spline_.push_back(c);
-  spline_.extend_to(scan.end_time());
+  spline_ = UniformSpline::held_at(scan.stamp, cfg_.knot_spacing, Quat(T_map_lidar.rotation()),
+                                   T_map_lidar.translation(), scan.end_time());
 }
 
 void MarsOdometry::fill_covariance(const Mat6& info, const Iso3& T_map_lidar, OdometryEstimate* est) const {

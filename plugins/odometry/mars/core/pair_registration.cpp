@@ -64,12 +64,8 @@ PairRegistration register_pair(const MarsConfig& cfg_in, const Iso3& T_base_lida
   ws.surfels = builder.build(source, cfg.segments, cfg.min_surfel_points, &pool);
   index_segments(&ws, cfg.segments);
 
-  UniformSpline spline(source.stamp, cfg.knot_spacing);
-  ControlPoint c;
-  c.q = Quat(T0.rotation());
-  c.p = T0.translation();
-  for (int k = 0; k < 4; ++k) spline.push_back(c);
-  spline.extend_to(source.end_time());
+  UniformSpline spline =
+      UniformSpline::held_at(source.stamp, cfg.knot_spacing, Quat(T0.rotation()), T0.translation(), source.end_time());
 
   PairRegistration out;
   // Several starts about the vertical: a street or a corridor lets a sweep

@@ -95,6 +95,18 @@ class UniformSpline {
     if (!(dt > 0.0)) throw std::invalid_argument("UniformSpline: knot spacing must be > 0");
   }
 
+  /// A spline standing still at one pose from t0 to t_end (a trajectory's start).
+  static UniformSpline held_at(double t0, double dt, const Eigen::Quaterniond& q, const Eigen::Vector3d& p,
+                               double t_end) {
+    UniformSpline s(t0, dt);
+    ControlPoint c;
+    c.q = q;
+    c.p = p;
+    for (int k = 0; k < 4; ++k) s.push_back(c);
+    s.extend_to(t_end);
+    return s;
+  }
+
   double t0() const { return t0_; }
   double dt() const { return dt_; }
   long first_index() const { return first_; }
