@@ -1,5 +1,6 @@
 #include "input_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,7 @@ struct Tests {
   const InputFilterConfig& cfg;
   Iso3 T_base_lidar;
   bool box;
+  double box_reach2;  ///< squared distance from the LiDAR to the box's farthest corner: farther points skip the box test
   Verdict operator()(const LidarPoint& p, const LidarPoint* previous) const {
     const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
     if (cfg.drop_invalid) {
@@ -31,7 +33,7 @@ struct Tests {
     if (!finite) return Verdict::Keep;  // not ours to drop: check_scan names it
     const Vec3 x(p.x, p.y, p.z);
     if (cfg.min_range > 0.0 && x.squaredNorm() < cfg.min_range * cfg.min_range) return Verdict::Near;
-    if (box) {
+    if (box && x.squaredNorm() <= box_reach2) {
       const Vec3 b = T_base_lidar * x;
       if ((b.array() >= cfg.self_min.array()).all() && (b.array() <= cfg.self_max.array()).all())
         return Verdict::Airframe;
@@ -50,7 +52,13 @@ struct VoxelKey {
 
 bool filter_scan(const Scan& in, const InputFilterConfig& cfg, const Iso3& T_base_lidar, Scan* out,
                  FilterCounts* counts) {
-  const Tests test{cfg, T_base_lidar, (cfg.self_min.array() <= cfg.self_max.array()).all()};
+  double reach2 = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 corner((c & 1) ? cfg.self_max.x() : cfg.self_min.x(), (c & 2) ? cfg.self_max.y() : cfg.self_min.y(),
+                      (c & 4) ? cfg.self_max.z() : cfg.self_min.z());
+    reach2 = std::max(reach2, (T_base_lidar.inverse() * corner).squaredNorm());
+  }
+  const Tests test{cfg, T_base_lidar, (cfg.self_min.array() <= cfg.self_max.array()).all(), reach2};
   // A first pass only looks: most sweeps of a well-mounted sensor keep every point.
   size_t first_drop = in.points.size();
   for (size_t k = 0; k < in.points.size(); ++k)

@@ -10,10 +10,6 @@
 
 namespace kestrel::mars {
 
-namespace {
-
-}  // namespace
-
 MarsOdometry::MarsOdometry(const MarsConfig& cfg, const Iso3& T_base_lidar)
     : cfg_(cfg),
       T_base_lidar_(T_base_lidar),
@@ -77,20 +73,24 @@ void MarsOdometry::predict_rotation(double t_from) {
   if (imu_.empty() || imu_.front().t > t_from || imu_.back().t <= t_from) return;
   const Eigen::Matrix3d R_bl = T_base_lidar_.rotation();
   const Eigen::Quaterniond q_from = spline_.sample(t_from).q.normalized();
+  // One pass in time order: `whole` is the body's rotation from t_from to
+  // the start of the sample interval under way (each sample's rate held
+  // until the next sample; the last one's beyond the data, as the spline's
+  // last control point carries a knot past the sweep's end), and each
+  // control point adds the part of that interval up to its own knot.
+  size_t k = 0;
+  while (k + 1 < imu_.size() && imu_[k + 1].t <= t_from) ++k;  // the sample whose rate holds at t_from
+  Eigen::Quaterniond whole = Eigen::Quaterniond::Identity();
+  double since = t_from;
   for (long j = spline_.first_index(); j < spline_.end_index(); ++j) {
     // Control point j of a uniform cubic B-spline carries knot j - 1.
     const double tj = spline_.t0() + spline_.dt() * static_cast<double>(j - 1);
     if (tj <= t_from + 1e-9) continue;
-    // Body rotation from t_from to tj, each sample's rate held until the
-    // next (the last one's beyond the data: the spline's last control point
-    // carries a knot past the sweep's end).
-    Eigen::Quaterniond dq = Eigen::Quaterniond::Identity();
-    for (size_t k = 0; k < imu_.size(); ++k) {
-      const double a = std::max(t_from, imu_[k].t);
-      const double b = std::min(tj, k + 1 < imu_.size() ? imu_[k + 1].t : tj);
-      if (b <= a) continue;
-      dq = dq * so3_exp<double>(Eigen::Vector3d(imu_[k].angular_velocity * (b - a)));
+    for (; k + 1 < imu_.size() && imu_[k + 1].t <= tj; ++k) {
+      whole = whole * so3_exp<double>(Eigen::Vector3d(imu_[k].angular_velocity * (imu_[k + 1].t - since)));
+      since = imu_[k + 1].t;
     }
+    const Eigen::Quaterniond dq = whole * so3_exp<double>(Eigen::Vector3d(imu_[k].angular_velocity * (tj - since)));
     const Eigen::Quaterniond dq_lidar(R_bl.transpose() * dq.toRotationMatrix() * R_bl);
     spline_.at(j).q = (q_from * dq_lidar).normalized();
   }
