@@ -98,6 +98,22 @@ const std::vector<Motion>& motions() {
   return m;
 }
 
+/// `cloud` seen again from the sensor moved by `m`, registered from "no motion".
+struct SeenAgain {
+  Iso3 D;                  ///< the truth: the source sensor in the target's frame
+  cli::ScanPairResult r;
+  PoseError e;
+};
+SeenAgain seen_again(const std::string& plugin, const Scan& cloud, const Motion& m) {
+  SeenAgain out;
+  out.D = make_pose(m.t, m.axis, m.angle);
+  Scan target, source;
+  split_and_move(cloud, out.D, &target, &source);
+  out.r = register_with(plugin, target, source, Iso3::Identity());
+  out.e = error_of(out.r.T_target_source, out.D);
+  return out;
+}
+
 std::string short_name(const std::string& path) {
   return std::filesystem::path(path).parent_path().filename().string() + "/" +
          std::filesystem::path(path).filename().string();
@@ -116,12 +132,9 @@ TEST_P(RealRegistration, RealSweepSeenFromAKnownDisplacement) {
   for (const std::string& path : clouds) {
     const Scan cloud = read_cloud(path);  // a raw sweep too: as geometry it is as real as any
     for (const Motion& m : motions()) {
-      const Iso3 D = make_pose(m.t, m.axis, m.angle);
-      Scan target, source;
-      split_and_move(cloud, D, &target, &source);
-      const cli::ScanPairResult r = register_with(GetParam(), target, source, Iso3::Identity());
-      const PoseError e = error_of(r.T_target_source, D);
-      const double n = nees(r, D);
+      const SeenAgain seen = seen_again(GetParam(), cloud, m);
+      const PoseError& e = seen.e;
+      const double n = nees(seen.r, seen.D);
       nees_sum += n;
       ++cases;
       std::printf("  %s %-34s moved %.2f m %5.1f deg: error %6.3f m %6.3f deg, NEES %.1f\n", GetParam().c_str(),
@@ -154,12 +167,10 @@ TEST_P(RealRegistration, KittiSubmapSeenFromAKnownDisplacement) {
     const std::string path = dir + "/kitti_07_submaps/00000" + std::to_string(i) + ".pcd";
     const Scan cloud = read_cloud(path);
     for (const Motion& m : motions()) {
-      const Iso3 D = make_pose(m.t, m.axis, m.angle);
-      Scan target, source;
-      split_and_move(cloud, D, &target, &source);
-      const cli::ScanPairResult r = register_with(GetParam(), target, source, Iso3::Identity());
-      const PoseError e = error_of(r.T_target_source, D);
-      const Vec3 d = r.T_target_source.translation() - D.translation();
+      const SeenAgain seen = seen_again(GetParam(), cloud, m);
+      const cli::ScanPairResult& r = seen.r;
+      const PoseError& e = seen.e;
+      const Vec3 d = r.T_target_source.translation() - seen.D.translation();
       const double m2 = d.dot(r.covariance.topLeftCorner<3, 3>().inverse() * d);
       std::printf("  %s %-34s moved %.2f m %5.1f deg: error %6.3f m %6.3f deg%s (Mahalanobis^2 %.1f)\n",
                   GetParam().c_str(), short_name(path).c_str(), m.t.norm(), std::abs(m.angle) / kDeg, e.position,

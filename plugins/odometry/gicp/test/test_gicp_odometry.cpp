@@ -58,25 +58,38 @@ gicp::MatchResult match_moved(const synth::BoxWorld& world, const Iso3& A, const
   return matcher.align(points_of(still_sweep(world, A * D, 0.1, 1, max_range)), guess);
 }
 
-/// ATE of the odometry over 3 s of `flight` in the room, with deskew_passes = passes.
-double flight_ate(const synth::Flight& flight, int passes) {
+/// The odometry flown through the room along `flight` for `sweeps` sweeps
+/// (the IMU's attitude at each sweep's start): its ATE and its rejected sweeps.
+struct RoomFlight {
+  double ate = 0.0;
+  int rejected = 0;
+};
+RoomFlight fly_room(const synth::Flight& flight, const GicpConfig& cfg, int sweeps) {
   const synth::BoxWorld world = synth::box_room();
   synth::Recorder rec{&world, {}, flight};
-  GicpConfig cfg;
-  cfg.deskew_passes = passes;
   GicpOdometry odo(cfg, Iso3::Identity());
   std::vector<StampedPose> truth, est;
-  for (int k = 0; k < 30; ++k) {
+  RoomFlight out;
+  for (int k = 0; k < sweeps; ++k) {
     const Scan s = rec.scan(k);
     ImuSample imu;
     imu.t = s.stamp;
     imu.orientation = Quat(rec.flight.base(s.stamp).rotation());
     odo.add_imu(imu);
     const OdometryEstimate e = odo.process(s);
+    out.rejected += e.note.find("rejected") != std::string::npos ? 1 : 0;
     est.push_back({e.t, e.pose});
     truth.push_back({e.t, Pose::from_iso(rec.flight.base(e.t))});
   }
-  return odom::absolute_trajectory_error(odom::associate(truth, est)).rmse;
+  out.ate = odom::absolute_trajectory_error(odom::associate(truth, est)).rmse;
+  return out;
+}
+
+/// ATE of the odometry over 3 s of `flight` in the room, with deskew_passes = passes.
+double flight_ate(const synth::Flight& flight, int passes) {
+  GicpConfig cfg;
+  cfg.deskew_passes = passes;
+  return fly_room(flight, cfg, 30).ate;
 }
 }  // namespace
 
@@ -104,25 +117,9 @@ TEST(GicpOdometry, RegistersTwoStandingScans) {
 }
 
 TEST(GicpOdometry, TracksShortFlightInRoom) {
-  const synth::BoxWorld world = synth::box_room();
-  synth::Recorder rec{&world, {}, synth::lissajous(Vec3(0, 0, 2.0), 5.0, 3.0, 0.5, 1.0, 0.8)};
-  GicpOdometry odo(GicpConfig{}, Iso3::Identity());
-  std::vector<StampedPose> truth, est;
-  int rejected = 0;
-  for (int k = 0; k < 60; ++k) {
-    const Scan s = rec.scan(k);
-    ImuSample imu;
-    imu.t = s.stamp;
-    imu.orientation = Quat(rec.flight.base(s.stamp).rotation());
-    odo.add_imu(imu);
-    const OdometryEstimate e = odo.process(s);
-    rejected += e.note.find("rejected") != std::string::npos ? 1 : 0;
-    est.push_back({e.t, e.pose});
-    truth.push_back({e.t, Pose::from_iso(rec.flight.base(e.t))});
-  }
-  const auto ate = odom::absolute_trajectory_error(odom::associate(truth, est));
-  EXPECT_LT(ate.rmse, 0.10);
-  EXPECT_EQ(rejected, 0);  // the checks pass a good flight
+  const RoomFlight f = fly_room(synth::lissajous(Vec3(0, 0, 2.0), 5.0, 3.0, 0.5, 1.0, 0.8), GicpConfig{}, 60);
+  EXPECT_LT(f.ate, 0.10);
+  EXPECT_EQ(f.rejected, 0);  // the checks pass a good flight
 }
 
 TEST(GicpOdometry, RejectsBadInput) {
