@@ -1,5 +1,5 @@
 # The paper's pipeline (ICUAS 2021, Fig. 2) on the simulated vehicle: MARS
-# LiDAR odometry, windowed voxel occupancy mapping, EKF, state-lattice A*,
+# LiDAR odometry, windowed voxel occupancy mapping, error-state EKF, state-lattice A*,
 # waypoint sampler, time-optimal MPC. Nothing reads ground truth.
 # The mission files include this and add a world and a mission.
 seed: 7
@@ -16,7 +16,7 @@ mapping:
     resolution: 0.25   # paper 3.D
     window_scans: 30   # N = 30
 estimation:
-  plugin: ekf
+  plugin: eskf         # error-state EKF (issue 29): the paper's ekf takes the FC attitude as the truth
 tracking:
   plugin: waypoint_sampler
   params:

@@ -1,7 +1,7 @@
 # Mission-level tests: a config of configs/ flown through the executive on the
 # real plugins, its recording read back and held to the paper's figures.
 set(_mission_plugins kestrel_hardware_sim kestrel_odometry_ground_truth kestrel_odometry_mars kestrel_mapping_voxel_window
-  kestrel_estimation_ekf kestrel_planning_lattice kestrel_tracking_waypoint_sampler kestrel_control_time_optimal)
+  kestrel_estimation_ekf kestrel_estimation_eskf kestrel_planning_lattice kestrel_tracking_waypoint_sampler kestrel_control_time_optimal)
 set(_have_all TRUE)
 foreach(p ${_mission_plugins})
   if(NOT TARGET ${p})
@@ -13,9 +13,19 @@ if(_have_all)
   kestrel_add_gtest(control_test_flight_test ONE_PROCESS SOURCES control_test_flight_test.cpp LIBS Kestrel::framework)
   kestrel_add_gtest(indoor_gate_flight_test ONE_PROCESS SOURCES indoor_gate_flight_test.cpp LIBS Kestrel::framework)
   kestrel_add_gtest(outdoor_passage_flight_test ONE_PROCESS SOURCES outdoor_passage_flight_test.cpp LIBS Kestrel::framework)
-  foreach(t control_test_flight_test indoor_gate_flight_test outdoor_passage_flight_test)
+  kestrel_add_gtest(attitude_error_flight_test ONE_PROCESS SOURCES attitude_error_flight_test.cpp LIBS Kestrel::framework)
+  foreach(t control_test_flight_test indoor_gate_flight_test outdoor_passage_flight_test attitude_error_flight_test)
     if(TARGET ${t})
       add_dependencies(${t} ${_mission_plugins})
     endif()
   endforeach()
+endif()
+
+# Issue 29's 5-seed probe over the paper missions at a flight controller's attitude error.
+if(_have_all AND KESTREL_BUILD_TESTS)
+  add_test(NAME missions_attitude_probe_campaign
+    COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
+      -DWORK=${CMAKE_BINARY_DIR}/tests/attitude_probe -P ${CMAKE_CURRENT_SOURCE_DIR}/check_attitude_probe.cmake)
+  set_tests_properties(missions_attitude_probe_campaign PROPERTIES TIMEOUT 1200
+    ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
 endif()

@@ -1,7 +1,6 @@
 #include "ekf.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,14 +8,12 @@
 
 #include "input_checks.hpp"
 
+using kestrel::estimation::check_imu;
+using kestrel::estimation::check_odometry;
+
 namespace kestrel::ekf {
 namespace {
 
-std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c);
-  return buf;
-}
 
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("ekf: ") + what);
@@ -33,14 +30,6 @@ Quat propagate(const Quat& q, const Vec3& w, double dt) {
   return (q * Quat(Eigen::AngleAxisd(angle, w.normalized()))).normalized();
 }
 
-/// The covariance C with every variance below sigma^2 raised to it, along C's
-/// own axes: a direction the odometry reports as weak keeps its large variance.
-Mat3 at_least(const Mat3& C, double sigma) {
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(C);
-  if (eig.eigenvalues().minCoeff() >= sigma * sigma) return C;  // honest already: exactly as given
-  const Vec3 var = eig.eigenvalues().cwiseMax(sigma * sigma);
-  return eig.eigenvectors() * var.asDiagonal() * eig.eigenvectors().transpose();
-}
 
 /// Kalman update of (x, P) with innovation y = z - H x, in Joseph form so
 /// that P stays symmetric positive definite over long flights.
@@ -87,23 +76,18 @@ Ekf::Ekf(const EkfConfig& config) : config_(config) {
 }
 
 InputResult Ekf::reject(const std::string& reason, bool imu) {
-  ++rejected_;
+  ++times_.rejected;
   ++(imu ? counters_.imu_rejected : counters_.odometry_rejected);
   last_rejection_ = reason;
   return {false, reason};
 }
 
 std::string Ekf::check_time(double t, double now) const {
-  if (t < newest_t_ - config_.history_length)
-    return fmt("time stamp %.3f s is older than the history (newest input %.3f s, history %.2f s)", t, newest_t_,
-               config_.history_length);
-  if (std::isfinite(now) && t > now + config_.max_future)
-    return fmt("time stamp %.3f s is in the future (now %.3f s, max_future %.2f s)", t, now, config_.max_future);
-  return {};
+  return estimation::check_stamp(t, newest_t_, now, config_.history_length, config_.max_future);
 }
 
 InputResult Ekf::add_imu(const ImuSample& imu, double now) {
-  std::string why = check_imu(imu);
+  std::string why = check_imu(imu, /*needs_orientation=*/true);
   if (why.empty()) why = check_time(imu.t, now);
   if (!why.empty()) return reject(why, true);
   Entry e;
@@ -112,7 +96,7 @@ InputResult Ekf::add_imu(const ImuSample& imu, double now) {
   e.imu = imu;
   e.imu.orientation.normalize();
   insert(std::move(e));
-  last_imu_t_ = std::max(last_imu_t_, imu.t);
+  times_.last_imu_t = std::max(times_.last_imu_t, imu.t);
   ++counters_.imu_accepted;
   return {};
 }
@@ -127,12 +111,12 @@ InputResult Ekf::add_odometry(const OdometryEstimate& odom, double now) {
   e.odom.position = odom.pose.position;
   e.odom.orientation = odom.pose.orientation.normalized();
   e.odom.position_cov = config_.use_odometry_covariance
-                            ? at_least(Mat3(odom.covariance.topLeftCorner<3, 3>()), config_.odom_position_floor)
+                            ? estimation::covariance_floor(Mat3(odom.covariance.topLeftCorner<3, 3>()), config_.odom_position_floor)
                             : Mat3(Mat3::Identity() * config_.odom_position_noise * config_.odom_position_noise);
   e.odom.yaw_var = odom.covariance(5, 5);
   insert(std::move(e));
-  last_odometry_t_ = std::max(last_odometry_t_, odom.t);
-  have_odometry_ = true;
+  times_.last_odometry_t = std::max(times_.last_odometry_t, odom.t);
+  times_.have_odometry = true;
   ++counters_.odometry_accepted;
   return {};
 }
@@ -271,24 +255,8 @@ Vec3 Ekf::accel_bias() const { return newest().x.segment<3>(kBias); }
 const YawOffset& Ekf::yaw_offset() const { return newest().yaw; }
 
 EkfHealth Ekf::health(double now) const {
-  EkfHealth h;
-  h.rejected = rejected_;
-  h.last_odometry_t = have_odometry_ ? last_odometry_t_ : -1.0;
-  if (!std::isfinite(now)) now = newest_t_;
-  if (!have_odometry_) {
-    h.reason = "no odometry yet: the filter is not initialised";
-  } else if (now - last_odometry_t_ > config_.odom_timeout) {
-    h.reason = fmt("odometry gap: the last odometry is %.2f s old (timeout %.2f s); predicting from the IMU",
-                   now - last_odometry_t_, config_.odom_timeout);
-  } else if (now - last_imu_t_ > config_.imu_timeout) {
-    h.reason = std::isfinite(last_imu_t_)
-                   ? fmt("IMU gap: the last IMU sample is %.2f s old (timeout %.2f s)", now - last_imu_t_,
-                         config_.imu_timeout)
-                   : std::string("no IMU sample yet");
-  } else {
-    h.ok = true;
-  }
-  return h;
+  return estimation::gap_health(times_, std::isfinite(now) ? now : newest_t_, config_.odom_timeout,
+                                config_.imu_timeout);
 }
 
 }  // namespace kestrel::ekf

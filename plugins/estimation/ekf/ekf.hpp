@@ -17,24 +17,15 @@
 #include <string>
 
 #include "ekf_config.hpp"
+#include "filter_health.hpp"
 #include "kestrel/types.hpp"
 #include "motion_model.hpp"
 #include "yaw_offset.hpp"
 
 namespace kestrel::ekf {
 
-/// Outcome of one input: accepted, or rejected with the reason.
-struct InputResult {
-  bool accepted = true;
-  std::string reason;
-};
-
-struct EkfHealth {
-  bool ok = false;
-  double last_odometry_t = -1.0;  ///< stamp of the newest accepted odometry, -1 if none
-  int rejected = 0;
-  std::string reason;             ///< why not ok
-};
+using estimation::InputResult;
+using EkfHealth = estimation::FilterHealth;
 
 struct EkfCounters {
   long imu_accepted = 0, odometry_accepted = 0;
@@ -110,10 +101,7 @@ class Ekf {
   bool have_base_imu_ = false;
   ImuSample base_imu_;         // the newest IMU sample pruned from the history
   double newest_t_ = -std::numeric_limits<double>::infinity();
-  double last_odometry_t_ = -1.0;
-  double last_imu_t_ = -std::numeric_limits<double>::infinity();
-  bool have_odometry_ = false;
-  int rejected_ = 0;
+  estimation::InputTimes times_;
   std::string last_rejection_;
   EkfCounters counters_;
 };

@@ -1,18 +1,17 @@
 // Adapter: the EKF core as the `estimation` slot plugin.
 #include <cmath>
 #include <memory>
-#include <stdexcept>
 
 #include "ekf.hpp"
 #include "kestrel/plugin.hpp"
-#include "kestrel/slots/estimation.hpp"
+#include "filter_plugin.hpp"
 
 namespace kestrel {
 namespace {
 
 ParamSchema ekf_schema() {
   const ekf::EkfConfig d;
-  return ParamSchema()
+  ParamSchema s = ParamSchema()
       .add_double("jerk_noise", d.jerk_noise, "m/s^3/sqrt(Hz)", 1e-3, 1e3, "white-jerk process noise density")
       .add_double("accel_bias_walk", d.accel_bias_walk, "m/s^2/sqrt(s)", 0.0, 1.0,
                   "random walk of the accelerometer bias (0: constant bias)")
@@ -31,21 +30,18 @@ ParamSchema ekf_schema() {
                   "initial velocity uncertainty (the filter starts at rest)")
       .add_double("init_accel_sigma", d.init_accel_sigma, "m/s^2", 1e-4, 100.0, "initial acceleration uncertainty")
       .add_double("init_bias_sigma", d.init_bias_sigma, "m/s^2", 0.0, 10.0, "initial accelerometer-bias uncertainty")
-      .add_double("history_length", d.history_length, "s", 0.05, 30.0,
-                  "inputs kept to re-apply late odometry; older inputs are rejected")
-      .add_double("odom_timeout", d.odom_timeout, "s", 0.05, 60.0, "odometry gap that makes the health not ok")
-      .add_double("imu_timeout", d.imu_timeout, "s", 0.01, 60.0, "IMU gap that makes the health not ok")
-      .add_double("max_future", d.max_future, "s", 0.0, 10.0, "inputs stamped further ahead of the clock are rejected")
-      .add_double("gravity", d.gravity, "m/s^2", 9.7, 9.9, "gravity removed from the rotated specific force")
       .add_enum("yaw_offset_mode", "estimate", {"estimate", "fixed"},
                 "map-minus-IMU yaw: learned from odometry orientations, or fixed at yaw_offset")
       .add_double("yaw_offset", d.yaw_offset, "rad", -M_PI, M_PI, "map yaw minus IMU yaw (fixed, or initial guess)")
       .add_double("yaw_offset_walk", d.yaw_offset_walk, "rad/sqrt(s)", 0.0, 1.0, "drift of the IMU's yaw reference")
       .add_double("imu_yaw_noise", d.imu_yaw_noise, "rad", 1e-5, 1.0, "1-sigma yaw noise of one IMU attitude sample");
+  return estimation::add_input_timing(s, d);  // history, timeouts, clock guard, gravity
 }
 
-class EkfPlugin final : public Estimation {
+class EkfPlugin final : public estimation::FilterPlugin<ekf::Ekf> {
  public:
+  EkfPlugin() : FilterPlugin("ekf") {}
+
   void configure(const Params& p, Context& ctx) override {
     ekf::EkfConfig c;
     c.jerk_noise = p.get_double("jerk_noise");
@@ -59,81 +55,27 @@ class EkfPlugin final : public Estimation {
     c.init_velocity_sigma = p.get_double("init_velocity_sigma");
     c.init_accel_sigma = p.get_double("init_accel_sigma");
     c.init_bias_sigma = p.get_double("init_bias_sigma");
-    c.history_length = p.get_double("history_length");
-    c.odom_timeout = p.get_double("odom_timeout");
-    c.imu_timeout = p.get_double("imu_timeout");
-    c.max_future = p.get_double("max_future");
-    c.gravity = p.get_double("gravity");
     c.yaw_offset_mode =
         p.get_string("yaw_offset_mode") == "fixed" ? ekf::YawOffsetMode::Fixed : ekf::YawOffsetMode::Estimate;
     c.yaw_offset = p.get_double("yaw_offset");
     c.yaw_offset_walk = p.get_double("yaw_offset_walk");
     c.imu_yaw_noise = p.get_double("imu_yaw_noise");
-    ekf_ = std::make_unique<ekf::Ekf>(c);  // validates
-    ctx_ = &ctx;
-  }
-
-  void on_imu(const ImuSample& imu) override {
-    require_configured();
-    log_rejection(ekf_->add_imu(imu, ctx_->now()));
-  }
-
-  void on_odometry(const OdometryEstimate& odom) override {
-    require_configured();
-    log_rejection(ekf_->add_odometry(odom, ctx_->now()));
-    check_health();
-  }
-
-  VehicleState state(double t) override {
-    require_configured();
-    check_health();
-    return ekf_->state(t);
-  }
-
-  EstimatorHealth health() const override {
-    if (!ekf_) return {false, -1.0, 0, "ekf: not configured"};
-    const auto h = ekf_->health(ctx_->now());
-    return {h.ok, h.last_odometry_t, h.rejected, h.reason};
+    estimation::read_input_timing(p, c);
+    set_core(std::make_unique<ekf::Ekf>(c), ctx);  // validates
   }
 
   Json report() const override {
-    if (!ekf_) return Json::object();
-    const auto& c = ekf_->counters();
+    if (!core()) return Json::object();
+    const auto& c = core()->counters();
     return Json{{"imu_accepted", c.imu_accepted},
                 {"odometry_accepted", c.odometry_accepted},
                 {"imu_rejected", c.imu_rejected},
                 {"odometry_rejected", c.odometry_rejected},
                 {"late_inputs", c.late_inputs},
                 {"reapplied", c.reapplied},
-                {"yaw_offset_rad", ekf_->yaw_offset().value},
-                {"last_rejection", ekf_->last_rejection()}};
+                {"yaw_offset_rad", core()->yaw_offset().value},
+                {"last_rejection", core()->last_rejection()}};
   }
-
- private:
-  void require_configured() const {
-    if (!ekf_) throw std::logic_error("ekf: used before configure()");
-  }
-
-  void log_rejection(const ekf::InputResult& r) {
-    if (r.accepted) return;
-    // Every rejection is counted; the log gets the first ones and then one in a hundred.
-    ++logged_rejections_;
-    if (logged_rejections_ <= 10 || logged_rejections_ % 100 == 0)
-      ctx_->log(LogLevel::Warn, "ekf: input rejected (" + std::to_string(logged_rejections_) + " so far): " + r.reason);
-  }
-
-  void check_health() {
-    const auto h = ekf_->health(ctx_->now());
-    if (h.ok != was_ok_) {
-      ctx_->log(h.ok ? LogLevel::Info : LogLevel::Warn, h.ok ? "ekf: healthy" : "ekf: " + h.reason);
-      was_ok_ = h.ok;
-    }
-  }
-
-  std::unique_ptr<ekf::Ekf> ekf_;
-  Context* ctx_ = nullptr;
-  long logged_rejections_ = 0;
-  bool was_ok_ = false;
 };
 
 }  // namespace

@@ -40,7 +40,13 @@ ParamSchema sim_schema() {
       .add_double("imu_accel_bias_walk", d.imu.accel_bias_walk, "m/s^3/sqrt(Hz)", 0, 1, "accelerometer bias random walk")
       .add_double("imu_gyro_noise", d.imu.gyro_noise_density, "rad/s/sqrt(Hz)", 0, 1, "gyro white-noise density")
       .add_double("imu_gyro_bias_walk", d.imu.gyro_bias_walk, "rad/s^2/sqrt(Hz)", 0, 1, "gyro bias random walk")
-      .add_double("imu_attitude_noise", d.imu.attitude_noise, "rad", 0, 0.2, "1-sigma error of the fused attitude")
+      .add_double("imu_accel_bias", d.imu.accel_bias_initial, "m/s^2", 0, 2,
+                  "1-sigma per axis of the accelerometer bias at power-on")
+      .add_double("imu_gyro_bias", d.imu.gyro_bias_initial, "rad/s", 0, 0.2, "1-sigma per axis of the gyro bias at power-on")
+      .add_double("imu_attitude_noise", d.imu.attitude_noise, "rad", 0, 0.2,
+                  "1-sigma error of the fused attitude (reported with every sample as its accuracy)")
+      .add_double("imu_attitude_tau", d.imu.attitude_noise_tau, "s", 0.01, 60,
+                  "correlation time of the fused attitude's error (a filter's error, not white)")
       .add_double("imu_yaw_drift", d.imu.yaw_drift_walk, "rad/sqrt(s)", 0, 0.1, "random walk of the fused yaw")
       // Dynamics of a DJI Matrice 210 v2-class vehicle, mass-normalised.
       .add_double("attitude_tau", d.mav.attitude_tau, "s", 0.02, 2, "roll/pitch first-order lag")
@@ -105,7 +111,10 @@ SimConfig to_config(const Params& p, uint64_t seed) {
   c.imu.accel_bias_walk = p.get_double("imu_accel_bias_walk");
   c.imu.gyro_noise_density = p.get_double("imu_gyro_noise");
   c.imu.gyro_bias_walk = p.get_double("imu_gyro_bias_walk");
+  c.imu.accel_bias_initial = p.get_double("imu_accel_bias");
+  c.imu.gyro_bias_initial = p.get_double("imu_gyro_bias");
   c.imu.attitude_noise = p.get_double("imu_attitude_noise");
+  c.imu.attitude_noise_tau = p.get_double("imu_attitude_tau");
   c.imu.yaw_drift_walk = p.get_double("imu_yaw_drift");
   c.mav.attitude_tau = p.get_double("attitude_tau");
   c.mav.yaw_rate_tau = p.get_double("yaw_rate_tau");

@@ -77,16 +77,16 @@ TEST(YawOffset, FollowsADriftingReference) {
 }
 
 TEST(InputChecks, CovarianceMustBeSymmetricPositiveDefinite) {
-  EXPECT_TRUE(is_covariance(Mat6::Identity() * 1e-6));
+  EXPECT_TRUE(estimation::is_covariance(Mat6::Identity() * 1e-6));
   Mat6 C = Mat6::Identity();
   C(3, 3) = 0.0;
-  EXPECT_FALSE(is_covariance(C));
+  EXPECT_FALSE(estimation::is_covariance(C));
   C = Mat6::Identity();
   C(0, 5) = C(5, 0) = 2.0;  // symmetric but indefinite
-  EXPECT_FALSE(is_covariance(C));
+  EXPECT_FALSE(estimation::is_covariance(C));
   C = Mat6::Identity();
   C(1, 2) = 0.5;
-  EXPECT_FALSE(is_covariance(C));
+  EXPECT_FALSE(estimation::is_covariance(C));
 }
 
 }  // namespace

@@ -13,40 +13,17 @@
 #include "ekf.hpp"
 #include "kestrel/sim/imu.hpp"
 #include "kestrel/sim/simulator.hpp"
-#include "synthetic_flight.hpp"
+#include "sim_imu_events.hpp"
 
 namespace kestrel::ekf {
 namespace {
 
 using testing::ControlTestFlight;
 
-/// The synthetic flight's odometry events, with every IMU sample replaced by the simulator's model.
-std::vector<testing::Event> sim_events(const ControlTestFlight& flight, const sim::ImuConfig& imu_config,
-                                       testing::SensorConfig s, uint64_t seed) {
-  s.seed = seed;
-  s.imu_rate = imu_config.rate_hz;
-  auto events = testing::make_events(flight, s);
-  sim::Rng rng(seed);
-  sim::ImuModel imu(imu_config, rng);
-  for (auto& e : events) {
-    if (!e.is_imu) continue;
-    const testing::Truth tr = flight.at(e.imu.t);
-    TruthState truth;
-    truth.t = tr.t;
-    truth.pose.position = tr.p;
-    truth.pose.orientation = tr.q;
-    truth.velocity = tr.v;
-    truth.acceleration = tr.a;
-    truth.angular_velocity = tr.omega;
-    e.imu = imu.measure(truth, rng);
-  }
-  return events;
-}
-
 std::vector<testing::Sample> fly(const sim::ImuConfig& imu, const testing::SensorConfig& s, uint64_t seed) {
   const ControlTestFlight flight;
   Ekf ekf;
-  return testing::run_filter(ekf, flight, sim_events(flight, imu, s, seed));
+  return testing::run_filter(ekf, flight, testing::sim_imu_events(flight, imu, s, seed));
 }
 
 TEST(EkfWithSimImu, VelocityRmseOnTheControlTestFlight) {

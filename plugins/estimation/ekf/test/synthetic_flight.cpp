@@ -146,24 +146,7 @@ std::vector<Event> make_events(const Flight& flight, const SensorConfig& s) {
 
 }  // namespace kestrel::ekf::testing
 
-#include "ekf.hpp"
-
 namespace kestrel::ekf::testing {
-
-std::vector<Sample> run_filter(Ekf& ekf, const Flight& flight, const std::vector<Event>& events) {
-  std::vector<Sample> out;
-  for (const auto& e : events) {
-    if (!e.is_imu) {
-      ekf.add_odometry(e.odom, e.arrival);
-      continue;
-    }
-    ekf.add_imu(e.imu, e.arrival);
-    const VehicleState st = ekf.state(e.imu.t);
-    const Truth tr = flight.at(e.imu.t);
-    out.push_back({e.imu.t, st.valid, st.position, st.velocity, tr.p, tr.v});
-  }
-  return out;
-}
 
 double velocity_rmse(const std::vector<Sample>& s, double t_from, double t_to) {
   double sum = 0.0;

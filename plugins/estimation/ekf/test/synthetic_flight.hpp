@@ -97,10 +97,6 @@ std::vector<Event> make_events(const Flight& flight, const SensorConfig& s);
 
 }  // namespace kestrel::ekf::testing
 
-namespace kestrel::ekf {
-class Ekf;
-}
-
 namespace kestrel::ekf::testing {
 
 /// One 50 Hz output of the filter next to the truth.
@@ -110,9 +106,24 @@ struct Sample {
   Vec3 p, v, p_true, v_true;
 };
 
-/// Feeds the events to the filter in arrival order ("now" = arrival) and
-/// queries state(t) right after every IMU sample, as the executive does at 50 Hz.
-std::vector<Sample> run_filter(Ekf& ekf, const Flight& flight, const std::vector<Event>& events);
+/// Feeds the events to the filter (any estimator with add_imu, add_odometry
+/// and state) in arrival order ("now" = arrival) and queries state(t) right
+/// after every IMU sample, as the executive does at 50 Hz.
+template <class Filter>
+std::vector<Sample> run_filter(Filter& filter, const Flight& flight, const std::vector<Event>& events) {
+  std::vector<Sample> out;
+  for (const auto& e : events) {
+    if (!e.is_imu) {
+      filter.add_odometry(e.odom, e.arrival);
+      continue;
+    }
+    filter.add_imu(e.imu, e.arrival);
+    const VehicleState st = filter.state(e.imu.t);
+    const Truth tr = flight.at(e.imu.t);
+    out.push_back({e.imu.t, st.valid, st.position, st.velocity, tr.p, tr.v});
+  }
+  return out;
+}
 
 /// Root-mean-square velocity error (norm over the three axes) of the valid samples in [t_from, t_to].
 double velocity_rmse(const std::vector<Sample>& s, double t_from, double t_to);

@@ -1,10 +1,12 @@
-// The ekf plugin as the executive sees it: a shared library with one
-// descriptor, configured from its schema's defaults through the slot interface.
+// The estimation plugins (the paper's ekf and the error-state eskf) as the
+// executive sees them: a shared library with one descriptor each, configured
+// from its schema's defaults through the slot interface. Every test runs on both.
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -22,8 +24,9 @@ using FakeContext = kestrel::testing::RecordingContext;
 struct Library {
   void* handle = nullptr;
   const KestrelPluginDescriptor* descriptor = nullptr;
-  Library() {
-    handle = dlopen(KESTREL_PLUGIN_DIR "/libkestrel_estimation_ekf.so", RTLD_NOW | RTLD_LOCAL);
+  explicit Library(const std::string& name) {
+    const std::string path = std::string(KESTREL_PLUGIN_DIR) + "/libkestrel_estimation_" + name + ".so";
+    handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle) descriptor = static_cast<const KestrelPluginDescriptor*>(dlsym(handle, "kestrel_plugin_descriptor"));
   }
   ~Library() {
@@ -34,6 +37,11 @@ struct Library {
   }
 };
 
+class EstimationPlugin : public ::testing::TestWithParam<std::string> {
+ protected:
+  Library lib{GetParam()};
+};
+
 ImuSample hover(double t) {
   ImuSample s;
   s.t = t;
@@ -41,32 +49,30 @@ ImuSample hover(double t) {
   return s;
 }
 
-TEST(EkfPlugin, LoadsWithTheRightDescriptor) {
-  Library lib;
+TEST_P(EstimationPlugin, LoadsWithTheRightDescriptor) {
   ASSERT_NE(lib.handle, nullptr) << dlerror();
   ASSERT_NE(lib.descriptor, nullptr);
   EXPECT_EQ(lib.descriptor->abi_version, kAbiVersion);
   EXPECT_STREQ(lib.descriptor->slot, "estimation");
-  EXPECT_STREQ(lib.descriptor->name, "ekf");
+  EXPECT_EQ(std::string(lib.descriptor->name), GetParam());
 }
 
-TEST(EkfPlugin, TheFrameworkLoaderFindsAndBuildsIt) {
+TEST_P(EstimationPlugin, TheFrameworkLoaderFindsAndBuildsIt) {
   const PluginRegistry registry({KESTREL_PLUGIN_DIR}, false);
-  const auto ekf = registry.create<Estimation>("estimation", "ekf");
+  const auto ekf = registry.create<Estimation>("estimation", GetParam());
   ASSERT_NE(ekf, nullptr);
   FakeContext ctx;
-  ekf->configure(Params::defaults(*registry.find("estimation", "ekf").schema), ctx);
+  ekf->configure(Params::defaults(*registry.find("estimation", GetParam()).schema), ctx);
   EXPECT_FALSE(ekf->state(0.0).valid);  // nothing fused yet
 }
 
-TEST(EkfPlugin, EveryParameterIsDocumentedAndItsDefaultInRange) {
-  Library lib;
+TEST_P(EstimationPlugin, EveryParameterIsDocumentedAndItsDefaultInRange) {
   ASSERT_NE(lib.descriptor, nullptr);
   const ParamSchema* schema = lib.descriptor->schema();
   ASSERT_GE(schema->specs().size(), 15u);
   for (const auto& p : schema->specs()) {
     EXPECT_FALSE(p.doc.empty()) << p.name;
-    if (p.type == ParamType::Double) {
+    if (p.type == kestrel::ParamType::Double) {
       const double d = std::get<double>(p.default_value);
       EXPECT_TRUE(p.min && p.max) << p.name << " has no range";
       EXPECT_GE(d, p.min.value_or(d)) << p.name;
@@ -76,8 +82,7 @@ TEST(EkfPlugin, EveryParameterIsDocumentedAndItsDefaultInRange) {
   }
 }
 
-TEST(EkfPlugin, ConfiguredWithDefaultsItEstimatesAndReportsHealth) {
-  Library lib;
+TEST_P(EstimationPlugin, ConfiguredWithDefaultsItEstimatesAndReportsHealth) {
   ASSERT_NE(lib.descriptor, nullptr);
   auto ekf = lib.create();
   ASSERT_NE(ekf, nullptr);
@@ -105,8 +110,7 @@ TEST(EkfPlugin, ConfiguredWithDefaultsItEstimatesAndReportsHealth) {
   ekf->deactivate();
 }
 
-TEST(EkfPlugin, RejectionsAreCountedAndLogged) {
-  Library lib;
+TEST_P(EstimationPlugin, RejectionsAreCountedAndLogged) {
   ASSERT_NE(lib.descriptor, nullptr);
   auto ekf = lib.create();
   FakeContext ctx;
@@ -120,8 +124,7 @@ TEST(EkfPlugin, RejectionsAreCountedAndLogged) {
   EXPECT_TRUE(logged);
 }
 
-TEST(EkfPlugin, AnOdometryGapIsLoggedAsAWarning) {
-  Library lib;
+TEST_P(EstimationPlugin, AnOdometryGapIsLoggedAsAWarning) {
   ASSERT_NE(lib.descriptor, nullptr);
   auto ekf = lib.create();
   FakeContext ctx;
@@ -139,8 +142,7 @@ TEST(EkfPlugin, AnOdometryGapIsLoggedAsAWarning) {
   EXPECT_TRUE(logged);
 }
 
-TEST(EkfPlugin, AnOutOfRangeValueFailsConfigureWithItsName) {
-  Library lib;
+TEST_P(EstimationPlugin, AnOutOfRangeValueFailsConfigureWithItsName) {
   ASSERT_NE(lib.descriptor, nullptr);
   auto ekf = lib.create();
   FakeContext ctx;
@@ -153,6 +155,38 @@ TEST(EkfPlugin, AnOutOfRangeValueFailsConfigureWithItsName) {
     EXPECT_NE(std::string(e.what()).find("history_length"), std::string::npos) << e.what();
   }
 }
+
+TEST(EstimationPlugins, OnlyTheErrorStateFilterRunsOnABareImu) {
+  // A recording's gyro and accelerometer without a fused attitude.
+  for (const std::string name : {"ekf", "eskf"}) {
+    Library lib(name);
+    ASSERT_NE(lib.descriptor, nullptr) << name;
+    auto est = lib.create();
+    FakeContext ctx;
+    est->configure(Params::defaults(*lib.descriptor->schema()), ctx);
+    for (int k = 0; k <= 50; ++k) {
+      ctx.t = 0.02 * k;
+      ImuSample s = hover(ctx.t);
+      s.has_orientation = false;
+      est->on_imu(s);
+      if (k % 5 == 0) {
+        OdometryEstimate o;
+        o.t = ctx.t;
+        est->on_odometry(o);
+      }
+    }
+    if (name == "ekf") {
+      EXPECT_EQ(est->health().rejected, 51) << "the paper's EKF needs the attitude";
+    } else {
+      EXPECT_EQ(est->health().rejected, 0);
+      EXPECT_TRUE(est->state(ctx.t).valid);
+      EXPECT_TRUE(est->health().ok) << est->health().reason;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothFilters, EstimationPlugin, ::testing::Values("ekf", "eskf"),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace
 }  // namespace kestrel
