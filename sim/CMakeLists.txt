@@ -9,6 +9,7 @@ add_library(kestrel_sim STATIC
   src/mesh_io.cpp
   src/world_generator.cpp
   src/lidar.cpp
+  src/attitude_filter.cpp
   src/imu.cpp
   src/gnss.cpp
   src/dynamics.cpp

@@ -4,6 +4,7 @@ kestrel_add_gtest(sim_test
     test_world_io.cpp
     test_lidar.cpp
     test_imu.cpp
+    test_attitude_filter.cpp
     test_dynamics.cpp
     test_simulator.cpp
   LIBS kestrel_sim)

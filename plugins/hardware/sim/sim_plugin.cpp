@@ -47,6 +47,18 @@ ParamSchema sim_schema() {
                   "1-sigma error of the fused attitude (reported with every sample as its accuracy)")
       .add_double("imu_attitude_tau", d.imu.attitude_noise_tau, "s", 0.01, 60,
                   "correlation time of the fused attitude's error (a filter's error, not white)")
+      .add_enum("imu_attitude_source", "noise", {"noise", "filter"},
+                "fused attitude: the truth times a correlated error (noise), or a flight controller's "
+                "complementary filter on the simulated gyro and accelerometer (filter)")
+      .add_double("imu_filter_kp", d.imu.attitude_filter.kp, "1/s", 0, 10,
+                  "filter source: accelerometer correction gain (tilt follows a sustained acceleration in 1/kp s)")
+      .add_double("imu_filter_ki", d.imu.attitude_filter.ki, "1/s^2", 0, 1, "filter source: gyro-bias integral gain")
+      .add_double("imu_vibration_accel", d.imu.vibration_accel, "m/s^2", 0, 20,
+                  "RMS per axis of the frame's vibration on the accelerometer, at the rotor frequency")
+      .add_double("imu_vibration_gyro", d.imu.vibration_gyro, "rad/s", 0, 2,
+                  "RMS per axis of the frame's vibration on the gyro")
+      .add_double("imu_vibration_hz", d.imu.vibration_hz, "Hz", 1, 1000,
+                  "rotor frequency of the vibration (aliased by the IMU's output rate)")
       .add_double("imu_yaw_drift", d.imu.yaw_drift_walk, "rad/sqrt(s)", 0, 0.1, "random walk of the fused yaw")
       // Dynamics of a DJI Matrice 210 v2-class vehicle, mass-normalised.
       .add_double("attitude_tau", d.mav.attitude_tau, "s", 0.02, 2, "roll/pitch first-order lag")
@@ -115,6 +127,13 @@ SimConfig to_config(const Params& p, uint64_t seed) {
   c.imu.gyro_bias_initial = p.get_double("imu_gyro_bias");
   c.imu.attitude_noise = p.get_double("imu_attitude_noise");
   c.imu.attitude_noise_tau = p.get_double("imu_attitude_tau");
+  c.imu.attitude_source =
+      p.get_string("imu_attitude_source") == "filter" ? sim::AttitudeSource::Filter : sim::AttitudeSource::Noise;
+  c.imu.attitude_filter.kp = p.get_double("imu_filter_kp");
+  c.imu.attitude_filter.ki = p.get_double("imu_filter_ki");
+  c.imu.vibration_accel = p.get_double("imu_vibration_accel");
+  c.imu.vibration_gyro = p.get_double("imu_vibration_gyro");
+  c.imu.vibration_hz = p.get_double("imu_vibration_hz");
   c.imu.yaw_drift_walk = p.get_double("imu_yaw_drift");
   c.mav.attitude_tau = p.get_double("attitude_tau");
   c.mav.yaw_rate_tau = p.get_double("yaw_rate_tau");

@@ -6,11 +6,18 @@
 #include <random>
 
 #include "kestrel/ground_truth.hpp"
+#include "kestrel/sim/attitude_filter.hpp"
 #include "kestrel/sim/world.hpp"
 
 namespace kestrel::sim {
 
 using Rng = std::mt19937_64;
+
+/// Where the IMU's fused attitude comes from.
+enum class AttitudeSource {
+  Noise,   ///< the truth times a correlated error of attitude_noise (an idealised estimate)
+  Filter,  ///< a flight controller's complementary filter on the simulated gyro and accelerometer
+};
 
 struct ImuConfig {
   double rate_hz = 50.0;
@@ -22,7 +29,13 @@ struct ImuConfig {
   double gyro_bias_initial = 0.002;    ///< rad/s
   double attitude_noise = 0.2 * M_PI / 180;  ///< rad, 1-sigma of the fused roll/pitch/yaw
   double attitude_noise_tau = 0.5;     ///< s, correlation time of that noise (it is filtered, not white)
-  double yaw_drift_walk = 0.002;       ///< rad/sqrt(s): fused yaw wanders slowly
+  double yaw_drift_walk = 0.002;       ///< rad/sqrt(s): fused yaw wanders slowly (Noise source)
+  AttitudeSource attitude_source = AttitudeSource::Noise;
+  AttitudeFilterConfig attitude_filter;  ///< the Filter source's gains
+  // The frame's vibration at the rotor frequency, sampled (and aliased) at rate_hz.
+  double vibration_accel = 0.0;  ///< m/s^2 RMS per axis
+  double vibration_gyro = 0.0;   ///< rad/s RMS per axis
+  double vibration_hz = 87.0;    ///< rotor frequency
   void validate() const;
 };
 
@@ -40,6 +53,8 @@ class ImuModel {
  private:
   ImuConfig config_;
   Vec3 accel_bias_, gyro_bias_, attitude_error_ = Vec3::Zero();
+  Vec3 vibration_phase_ = Vec3::Zero();  ///< rad per axis, drawn once
+  AttitudeFilter filter_;
   double yaw_drift_ = 0.0;
   double last_t_ = -1.0;
 };
