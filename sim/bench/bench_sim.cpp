@@ -1,5 +1,5 @@
-// bench_sim: one full 128 x 1024 sweep in each paper world (target <= 10 ms
-// median on one core) and one simulated second (10 scans, 50 IMU samples,
+// bench_sim: one full 128 x 1024 sweep in each paper world, with the ideal
+// sensor and with every artefact of a real one (target <= 5 ms with them) and one simulated second (10 scans, 50 IMU samples,
 // 400 RK4 steps; target well under 0.1 s). Each benchmark also reports what
 // it produced (points per scan, samples), so a fast-but-empty run shows.
 //   bench_sim --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
@@ -28,9 +28,25 @@ Iso3 flying_pose(const World& w, double t) {
   return p.iso() * LidarConfig{}.extrinsic;
 }
 
+/// Every artefact of a real sensor on (issue 23), at an Ouster OS0-128's values.
+LidarConfig os0_with_artefacts() {
+  LidarConfig c;
+  c.airframe_parts = airframe_m210();
+  c.airframe_returns = true;
+  c.range_noise_per_m = 0.0005;
+  c.beam_divergence = 0.0061;
+  c.mixed_pixel_prob = 0.5;
+  c.detection_range = 55.0;
+  c.calibration_error = 0.0005;
+  c.stamp_jitter = 0.002;
+  c.packet_loss = 0.001;
+  return c;
+}
+
+/// range(0): the world; range(1): 0 the ideal sensor, 1 with every artefact.
 void BM_Scan(benchmark::State& state) {
   const WorldPtr w = paper_world(int(state.range(0)));
-  const LidarModel lidar{LidarConfig{}};
+  const LidarModel lidar{state.range(1) ? os0_with_artefacts() : LidarConfig{}};
   Rng rng(1);
   double t = 5.0;  // metres into the flight
   size_t points = 0, scans = 0;
@@ -40,11 +56,11 @@ void BM_Scan(benchmark::State& state) {
     ++scans;
     benchmark::DoNotOptimize(s.points.data());
   }
-  state.SetLabel(kWorlds[state.range(0)]);
+  state.SetLabel(std::string(kWorlds[state.range(0)]) + (state.range(1) ? " artefacts" : " ideal"));
   state.counters["points"] = double(points) / double(scans);
   state.counters["rays"] = 128.0 * 1024.0;
 }
-BENCHMARK(BM_Scan)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scan)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 void BM_SimulatedSecond(benchmark::State& state) {
   const WorldPtr w = paper_world(int(state.range(0)));

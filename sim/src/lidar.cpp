@@ -1,10 +1,19 @@
 #include "kestrel/sim/lidar.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace kestrel::sim {
+namespace {
+
+/// A standard normal from the artefacts' stream, for a sensor without base range noise.
+float noise_normal_fallback(NoiseStream& artefacts) { return artefacts.normal(); }
+
+}  // namespace
 
 void LidarConfig::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("LiDAR config: " + what); };
@@ -17,7 +26,54 @@ void LidarConfig::validate() const {
   if (!(dropout >= 0 && dropout < 1)) fail("dropout must be in [0, 1)");
   if (!(grazing_cos >= 0 && grazing_cos < 1)) fail("grazing_cos must be in [0, 1)");
   if (!extrinsic.matrix().allFinite()) fail("extrinsic must be finite");
+  if (!(range_noise_per_m >= 0)) fail("range_noise_per_m must be >= 0");
+  if (!(beam_divergence >= 0 && beam_divergence < 0.1)) fail("beam_divergence must be in [0, 0.1) rad");
+  if (!(mixed_pixel_prob >= 0 && mixed_pixel_prob <= 1)) fail("mixed_pixel_prob must be in [0, 1]");
+  if (!(mixed_pixel_edge > 0)) fail("mixed_pixel_edge must be > 0");
+  if (!(detection_range >= 0)) fail("detection_range must be >= 0 (0: off)");
+  if (!(reflectivity > 0 && reflectivity <= 1)) fail("reflectivity must be in (0, 1]");
+  if (!(calibration_error >= 0 && calibration_error < 0.1)) fail("calibration_error must be in [0, 0.1) rad");
+  if (!(stamp_jitter >= 0 && stamp_jitter < 0.05)) fail("stamp_jitter must be in [0, 0.05) s");
+  if (!(packet_loss >= 0 && packet_loss < 1)) fail("packet_loss must be in [0, 1)");
+  if (!(sweep_loss >= 0 && sweep_loss < 1)) fail("sweep_loss must be in [0, 1)");
 }
+
+std::vector<Box> airframe_m210() {
+  // base_link at the body's centre; arms along the diagonals, props 0.43 m out, legs below.
+  std::vector<Box> parts;
+  for (const double sx : {-1.0, 1.0})
+    for (const double sy : {-1.0, 1.0}) {
+      const Vec3 tip(0.30 * sx, 0.30 * sy, 0.10);
+      parts.push_back({tip - Vec3(0.12, 0.12, 0.01), tip + Vec3(0.12, 0.12, 0.01)});  // prop disc
+      parts.push_back({Vec3(std::min(0.0, tip.x()), std::min(0.0, tip.y()), 0.06),     // arm
+                       Vec3(std::max(0.0, tip.x()), std::max(0.0, tip.y()), 0.09)});
+    }
+  for (const double sy : {-1.0, 1.0})  // landing legs, in front of and behind the LiDAR
+    parts.push_back({Vec3(-0.02, 0.20 * sy - 0.02, -0.40), Vec3(0.02, 0.20 * sy + 0.02, -0.05)});
+  return parts;
+}
+
+namespace {
+
+/// Range along the unit ray o + t d to the box, or -1 if it misses (slab test).
+double ray_box(const Vec3& o, const Vec3& d, const Box& b, double max_range) {
+  double t0 = 0.0, t1 = max_range;
+  for (int k = 0; k < 3 && t0 <= t1; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (o[k] < b.min[k] || o[k] > b.max[k]) return -1.0;
+      continue;
+    }
+    double a = (b.min[k] - o[k]) / d[k], c = (b.max[k] - o[k]) / d[k];
+    if (a > c) std::swap(a, c);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, c);
+  }
+  return t0 <= t1 ? t0 : -1.0;
+}
+
+Vec3 beam(double el, double az) { return Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)); }
+
+}  // namespace
 
 LidarModel::LidarModel(const LidarConfig& config) : config_(config) {
   config_.validate();
@@ -26,31 +82,42 @@ LidarModel::LidarModel(const LidarConfig& config) : config_(config) {
   masked_.assign(size_t(R) * C, 0);
   const Mat3 Rext = config_.extrinsic.linear();
   const Vec3 o = config_.extrinsic.translation();
-  const Box& body = config_.body;
+  std::vector<Box> airframe{config_.body};
+  airframe.insert(airframe.end(), config_.airframe_parts.begin(), config_.airframe_parts.end());
+  if (config_.airframe_returns) airframe_range_.assign(size_t(R) * C, 0.0f);
+  // Intrinsic calibration error: each beam's true direction, drawn once for this sensor.
+  Rng calibration(config_.calibration_seed);
+  std::normal_distribution<double> offset(0.0, config_.calibration_error);
+  if (config_.calibration_error > 0) cast_dirs_.resize(size_t(R) * C);
   for (int c = 0; c < C; ++c) {
     const double az = azimuth(c);
     for (int r = 0; r < R; ++r) {
       const double el = elevation(r);
-      const Vec3 d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-      dirs_[size_t(c) * R + r] = d.cast<float>();
+      const Vec3 d = beam(el, az);
+      const size_t i = size_t(c) * R + r;
+      dirs_[i] = d.cast<float>();
+      if (!cast_dirs_.empty()) {
+        const double del = offset(calibration), daz = offset(calibration);  // fixed draw order
+        cast_dirs_[i] = beam(el + del, az + daz).cast<float>();
+      }
       if (!config_.mask_body) continue;
       // The airframe is fixed in the LiDAR frame, so which beams it blocks is
-      // decided once here (slab test of the beam against the body box).
+      // decided once here (slab test of the beam against each of its boxes).
       const Vec3 db = Rext * d;
-      double t0 = 0.0, t1 = config_.max_range;
-      for (int k = 0; k < 3 && t0 <= t1; ++k) {
-        if (std::abs(db[k]) < 1e-12) {
-          if (o[k] < body.min[k] || o[k] > body.max[k]) t0 = t1 + 1;
-          continue;
-        }
-        double a = (body.min[k] - o[k]) / db[k], b = (body.max[k] - o[k]) / db[k];
-        if (a > b) std::swap(a, b);
-        t0 = std::max(t0, a);
-        t1 = std::min(t1, b);
+      double nearest = -1.0;
+      for (const Box& b : airframe) {
+        const double t = ray_box(o, db, b, config_.max_range);
+        if (t >= 0.0 && (nearest < 0.0 || t < nearest)) nearest = t;
       }
-      masked_[size_t(c) * R + r] = t0 <= t1 ? 1 : 0;
+      masked_[i] = nearest >= 0.0 ? 1 : 0;
+      if (!airframe_range_.empty()) airframe_range_[i] = float(std::max(nearest, 0.0));
     }
   }
+}
+
+bool LidarModel::artefacts_on() const {
+  return config_.range_noise_per_m > 0 || config_.beam_divergence > 0 || config_.mixed_pixel_prob > 0 ||
+         config_.detection_range > 0 || config_.airframe_returns;
 }
 
 double LidarModel::elevation(int ring) const {
@@ -61,6 +128,11 @@ double LidarModel::elevation(int ring) const {
 double LidarModel::azimuth(int column) const { return 2.0 * M_PI * column / config_.columns; }
 
 double LidarModel::column_time(int column) const { return config_.period() * column / config_.columns; }
+
+double LidarModel::airframe_range(int ring, int column) const {
+  if (!masked(ring, column) || airframe_range_.empty()) return -1.0;
+  return airframe_range_[size_t(column) * config_.rings + ring];
+}
 
 bool LidarModel::masked(int ring, int column) const {
   if (ring < 0 || ring >= config_.rings || column < 0 || column >= config_.columns)
@@ -75,10 +147,21 @@ Scan LidarModel::sweep(const World& world, const PoseFn& lidar_pose_at, double t
 }
 
 LidarModel::SweepInProgress::SweepInProgress(const LidarModel& model, double t_start, Rng& rng, uint64_t seq)
-    : model_(&model), scan_(std::make_shared<Scan>()), noise_(rng()) {
+    : model_(&model), scan_(std::make_shared<Scan>()), noise_(0), artefacts_(0) {
   if (!std::isfinite(t_start)) throw std::invalid_argument("LidarModel::sweep: t_start is not finite");
+  // The sweep's one draw seeds both streams.
+  const uint64_t seed = rng();
+  noise_ = NoiseStream(seed);
+  artefacts_ = NoiseStream(seed ^ 0x6A09E667F3BCC909ull);
+  if (model.config_.mixed_pixel_prob > 0) last_range_.assign(size_t(model.config_.rings), INFINITY);
+  t_start_ = t_start;
+  const LidarConfig& c = model.config_;
+  if (c.sweep_loss > 0) lost_ = artefacts_.uniform() < float(c.sweep_loss);
+
   scan_->seq = seq;
   scan_->stamp = t_start;
+  // The host stamps the sweep, not the sensor's clock: the firing instants keep t_start.
+  if (c.stamp_jitter > 0) scan_->stamp = t_start + c.stamp_jitter * double(artefacts_.normal());
   scan_->period = model.config_.period();
   // Every beam's return fits: the points never move while the sweep grows
   // (progress() hands out their address).
@@ -87,14 +170,19 @@ LidarModel::SweepInProgress::SweepInProgress(const LidarModel& model, double t_s
 
 void LidarModel::SweepInProgress::cast_before(const World& world, const PoseFn& lidar_pose_at, double t) {
   if (!lidar_pose_at) throw std::invalid_argument("LidarModel::sweep: no pose function");
-  const int C = model_->config_.columns;
+  const LidarConfig& cfg = model_->config_;
+  const int C = cfg.columns;
   for (; next_column_ < C; ++next_column_) {
     // The firing instant exactly as sweep() has always computed it.
-    const double t_fire = scan_->stamp + double(float(model_->column_time(next_column_)));
+    const double t_fire = t_start_ + double(float(model_->column_time(next_column_)));
     if (!(t_fire < t)) break;
+    if (lost_) continue;
+    if (cfg.packet_loss > 0 && next_column_ % LidarConfig::kColumnsPerPacket == 0)
+      packet_lost_ = artefacts_.uniform() < float(cfg.packet_loss);
+    if (packet_lost_) continue;
     const Iso3 T = lidar_pose_at(t_fire);
     if (!T.matrix().allFinite()) throw std::invalid_argument("LidarModel::sweep: pose function returned a non-finite pose");
-    model_->fire_column(next_column_, world, T, scan_->stamp, noise_, *scan_);
+    model_->fire_column(next_column_, world, T, t_start_, noise_, artefacts_, last_range_, *scan_);
   }
 }
 
@@ -118,7 +206,28 @@ std::shared_ptr<Scan> LidarModel::SweepInProgress::finish_shared(const World& wo
   return std::move(scan_);
 }
 
-void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise, Scan& scan) const {
+void LidarModel::airframe_column(int c, float tc, NoiseStream& artefacts, Scan& scan) const {
+  const int R = config_.rings;
+  for (int r = 0; r < R; ++r) {
+    const size_t i = size_t(c) * R + r;
+    if (!masked_[i]) continue;
+    const float range = airframe_range_[i] + float(config_.range_noise) * artefacts.normal();
+    if (range < float(config_.min_range) || range > float(config_.max_range)) continue;
+    const Vec3f p = range * dirs_[i];
+    LidarPoint lp;
+    lp.x = p.x();
+    lp.y = p.y();
+    lp.z = p.z();
+    lp.time = tc;
+    lp.intensity = 65535.f;  // a prop or a leg a few decimetres away saturates the return
+    lp.ring = uint16_t(r);
+    lp.column = uint16_t(c);
+    scan.points.push_back(lp);
+  }
+}
+
+void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise,
+                             NoiseStream& artefacts, std::vector<float>& last_range, Scan& scan) const {
   const int R = config_.rings;
   // Per-column scratch, on the stack for the usual ring counts.
   constexpr int kStack = 256;
@@ -141,15 +250,43 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
   const float tc = float(column_time(c));
   const Eigen::Matrix3f Rw = T.linear().cast<float>();
   int n = 0;
+  const std::vector<Vec3f>& cast = cast_dirs_.empty() ? dirs_ : cast_dirs_;
   for (int r = 0; r < R; ++r) {
     const size_t i = size_t(c) * R + r;
     if (masked_[i]) continue;
-    world_dirs[n] = Rw * dirs_[i];
+    world_dirs[n] = Rw * cast[i];
     ring_of[n++] = r;
   }
+  if (config_.airframe_returns) airframe_column(c, tc, artefacts, scan);
   if (n == 0) return;
   // Cast a little past max_range so that noise can push a return either way.
   world.raycast_fan(T.translation(), world_dirs, n, 0.0f, max_r + 0.1f, t_start + tc, ranges, cosi);
+  const bool extra = artefacts_on();
+  const float beam_divergence = float(config_.beam_divergence);
+  // sqrt(reflectivity) folded in: the limit scales with sqrt(reflectivity * cos).
+  const float detection_range = float(config_.detection_range * std::sqrt(config_.reflectivity));
+  // Mixed pixels from the geometric ranges, before any noise: a beam whose
+  // footprint straddles a depth edge returns somewhere in between.
+  float mixed_stack[kStack];
+  std::vector<float> mixed_heap;
+  float* mixed = mixed_stack;
+  if (R > kStack) mixed_heap.resize(R), mixed = mixed_heap.data();
+  if (config_.mixed_pixel_prob > 0) {
+    const float edge = float(config_.mixed_pixel_edge), prob = float(config_.mixed_pixel_prob);
+    for (int k = 0; k < n; ++k) {
+      mixed[k] = ranges[k];
+      if (!std::isfinite(ranges[k])) continue;
+      const int r = ring_of[k];
+      float other = last_range[size_t(r)];  // the previous column, same ring
+      if (!(std::isfinite(other) && std::abs(other - ranges[k]) > edge) && k + 1 < n && ring_of[k + 1] == r + 1)
+        other = ranges[k + 1];  // the next ring, same column
+      // Drawn at edges only: the stream is the artefacts' own, so the classic one stays put.
+      if (std::isfinite(other) && std::abs(other - ranges[k]) > edge && artefacts.uniform() < prob)
+        mixed[k] = ranges[k] + artefacts.uniform() * (other - ranges[k]);
+    }
+    std::fill(last_range.begin(), last_range.end(), INFINITY);
+    for (int k = 0; k < n; ++k) last_range[size_t(ring_of[k])] = ranges[k];
+  }
   for (int k = 0; k < n; ++k) {
     if (!std::isfinite(ranges[k])) continue;
     // Draw both numbers for every hit, so that changing one parameter does
@@ -159,7 +296,22 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
     float p_drop = drop;
     if (cosi[k] < grazing) p_drop += (1.f - drop) * (1.f - cosi[k] / grazing);
     if (u < p_drop) continue;
-    const float range = ranges[k] + e;
+    float range = ranges[k] + e;
+    if (extra) {
+      const float geometric = config_.mixed_pixel_prob > 0 ? mixed[k] : ranges[k];
+      const float c_inc = std::max(cosi[k], 0.05f);
+      // Range noise growing with range, and the footprint's spread on an oblique surface:
+      // one Gaussian of the summed variance, on the classic stream's draw (no extra draw).
+      const float grow = float(config_.range_noise_per_m) * geometric;
+      const float foot = 0.5f * geometric * beam_divergence * std::sqrt(1.f - c_inc * c_inc) / c_inc;
+      const float unit = sigma > 0 ? e / sigma : noise_normal_fallback(artefacts);
+      range = geometric + unit * std::sqrt(sigma * sigma + grow * grow + foot * foot);
+      if (config_.detection_range > 0) {
+        // Detection fades out around a range that shrinks with the returned energy.
+        const float q = geometric / (detection_range * std::sqrt(c_inc)), q2 = q * q, q4 = q2 * q2, q8 = q4 * q4;
+        if (q8 > 1e-4f && artefacts.uniform() > 1.f / (1.f + q8)) continue;  // closer: detected
+      }
+    }
     if (range < min_r || range > max_r) continue;
     const int r = ring_of[k];
     const Vec3f p = range * dirs_[size_t(c) * R + r];

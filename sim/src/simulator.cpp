@@ -189,10 +189,11 @@ void Simulator::advance(double t_end, const ScanFn& on_scan, const ImuFn& on_imu
       if (fix && on_gnss) on_gnss(*fix);
     } else if (on_scan) {
       ScanPtr scan = sweep_->finish_shared(*world_, pose_fn);
+      const bool lost = sweep_->lost();  // the driver dropped it: nothing arrives
       sweep_.reset();
       progress_reported_ = 0;
       ++scan_seq_;
-      on_scan(std::move(scan));
+      if (!lost) on_scan(std::move(scan));
     } else {
       // Nobody listens: skip the ray casting but consume the sweep's one draw
       // (if a listener did not start it), so that later scans are the same as

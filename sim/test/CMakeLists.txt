@@ -5,6 +5,7 @@ kestrel_add_gtest(sim_test
     test_lidar.cpp
     test_imu.cpp
     test_attitude_filter.cpp
+    test_lidar_artefacts.cpp
     test_dynamics.cpp
     test_simulator.cpp
   LIBS kestrel_sim)

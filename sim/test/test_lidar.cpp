@@ -6,33 +6,15 @@
 #include <numeric>
 
 #include "kestrel/sim/lidar.hpp"
+#include "lidar_test_world.hpp"
 
 using namespace kestrel;
 using namespace kestrel::sim;
 
 namespace {
 
-/// A closed room 20 m x 20 m x 10 m around the origin: every beam returns.
-WorldPtr closed_room() {
-  WorldSpec s;
-  s.name = "room";
-  s.ground_z = -2.0;
-  s.boxes.push_back({Vec3(10.5, 0, 3), Vec3(1, 22, 12), 0.0});
-  s.boxes.push_back({Vec3(-10.5, 0, 3), Vec3(1, 22, 12), 0.0});
-  s.boxes.push_back({Vec3(0, 10.5, 3), Vec3(22, 1, 12), 0.0});
-  s.boxes.push_back({Vec3(0, -10.5, 3), Vec3(22, 1, 12), 0.0});
-  s.boxes.push_back({Vec3(0, 0, 8.5), Vec3(22, 22, 1), 0.0});
-  return std::make_shared<World>(s);
-}
-
-LidarConfig ideal() {
-  LidarConfig c;
-  c.range_noise = 0.0;
-  c.dropout = 0.0;
-  c.grazing_cos = 0.0;
-  c.mask_body = false;
-  return c;
-}
+using kestrel::sim::testing::closed_room;
+using kestrel::sim::testing::ideal;
 
 LidarModel::PoseFn still(const Vec3& p = Vec3::Zero()) {
   return [p](double) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <random>
 #include <stdexcept>
 
 #include "kestrel/plugin.hpp"
@@ -34,6 +35,33 @@ ParamSchema sim_schema() {
       .add_vector("lidar_mount_xyz", {0.05, 0.0, -0.15}, "m", 3, -2, 2, "LiDAR position in base_link")
       .add_vector("lidar_mount_rpy", {0, 0, 0}, "rad", 3, -M_PI, M_PI, "LiDAR roll, pitch, yaw in base_link")
       .add_bool("lidar_mask_body", d.lidar.mask_body, "beams blocked by the airframe return nothing")
+      // The artefacts of a real sensor (issue 23); defaults: the ideal sensor, docs give an OS0-128's values.
+      .add_enum("lidar_airframe", "body", {"body", "m210"},
+                "the airframe around the LiDAR: its central body, or the M210's body, arms, props and legs")
+      .add_bool("lidar_airframe_returns", d.lidar.airframe_returns,
+                "beams blocked by the airframe return its range (a real sensor sees its props and legs)")
+      .add_double("lidar_range_noise_per_m", d.lidar.range_noise_per_m, "m/m", 0, 0.01,
+                  "growth of the range noise's 1-sigma with range (OS0: 0.0005)")
+      .add_double("lidar_beam_divergence", d.lidar.beam_divergence, "rad", 0, 0.05,
+                  "beam full angle: its footprint spreads the range on oblique surfaces (OS0: 0.0061)")
+      .add_double("lidar_mixed_pixel_prob", d.lidar.mixed_pixel_prob, "", 0, 1,
+                  "probability that a beam at a depth edge returns in between (OS0: 0.5)")
+      .add_double("lidar_mixed_pixel_edge", d.lidar.mixed_pixel_edge, "m", 0.01, 10,
+                  "range jump to a neighbouring beam that counts as a depth edge")
+      .add_double("lidar_detection_range", d.lidar.detection_range, "m", 0, 500,
+                  "range detected half the time at reflectivity 1, normal incidence; 0: off (OS0: 55)")
+      .add_double("lidar_reflectivity", d.lidar.reflectivity, "", 0.01, 1, "reflectivity of every surface")
+      .add_double("lidar_calibration_error", d.lidar.calibration_error, "rad", 0, 0.05,
+                  "1-sigma per-beam elevation and azimuth offsets, drawn per seed (OS0 as shipped: 0.0005)")
+      .add_double("lidar_stamp_jitter", d.lidar.stamp_jitter, "s", 0, 0.04,
+                  "1-sigma error of each sweep's time stamp (host stamping: 0.002)")
+      .add_double("lidar_packet_loss", d.lidar.packet_loss, "", 0, 0.5,
+                  "probability that a 16-column packet is lost (its columns have no points)")
+      .add_double("lidar_sweep_loss", d.lidar.sweep_loss, "", 0, 0.5, "probability that a whole sweep is lost")
+      .add_double("lidar_extrinsic_error_m", 0.0, "m", 0, 0.2,
+                  "offset of the mount handed to the plugins from the true one, in a direction drawn per seed")
+      .add_double("lidar_extrinsic_error_rad", 0.0, "rad", 0, 0.2,
+                  "rotation of the mount handed to the plugins from the true one, about an axis drawn per seed")
       // IMU / flight controller.
       .add_double("imu_rate", d.imu.rate_hz, "Hz", 10, 1000, "IMU and fused-attitude samples per second")
       .add_double("imu_accel_noise", d.imu.accel_noise_density, "m/s^2/sqrt(Hz)", 0, 1, "accelerometer white-noise density")
@@ -118,6 +146,19 @@ SimConfig to_config(const Params& p, uint64_t seed) {
                                 Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
                                    .toRotationMatrix();
   c.lidar.mask_body = p.get_bool("lidar_mask_body");
+  if (p.get_string("lidar_airframe") == "m210") c.lidar.airframe_parts = sim::airframe_m210();
+  c.lidar.airframe_returns = p.get_bool("lidar_airframe_returns");
+  c.lidar.range_noise_per_m = p.get_double("lidar_range_noise_per_m");
+  c.lidar.beam_divergence = p.get_double("lidar_beam_divergence");
+  c.lidar.mixed_pixel_prob = p.get_double("lidar_mixed_pixel_prob");
+  c.lidar.mixed_pixel_edge = p.get_double("lidar_mixed_pixel_edge");
+  c.lidar.detection_range = p.get_double("lidar_detection_range");
+  c.lidar.reflectivity = p.get_double("lidar_reflectivity");
+  c.lidar.calibration_error = p.get_double("lidar_calibration_error");
+  c.lidar.calibration_seed = seed;  // one sensor per run
+  c.lidar.stamp_jitter = p.get_double("lidar_stamp_jitter");
+  c.lidar.packet_loss = p.get_double("lidar_packet_loss");
+  c.lidar.sweep_loss = p.get_double("lidar_sweep_loss");
   c.imu.rate_hz = p.get_double("imu_rate");
   c.imu.accel_noise_density = p.get_double("imu_accel_noise");
   c.imu.accel_bias_walk = p.get_double("imu_accel_bias_walk");
@@ -161,6 +202,19 @@ SimConfig to_config(const Params& p, uint64_t seed) {
   return c;
 }
 
+/// The mount as measured by hand: `truth` moved by `metres` and turned by `radians`,
+/// along and about directions drawn from the seed (the same run, the same error).
+Iso3 mount_error(const Iso3& truth, double metres, double radians, uint64_t seed) {
+  if (metres == 0.0 && radians == 0.0) return truth;
+  sim::Rng rng(seed ^ 0x3C6EF372FE94F82Bull);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vec3 shift(n(rng), n(rng), n(rng)), axis(n(rng), n(rng), n(rng));
+  Iso3 reported = truth;
+  reported.translation() += metres * shift.normalized();
+  reported.linear() = truth.linear() * Eigen::AngleAxisd(radians, axis.normalized()).toRotationMatrix();
+  return reported;
+}
+
 class SimHardware : public Hardware {
  public:
   void configure(const Params& params, Context& ctx) override {
@@ -169,6 +223,8 @@ class SimHardware : public Hardware {
       throw std::invalid_argument("sim hardware: the config has no `world:` entry (e.g. world: ../worlds/indoor_gate.yaml)");
     world_ = sim::World::load(world_file);  // WorldFileError names the file and line
     config_ = to_config(params, ctx.seed());
+    reported_extrinsic_ = mount_error(config_.lidar.extrinsic, params.get_double("lidar_extrinsic_error_m"),
+                                      params.get_double("lidar_extrinsic_error_rad"), ctx.seed());
     crash_on_collision_ = params.get_bool("crash_on_collision");
     sim_ = std::make_unique<sim::Simulator>(world_, config_);
     initial_ = sim_->truth().pose;
@@ -214,7 +270,8 @@ class SimHardware : public Hardware {
     sim_->command(cmd);
   }
 
-  Iso3 lidar_extrinsic() const override { return config_.lidar.extrinsic; }
+  // What the plugins are told: the true mount only with lidar_extrinsic_error_* at 0.
+  Iso3 lidar_extrinsic() const override { return reported_extrinsic_; }
   const GroundTruthSource* ground_truth() const override { return sim_.get(); }
   /// The vehicle hit something: the flight is over.
   bool finished() const override { return crash_on_collision_ && sim_ && sim_->collisions() > 0; }
@@ -242,6 +299,7 @@ class SimHardware : public Hardware {
  private:
   sim::WorldPtr world_;
   SimConfig config_;
+  Iso3 reported_extrinsic_ = Iso3::Identity();  // the mount the plugins are told
   std::unique_ptr<sim::Simulator> sim_;
   Pose initial_;
   std::ofstream gnss_out_;

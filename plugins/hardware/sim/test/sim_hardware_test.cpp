@@ -221,3 +221,18 @@ TEST(SimPlugin, CollisionEndsTheFlightUnlessToldToFlyOn) {
     EXPECT_EQ(hw->finished(), crash) << "crash_on_collision " << crash;
   }
 }
+
+TEST(SimPlugin, TheMountHandedToThePluginsCarriesTheConfiguredError) {
+  // Measured by hand, a mount is off by millimetres and tenths of a degree; the plugins get that.
+  FakeContext ctx;
+  ctx.world = kWorld;
+  Params p = Params::defaults(*descriptor()->schema());
+  p.set("lidar_extrinsic_error_m", 0.01);
+  p.set("lidar_extrinsic_error_rad", 0.005);
+  auto hw = make(p, ctx);
+  const Iso3 told = hw->lidar_extrinsic();
+  const Iso3 truth = make(Params::defaults(*descriptor()->schema()), ctx)->lidar_extrinsic();
+  EXPECT_NEAR((told.translation() - truth.translation()).norm(), 0.01, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(truth.linear().transpose() * told.linear()).angle(), 0.005, 1e-9);
+  EXPECT_TRUE(make(p, ctx)->lidar_extrinsic().isApprox(told)) << "the same seed, the same error";
+}

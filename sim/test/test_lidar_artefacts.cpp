@@ -1,0 +1,231 @@
+// The LiDAR's real-sensor artefacts (issue 23, item 1), each measured against
+// its parameter: range- and incidence-dependent noise, mixed pixels at depth
+// edges, range- and reflectivity-dependent dropout, intrinsic calibration
+// error, airframe returns, time-stamp jitter, lost packets and lost sweeps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "kestrel/sim/lidar.hpp"
+#include "lidar_test_world.hpp"
+
+using namespace kestrel;
+using namespace kestrel::sim;
+
+namespace {
+
+using kestrel::sim::testing::closed_room;
+using kestrel::sim::testing::ideal;
+
+Iso3 origin(double) { return Iso3::Identity(); }
+
+double range(const LidarPoint& p) { return std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z); }
+
+/// The range of every beam by (ring, column).
+std::map<std::pair<int, int>, double> ranges(const Scan& s) {
+  std::map<std::pair<int, int>, double> m;
+  for (const LidarPoint& p : s.points) m[{p.ring, p.column}] = range(p);
+  return m;
+}
+
+/// |cos| of a return's incidence on the axis-aligned room: the wall it lies on gives the normal.
+double incidence_cos(const LidarPoint& p) {
+  const Vec3 d = Vec3(p.x, p.y, p.z).normalized();
+  if (std::abs(std::abs(p.x) - 10.0) < 0.3) return std::abs(d.x());
+  if (std::abs(std::abs(p.y) - 10.0) < 0.3) return std::abs(d.y());
+  return std::abs(d.z());  // floor or ceiling
+}
+
+}  // namespace
+
+TEST(LidarArtefacts, RangeNoiseGrowsWithRangeAsConfigured) {
+  const auto world = closed_room();
+  LidarConfig c = ideal();
+  c.range_noise_per_m = 0.002;
+  Rng a(1), b(1);
+  const auto truth = ranges(LidarModel(ideal()).sweep(*world, origin, 0.0, a));
+  const Scan noisy = LidarModel(c).sweep(*world, origin, 0.0, b);
+  double z2 = 0.0;
+  long n = 0;
+  for (const LidarPoint& p : noisy.points) {
+    const double r0 = truth.at({p.ring, p.column});
+    const double z = (range(p) - r0) / (c.range_noise_per_m * r0);
+    z2 += z * z;
+    ++n;
+  }
+  const double rms = std::sqrt(z2 / n);
+  std::printf("range noise 0.002 m/m: normalised RMS %.3f over %ld returns (1 expected)\n", rms, n);
+  EXPECT_NEAR(rms, 1.0, 0.03);
+}
+
+TEST(LidarArtefacts, TheBeamFootprintSpreadsObliqueReturns) {
+  const auto world = closed_room();
+  LidarConfig c = ideal();
+  c.beam_divergence = 0.0061;
+  Rng a(2), b(2);
+  const auto truth = ranges(LidarModel(ideal()).sweep(*world, origin, 0.0, a));
+  const Scan noisy = LidarModel(c).sweep(*world, origin, 0.0, b);
+  double z2_oblique = 0.0, worst_normal = 0.0;
+  long n = 0;
+  for (const LidarPoint& p : noisy.points) {
+    const double r0 = truth.at({p.ring, p.column}), ci = std::max(incidence_cos(p), 0.05);
+    const double sigma = 0.5 * r0 * c.beam_divergence * std::sqrt(1 - ci * ci) / ci;
+    if (ci > 0.9999) worst_normal = std::max(worst_normal, std::abs(range(p) - r0));
+    if (ci < 0.2 || ci > 0.8) continue;  // the middle: neither degenerate nor zero
+    z2_oblique += std::pow((range(p) - r0) / sigma, 2);
+    ++n;
+  }
+  const double rms = std::sqrt(z2_oblique / n);
+  std::printf("footprint 0.35 deg: normalised RMS %.3f at oblique incidence over %ld returns; "
+              "worst %.4f m head-on\n", rms, n, worst_normal);
+  EXPECT_NEAR(rms, 1.0, 0.05);
+  EXPECT_LT(worst_normal, 0.002) << "a surface facing the beam is not spread";
+}
+
+TEST(LidarArtefacts, MixedPixelsFallBetweenTheEdgesAtTheirRate) {
+  const auto world = closed_room(true);
+  // Returns between the pillar's face (2.7 m) and the wall behind it (10 m), away from both.
+  const auto between = [&](double prob) {
+    LidarConfig c = ideal();
+    c.mixed_pixel_prob = prob;
+    Rng rng(3);
+    long n = 0;
+    for (const LidarPoint& p : LidarModel(c).sweep(*world, origin, 0.0, rng).points) {
+      const double r = range(p);
+      if (std::abs(p.z) < 1.5 && std::abs(std::atan2(p.y, p.x)) < 0.3 && r > 3.5 && r < 9.5 &&
+          std::abs(std::abs(p.y) - 10.0) > 0.3)
+        ++n;
+    }
+    return n;
+  };
+  const long none = between(0.0), half = between(0.5), all = between(1.0);
+  std::printf("mixed pixels between pillar and wall: %ld at p = 0, %ld at 0.5, %ld at 1\n", none, half, all);
+  EXPECT_EQ(none, 0);
+  EXPECT_GT(all, 50);
+  EXPECT_NEAR(double(half) / double(all), 0.5, 0.1);
+}
+
+TEST(LidarArtefacts, DetectionFadesWithRangeAndIncidence) {
+  const auto world = closed_room();
+  LidarConfig c = ideal();
+  c.detection_range = 14.0;
+  c.reflectivity = 0.5;
+  Rng a(4), b(4);
+  const Scan all = LidarModel(ideal()).sweep(*world, origin, 0.0, a);
+  const auto seen = ranges(LidarModel(c).sweep(*world, origin, 0.0, b));
+  double expected = 0.0;
+  for (const LidarPoint& p : all.points) {
+    const double r50 = c.detection_range * std::sqrt(c.reflectivity * std::max(incidence_cos(p), 0.05));
+    expected += 1.0 / (1.0 + std::pow(range(p) / r50, 8));
+  }
+  std::printf("detection: %zu of %zu returns seen, %.0f expected\n", seen.size(), all.points.size(), expected);
+  EXPECT_NEAR(double(seen.size()), expected, 0.01 * double(all.points.size()));
+  EXPECT_LT(double(seen.size()), 0.9 * double(all.points.size())) << "the test must lose a good share";
+}
+
+TEST(LidarArtefacts, CalibrationErrorIsSystematicPerSensor) {
+  // Rays go along each beam's true direction, points are reported along the nominal one:
+  // the walls come out rough, the same way in every sweep of one sensor.
+  const auto world = closed_room();
+  const auto wall_rms = [&](const Scan& s) {
+    double e2 = 0.0;
+    long n = 0;
+    for (const LidarPoint& p : s.points)
+      if (std::abs(std::abs(p.x) - 10.0) < 0.5 && std::abs(p.y) < 8 && p.z > -1.5 && p.z < 7.5) {
+        e2 += std::pow(std::abs(p.x) - 10.0, 2);
+        ++n;
+      }
+    return std::sqrt(e2 / n);
+  };
+  LidarConfig c = ideal();
+  c.calibration_error = 0.001;
+  Rng r1(5), r2(6), r3(5);
+  const LidarModel sensor(c);
+  const Scan s1 = sensor.sweep(*world, origin, 0.0, r1), s2 = sensor.sweep(*world, origin, 0.1, r2);
+  const Scan clean = LidarModel(ideal()).sweep(*world, origin, 0.0, r3);
+  std::printf("calibration error 1 mrad: wall roughness %.4f m (ideal %.6f m)\n", wall_rms(s1), wall_rms(clean));
+  EXPECT_LT(wall_rms(clean), 1e-4);
+  EXPECT_GT(wall_rms(s1), 0.002);
+  EXPECT_LT(wall_rms(s1), 0.03);
+  EXPECT_EQ(ranges(s1), ranges(s2)) << "no other noise: the same sensor, the same error";
+  c.calibration_seed = 2;
+  Rng r4(5);
+  EXPECT_NE(ranges(LidarModel(c).sweep(*world, origin, 0.0, r4)), ranges(s1)) << "another sensor, another error";
+}
+
+TEST(LidarArtefacts, TheAirframeReturnsItsPropsAndLegs) {
+  const auto world = closed_room();
+  LidarConfig c = ideal();
+  c.mask_body = true;
+  c.airframe_parts = airframe_m210();
+  const auto near = [&](bool returns) {
+    c.airframe_returns = returns;
+    Rng rng(7);
+    long n = 0;
+    for (const LidarPoint& p : LidarModel(c).sweep(*world, origin, 0.0, rng).points) n += range(p) < 1.0;
+    return n;
+  };
+  const long masked = near(false), returned = near(true);
+  const LidarModel m(c);
+  long blocked = 0, beyond_min = 0;
+  for (int col = 0; col < c.columns; ++col)
+    for (int r = 0; r < c.rings; ++r) {
+      blocked += m.masked(r, col);
+      beyond_min += m.airframe_range(r, col) >= c.min_range;
+    }
+  std::printf("airframe (M210): %ld beams blocked, %ld of them beyond min_range; %ld returns within 1 m "
+              "(%ld with the airframe masked)\n", blocked, beyond_min, returned, masked);
+  EXPECT_EQ(masked, 0);
+  EXPECT_GT(beyond_min, 500) << "the props and legs stand beyond the blind zone";
+  EXPECT_EQ(returned, beyond_min) << "without range noise every one of them returns";
+}
+
+TEST(LidarArtefacts, StampJitterPacketAndSweepLossAtTheirRates) {
+  const auto world = closed_room();
+  LidarConfig c = ideal();
+  c.columns = 256;
+  c.rings = 16;
+  c.stamp_jitter = 0.002;
+  c.packet_loss = 0.05;
+  c.sweep_loss = 0.05;
+  const LidarModel m(c);
+  Rng rng(8);
+  double j2 = 0.0;
+  long sweeps = 0, lost = 0, packets = 0, empty = 0;
+  for (int k = 0; k < 2000; ++k) {
+    LidarModel::SweepInProgress s(m, 0.1 * k, rng, uint64_t(k));
+    const Scan scan = s.finish(*world, origin);
+    if (s.lost()) {
+      ++lost;
+      EXPECT_TRUE(scan.points.empty());
+      continue;
+    }
+    ++sweeps;
+    j2 += std::pow(scan.stamp - 0.1 * k, 2);
+    std::set<int> with_points;
+    for (const LidarPoint& p : scan.points) with_points.insert(p.column / LidarConfig::kColumnsPerPacket);
+    packets += c.columns / LidarConfig::kColumnsPerPacket;
+    empty += c.columns / LidarConfig::kColumnsPerPacket - long(with_points.size());
+  }
+  const double jitter = std::sqrt(j2 / sweeps);
+  std::printf("stamp jitter %.5f s (0.002), packets lost %.4f (0.05), sweeps lost %.4f (0.05)\n", jitter,
+              double(empty) / packets, double(lost) / 2000.0);
+  EXPECT_NEAR(jitter, c.stamp_jitter, 0.1 * c.stamp_jitter);
+  EXPECT_NEAR(double(empty) / packets, c.packet_loss, 0.01);
+  EXPECT_NEAR(double(lost) / 2000.0, c.sweep_loss, 0.015);
+}
+
+TEST(LidarArtefacts, OffByDefaultTheSweepIsTheIdealOne) {
+  // With every artefact at its default the random stream and the points are what they always were.
+  const auto world = closed_room();
+  LidarConfig c;  // defaults: noise and dropout on, artefacts off
+  Rng a(9), b(9);
+  const Scan x = LidarModel(c).sweep(*world, origin, 0.0, a);
+  c.mixed_pixel_edge = 0.5;  // an unused knob changes nothing
+  const Scan y = LidarModel(c).sweep(*world, origin, 0.0, b);
+  ASSERT_EQ(x.points.size(), y.points.size());
+  EXPECT_EQ(ranges(x), ranges(y));
+  EXPECT_EQ(x.stamp, 0.0);
+}
