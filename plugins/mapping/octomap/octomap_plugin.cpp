@@ -10,6 +10,7 @@
 
 #include "kestrel/mapping/octomap_mapper.hpp"
 #include "kestrel/plugin.hpp"
+#include "kestrel/self_filter.hpp"
 #include "kestrel/slots/mapping.hpp"
 
 namespace {
@@ -22,6 +23,9 @@ kestrel::ParamSchema octomap_schema() {
   return kestrel::ParamSchema()
       .add_double("resolution", d.resolution, "m", 0.01, 10.0, "leaf edge length (same as voxel_window's)")
       .add_double("max_range", d.max_range, "m", 0.1, 1000.0, "insertPointCloud maximum beam range")
+      .add_double("self_filter_radius", 0.0, "m", 0.0, 5.0,
+                  "returns this close to the sensor are not inserted: the airframe's own props and legs "
+                  "(0: all inserted; 0.7 for the sim's m210 airframe with lidar_airframe_returns)")
       .add_vector("map_extent", {d.extent.x(), d.extent.y(), d.extent.z()}, "m", 3, 0.01, 4096.0,
                   "local region around the vehicle whose occupied leaves are obstacles (x, y, z)")
       .add_double("prob_hit", d.prob_hit, "", 0.5001, 0.9999, "sensor model: occupancy probability of a hit")
@@ -39,6 +43,7 @@ class OctoMapPlugin final : public kestrel::Mapping {
     OctoMapConfig c;
     c.resolution = p.get_double("resolution");
     c.max_range = p.get_double("max_range");
+    self_filter_radius_ = p.get_double("self_filter_radius");
     const std::vector<double>& e = p.get_vector("map_extent");
     if (e.size() != 3) throw std::invalid_argument("octomap: map_extent needs 3 values");
     c.extent = kestrel::Vec3(e[0], e[1], e[2]);
@@ -59,7 +64,7 @@ class OctoMapPlugin final : public kestrel::Mapping {
     if (!map_) throw std::logic_error("octomap: insert before configure");
     if (!std::isfinite(scan.t)) throw std::invalid_argument("octomap: scan time stamp is not finite");
     const auto t0 = std::chrono::steady_clock::now();
-    map_->insert(scan.origin, scan.points);
+    map_->insert(scan.origin, kestrel::beyond_self(scan, self_filter_radius_, kept_));
     kestrel::ObstacleMapPtr next =
         kestrel::make_grid_obstacle_map(map_->occupied_centres(), map_->config().resolution, scan.t);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -109,6 +114,8 @@ class OctoMapPlugin final : public kestrel::Mapping {
   std::unique_ptr<OctoMapMapper> map_;
   kestrel::ObstacleMapPtr snapshot_;
   size_t occupied_ = 0, memory_ = 0;
+  double self_filter_radius_ = 0.0;
+  std::vector<kestrel::Vec3f> kept_;  // reused scan to scan
   std::vector<double> insert_ms_;
 };
 

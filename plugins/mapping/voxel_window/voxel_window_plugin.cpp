@@ -11,6 +11,7 @@
 #include "kestrel/mapping/lazy_obstacle_map.hpp"
 #include "kestrel/mapping/voxel_window.hpp"
 #include "kestrel/plugin.hpp"
+#include "kestrel/self_filter.hpp"
 #include "kestrel/slots/mapping.hpp"
 
 namespace {
@@ -25,6 +26,9 @@ kestrel::ParamSchema voxel_window_schema() {
       .add_int("window_scans", d.window_scans, "", 1, kestrel::mapping::kMaxWindowScans,
                "scans whose measurements count, N (paper: 30)")
       .add_double("max_range", d.max_range, "m", 0.1, 1000.0, "beams are ray-traced up to this range; longer ones leave no hit")
+      .add_double("self_filter_radius", 0.0, "m", 0.0, 5.0,
+                  "returns this close to the sensor are not inserted: the airframe's own props and legs "
+                  "(0: all inserted; 0.7 for the sim's m210 airframe with lidar_airframe_returns)")
       .add_vector("map_extent", {d.extent.x(), d.extent.y(), d.extent.z()}, "m", 3, 0.04, 4096.0,
                   "size of the egocentric local map (x, y, z), rounded up to 2^k voxels")
       .add_int("min_hits", d.min_hits, "", 1, 255, "hits in the window a voxel needs to be occupied")
@@ -42,6 +46,7 @@ class VoxelWindowPlugin final : public kestrel::Mapping {
     c.resolution = p.get_double("resolution");
     c.window_scans = static_cast<int>(p.get_int("window_scans"));
     c.max_range = p.get_double("max_range");
+    self_filter_radius_ = p.get_double("self_filter_radius");
     const std::vector<double>& e = p.get_vector("map_extent");
     if (e.size() != 3) throw std::invalid_argument("voxel_window: map_extent needs 3 values");
     c.extent = kestrel::Vec3(e[0], e[1], e[2]);
@@ -61,7 +66,7 @@ class VoxelWindowPlugin final : public kestrel::Mapping {
     if (!std::isfinite(scan.t)) throw std::invalid_argument("voxel_window: scan time stamp is not finite");
     const auto t0 = std::chrono::steady_clock::now();
     std::unique_lock<std::mutex> map_lock(map_mutex_);
-    map_->insert(scan.origin, scan.points);  // throws before touching the map on bad input
+    map_->insert(scan.origin, kestrel::beyond_self(scan, self_filter_radius_, kept_));  // throws before touching the map on bad input
     // The nearest-obstacle index is built on the snapshot's first distance
     // query (the planner asks at 1 Hz, scans come at 10 Hz).
     kestrel::ObstacleMapPtr next = std::make_shared<kestrel::mapping::LazyObstacleMap>(
@@ -117,6 +122,8 @@ class VoxelWindowPlugin final : public kestrel::Mapping {
   std::unique_ptr<VoxelWindowMap> map_;
   kestrel::ObstacleMapPtr snapshot_;
   size_t occupied_ = 0, memory_ = 0;
+  double self_filter_radius_ = 0.0;
+  std::vector<kestrel::Vec3f> kept_;  // reused scan to scan
   std::vector<double> insert_ms_;
 };
 

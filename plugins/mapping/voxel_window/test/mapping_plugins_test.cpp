@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -79,6 +80,30 @@ TEST_P(MappingPlugin, StartsEmptyThenHandsOutObstaclesWithDistances) {
   size_t occupied = 0, free = 0;
   map_->counts(&occupied, &free);
   EXPECT_EQ(occupied, snap->centres().size());
+}
+
+TEST_P(MappingPlugin, TheSelfFilterKeepsTheAirframesReturnsOutOfTheMap) {
+  // A prop and a leg a few decimetres from the LiDAR, in every sweep: with the filter
+  // at 0.7 m they never become obstacles at the vehicle's position; without it they do.
+  const Vec3 o(0.1, 0.1, 1.5);
+  const auto nearest_with = [&](double radius) {
+    Params p = Params::defaults(*info_->schema);
+    p.set("self_filter_radius", radius);
+    auto m = registry_->create<Mapping>("mapping", GetParam());
+    m->configure(p, ctx_);
+    for (uint32_t k = 1; k <= 5; ++k) {
+      RegisteredScan s = hall_scan(o, k);
+      for (const Vec3& d : {Vec3(0.4, 0.3, 0.1), Vec3(-0.3, 0.4, 0.12), Vec3(0.0, 0.2, -0.35)})
+        for (int i = 0; i < 20; ++i) s.points.push_back((o + d).cast<float>());
+      m->insert(s);
+    }
+    return m->obstacles()->distance(o);
+  };
+  const double unfiltered = nearest_with(0.0), filtered = nearest_with(0.7);
+  std::printf("%s: nearest obstacle to the vehicle %.2f m without the self filter, %.2f m with it\n",
+              GetParam().c_str(), unfiltered, filtered);
+  EXPECT_LT(unfiltered, 0.5);
+  EXPECT_GT(filtered, 1.5);
 }
 
 TEST_P(MappingPlugin, SnapshotIsImmutableAcrossInserts) {
