@@ -1,0 +1,31 @@
+# The simulator as hard as a real vehicle (issue 23, item 6; work in
+# progress): an Ouster OS0-128's artefacts under a DJI M210, a flight
+# controller's attitude filter with the frame's vibration, power-on biases,
+# and the map's self filter for the airframe's returns. Include it after a
+# mission: `include: [../indoor_gate.yaml, ../profiles/realistic.yaml]`
+# (configs/variants/indoor_gate_realistic.yaml). Not yet the paper
+# pipeline's default: with it the odometry's ATE grows several-fold
+# (docs/simulator.md says by which artefact).
+hardware:
+  params:
+    lidar_airframe: m210
+    lidar_airframe_returns: true
+    lidar_range_noise_per_m: 0.0005
+    lidar_beam_divergence: 0.0061
+    lidar_mixed_pixel_prob: 0.5
+    lidar_detection_range: 55
+    lidar_calibration_error: 0.0005
+    lidar_extrinsic_error_m: 0.01
+    lidar_extrinsic_error_rad: 0.005
+    lidar_stamp_jitter: 0.002
+    lidar_packet_loss: 0.001
+    lidar_sweep_loss: 0.002
+    imu_attitude_source: filter
+    imu_attitude_noise: 0.035      # what the flight controller reports of its attitude
+    imu_vibration_accel: 0.5
+    imu_vibration_gyro: 0.02
+    imu_accel_bias: 0.1
+    imu_gyro_bias: 0.005
+mapping:
+  params:
+    self_filter_radius: 0.7        # the M210's props and legs stay out of the map
