@@ -71,6 +71,26 @@ double ray_box(const Vec3& o, const Vec3& d, const Box& b, double max_range) {
   return t0 <= t1 ? t0 : -1.0;
 }
 
+/// The part [t_in, t_out] of the ray o + t d (t in [0, t_max]) inside box b; false if none.
+bool ray_in_box(const Vec3f& o, const Vec3f& d, const Box& b, float t_max, float* t_in, float* t_out) {
+  float t0 = 0.f, t1 = t_max;
+  for (int k = 0; k < 3; ++k) {
+    const float lo = float(b.min[k]), hi = float(b.max[k]);
+    if (std::abs(d[k]) < 1e-9f) {
+      if (o[k] < lo || o[k] > hi) return false;
+      continue;
+    }
+    float a = (lo - o[k]) / d[k], c = (hi - o[k]) / d[k];
+    if (a > c) std::swap(a, c);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, c);
+    if (t0 > t1) return false;
+  }
+  *t_in = t0;
+  *t_out = t1;
+  return true;
+}
+
 Vec3 beam(double el, double az) { return Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)); }
 
 }  // namespace
@@ -226,6 +246,31 @@ void LidarModel::airframe_column(int c, float tc, NoiseStream& artefacts, Scan& 
   }
 }
 
+void LidarModel::smoke_column(const std::vector<SmokeSpec>& smoke, const Vec3f& origin, const Vec3f* dirs, int n,
+                              NoiseStream& artefacts, float* ranges, float* cosi, float* transmission) const {
+  const float max_r = float(config_.max_range);
+  for (int k = 0; k < n; ++k) {
+    const float end = std::isfinite(ranges[k]) ? ranges[k] : max_r;
+    float early = INFINITY, optical = 0.f;
+    for (const SmokeSpec& m : smoke) {
+      float t_in = 0.f, t_out = 0.f;
+      if (!ray_in_box(origin, dirs[k], m.region, end, &t_in, &t_out)) continue;
+      optical += float(m.extinction) * (t_out - t_in);
+      if (m.return_rate > 0) {
+        // Exponentially distributed depth of the first early return in this stretch.
+        const float depth = -std::log(1.f - artefacts.uniform()) / float(m.return_rate);
+        if (t_in + depth < t_out) early = std::min(early, t_in + depth);
+      }
+    }
+    transmission[k] = std::exp(-2.f * optical);
+    if (std::isfinite(early)) {
+      ranges[k] = early;
+      cosi[k] = -1.f;  // marks a smoke return (no surface: no grazing loss, weak intensity)
+      transmission[k] = 1.f;
+    }
+  }
+}
+
 void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise,
                              NoiseStream& artefacts, std::vector<float>& last_range, Scan& scan) const {
   const int R = config_.rings;
@@ -261,6 +306,15 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
   if (n == 0) return;
   // Cast a little past max_range so that noise can push a return either way.
   world.raycast_fan(T.translation(), world_dirs, n, 0.0f, max_r + 0.1f, t_start + tc, ranges, cosi);
+  // Smoke: an early return from inside it replaces the beam's; the power
+  // reaching a target behind it is attenuated (transmission[k]).
+  float trans_stack[kStack];
+  std::vector<float> trans_heap;
+  float* transmission = trans_stack;
+  if (R > kStack) trans_heap.resize(R), transmission = trans_heap.data();
+  const std::vector<SmokeSpec>& smoke = world.spec().smoke;
+  if (!smoke.empty()) smoke_column(smoke, T.translation().cast<float>(), world_dirs, n, artefacts, ranges, cosi,
+                                   transmission);
   const bool extra = artefacts_on();
   const float beam_divergence = float(config_.beam_divergence);
   // sqrt(reflectivity) folded in: the limit scales with sqrt(reflectivity * cos).
@@ -293,13 +347,19 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
     // not shift the random stream of all later points.
     const float u = noise.uniform();
     const float e = sigma * noise.normal();
+    const bool smoke_return = cosi[k] < 0.f;  // no surface: no grazing loss, no footprint spread
     float p_drop = drop;
-    if (cosi[k] < grazing) p_drop += (1.f - drop) * (1.f - cosi[k] / grazing);
+    if (!smoke_return && cosi[k] < grazing) p_drop += (1.f - drop) * (1.f - cosi[k] / grazing);
     if (u < p_drop) continue;
     float range = ranges[k] + e;
+    if (!smoke.empty() && transmission[k] < 1.f) {
+      // Attenuated: detected with the transmitted share of the power (or, with a detection
+      // range, as if the range limit shrank by its square root).
+      if (config_.detection_range <= 0 && artefacts.uniform() > transmission[k]) continue;
+    }
     if (extra) {
       const float geometric = config_.mixed_pixel_prob > 0 ? mixed[k] : ranges[k];
-      const float c_inc = std::max(cosi[k], 0.05f);
+      const float c_inc = smoke_return ? 1.f : std::max(cosi[k], 0.05f);
       // Range noise growing with range, and the footprint's spread on an oblique surface:
       // one Gaussian of the summed variance, on the classic stream's draw (no extra draw).
       const float grow = float(config_.range_noise_per_m) * geometric;
@@ -308,7 +368,9 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
       range = geometric + unit * std::sqrt(sigma * sigma + grow * grow + foot * foot);
       if (config_.detection_range > 0) {
         // Detection fades out around a range that shrinks with the returned energy.
-        const float q = geometric / (detection_range * std::sqrt(c_inc)), q2 = q * q, q4 = q2 * q2, q8 = q4 * q4;
+        const float power = smoke.empty() ? 1.f : transmission[k];
+        const float q = geometric / (detection_range * std::sqrt(c_inc * power)), q2 = q * q, q4 = q2 * q2,
+                    q8 = q4 * q4;
         if (q8 > 1e-4f && artefacts.uniform() > 1.f / (1.f + q8)) continue;  // closer: detected
       }
     }
@@ -322,6 +384,7 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
     lp.time = tc;
     // Lambertian return over range squared, in the sensor's 16-bit scale.
     lp.intensity = std::min(65535.f, 2000.f * cosi[k] / std::max(1.f, range * range) * 100.f);
+    if (smoke_return) lp.intensity = 20.f;  // weak and diffuse
     lp.ring = uint16_t(r);
     lp.column = uint16_t(c);
     scan.points.push_back(lp);

@@ -102,6 +102,18 @@ class Reader {
     return b;
   }
 
+  SmokeSpec smoke(const YAML::Node& n) const {
+    only_keys(n, "smoke", {"min", "max", "return_rate", "extinction"});
+    SmokeSpec m;
+    m.region.min = vec<3>(n, "min", "smoke");
+    m.region.max = vec<3>(n, "max", "smoke");
+    if (!(m.region.min.array() < m.region.max.array()).all()) fail(n, "smoke.min must be below smoke.max");
+    m.return_rate = number(n, "return_rate", "smoke", m.return_rate);
+    m.extinction = number(n, "extinction", "smoke", m.extinction);
+    if (!(m.return_rate >= 0) || !(m.extinction >= 0)) fail(n, "smoke.return_rate and smoke.extinction must be >= 0");
+    return m;
+  }
+
   CylinderSpec cylinder(const YAML::Node& n) const {
     only_keys(n, "cylinder", {"base", "radius", "height"});
     CylinderSpec c;
@@ -206,14 +218,15 @@ class Reader {
     if (const YAML::Node objs = root["objects"]) {
       if (!objs.IsSequence()) fail(objs, "objects must be a list");
       for (const YAML::Node& o : objs) {
-        if (!o.IsMap() || o.size() != 1) fail(o, "each object is a map with one key: box, cylinder, wall or mesh");
+        if (!o.IsMap() || o.size() != 1) fail(o, "each object is a map with one key: box, cylinder, wall, mesh or smoke");
         const std::string kind = o.begin()->first.as<std::string>();
         const YAML::Node body = o.begin()->second;
         if (kind == "box") w.boxes.push_back(box(body));
         else if (kind == "cylinder") w.cylinders.push_back(cylinder(body));
         else if (kind == "wall") w.walls.push_back(wall(body));
         else if (kind == "mesh") w.meshes.push_back(mesh(body));
-        else fail(o, "unknown object '" + kind + "' (expected box, cylinder, wall or mesh)");
+        else if (kind == "smoke") w.smoke.push_back(smoke(body));
+        else fail(o, "unknown object '" + kind + "' (expected box, cylinder, wall, mesh or smoke)");
       }
     }
     if (const YAML::Node acts = root["actors"]) {
@@ -310,6 +323,15 @@ std::string to_yaml(const WorldSpec& s) {
       e << YAML::EndSeq;
     }
     e << YAML::EndMap << YAML::EndMap;
+  }
+  for (const SmokeSpec& m : s.smoke) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "smoke" << YAML::Value << YAML::BeginMap << YAML::Key << "min"
+      << YAML::Value;
+    v3(m.region.min);
+    e << YAML::Key << "max" << YAML::Value;
+    v3(m.region.max);
+    e << YAML::Key << "return_rate" << YAML::Value << m.return_rate << YAML::Key << "extinction" << YAML::Value
+      << m.extinction << YAML::EndMap << YAML::EndMap;
   }
   e << YAML::EndSeq;
   if (!s.actors.empty()) {

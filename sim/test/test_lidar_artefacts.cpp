@@ -1,7 +1,8 @@
 // The LiDAR's real-sensor artefacts (issue 23, item 1), each measured against
 // its parameter: range- and incidence-dependent noise, mixed pixels at depth
 // edges, range- and reflectivity-dependent dropout, intrinsic calibration
-// error, airframe returns, time-stamp jitter, lost packets and lost sweeps.
+// error, airframe returns, time-stamp jitter, lost packets and lost sweeps, and
+// smoke (early returns and attenuation).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <set>
 
 #include "kestrel/sim/lidar.hpp"
+#include "kestrel/sim/world_io.hpp"
 #include "lidar_test_world.hpp"
 
 using namespace kestrel;
@@ -228,4 +230,85 @@ TEST(LidarArtefacts, OffByDefaultTheSweepIsTheIdealOne) {
   ASSERT_EQ(x.points.size(), y.points.size());
   EXPECT_EQ(ranges(x), ranges(y));
   EXPECT_EQ(x.stamp, 0.0);
+}
+
+namespace {
+
+/// The room with smoke filling x in [2, 6] (the whole width and height): beams towards +x cross it.
+WorldPtr smoky_room(double return_rate, double extinction) {
+  WorldSpec s = closed_room()->spec();
+  SmokeSpec m;
+  m.region = Box{Vec3(2, -10, -2), Vec3(6, 10, 8)};
+  m.return_rate = return_rate;
+  m.extinction = extinction;
+  s.smoke.push_back(m);
+  return std::make_shared<World>(s);
+}
+
+/// Metres of the beam towards ideal point p inside x in [2, 6], up to p.
+double smoke_path(const LidarPoint& p) {
+  const Vec3 d = Vec3(p.x, p.y, p.z).normalized();
+  if (d.x() <= 1e-9) return 0.0;
+  const double r = range(p), t_in = 2.0 / d.x(), t_out = std::min(6.0 / d.x(), r);
+  return std::max(0.0, t_out - std::min(t_in, r));
+}
+
+}  // namespace
+
+TEST(LidarArtefacts, SmokeReturnsBeamsEarlyAtItsRate) {
+  Rng a(10), b(10);
+  const Scan clear = LidarModel(ideal()).sweep(*closed_room(), origin, 0.0, a);
+  const auto smoky = ranges(LidarModel(ideal()).sweep(*smoky_room(0.1, 0.0), origin, 0.0, b));
+  double expected = 0.0;
+  long early = 0, inside = 0;
+  for (const LidarPoint& p : clear.points) {
+    const double L = smoke_path(p);
+    expected += 1.0 - std::exp(-0.1 * L);
+    const double r = smoky.at({p.ring, p.column});
+    if (r < range(p) - 1e-3) {
+      ++early;
+      const Vec3 q = r * Vec3(p.x, p.y, p.z).normalized();
+      inside += q.x() >= 2.0 - 1e-3 && q.x() <= 6.0 + 1e-3;
+    }
+  }
+  std::printf("smoke 0.1 /m: %ld early returns, %.0f expected; %ld of them inside the smoke\n", early, expected,
+              inside);
+  EXPECT_GT(early, 1000);
+  EXPECT_NEAR(double(early), expected, 0.03 * expected);
+  EXPECT_EQ(inside, early);
+}
+
+TEST(LidarArtefacts, SmokeAttenuatesTheTargetsBehindIt) {
+  Rng a(11), b(11);
+  const Scan clear = LidarModel(ideal()).sweep(*closed_room(), origin, 0.0, a);
+  const auto smoky = ranges(LidarModel(ideal()).sweep(*smoky_room(0.0, 0.1), origin, 0.0, b));
+  double expected = 0.0;
+  long crossing = 0, seen = 0;
+  for (const LidarPoint& p : clear.points) {
+    const double L = smoke_path(p);
+    if (L <= 0.0) continue;
+    ++crossing;
+    expected += std::exp(-2.0 * 0.1 * L);
+    seen += smoky.count({p.ring, p.column});
+  }
+  std::printf("smoke extinction 0.1 /m: %ld of %ld beams through it return, %.0f expected\n", seen, crossing,
+              expected);
+  EXPECT_NEAR(double(seen), expected, 0.03 * double(crossing));
+  EXPECT_LT(double(seen), 0.8 * double(crossing));
+}
+
+TEST(LidarArtefacts, SmokeIsReadFromTheWorldFileWithItsErrorsLocated) {
+  const std::string ok = "name: s\nobjects:\n  - smoke: {min: [0, 0, 0], max: [4, 4, 3], return_rate: 0.2, extinction: 0.05}\n";
+  const WorldSpec w = parse_world_spec(ok, "smoke.yaml", ".");
+  ASSERT_EQ(w.smoke.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.smoke[0].return_rate, 0.2);
+  EXPECT_DOUBLE_EQ(w.smoke[0].region.max.z(), 3.0);
+  const std::string bad = "name: s\nobjects:\n  - smoke: {min: [0, 0, 0], max: [4, -4, 3]}\n";
+  try {
+    parse_world_spec(bad, "smoke.yaml", ".");
+    FAIL() << "expected WorldFileError";
+  } catch (const WorldFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("smoke.yaml:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("smoke.min must be below smoke.max"), std::string::npos) << e.what();
+  }
 }

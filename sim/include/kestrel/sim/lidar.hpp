@@ -147,6 +147,10 @@ class LidarModel {
   /// Casts column c of a sweep into scan.
   void fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise,
                    NoiseStream& artefacts, std::vector<float>& last_range, Scan& scan) const;
+  /// Smoke along a column's beams: early returns replace ranges[k] (cosi[k] = -1 marks them),
+  /// transmission[k] is the two-way power share that reaches a target behind it.
+  void smoke_column(const std::vector<SmokeSpec>& smoke, const Vec3f& origin, const Vec3f* dirs, int n,
+                    NoiseStream& artefacts, float* ranges, float* cosi, float* transmission) const;
   /// Airframe returns of column c (beams the airframe blocks), if they are on.
   void airframe_column(int c, float tc, NoiseStream& artefacts, Scan& scan) const;
   bool artefacts_on() const;

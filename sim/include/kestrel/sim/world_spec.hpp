@@ -50,6 +50,20 @@ struct MeshSpec {
   std::vector<Eigen::Vector3i> triangles;
 };
 
+/// A volume of smoke or dust (issue 23): no obstacle to fly into, but to a
+/// LiDAR it returns beams early and attenuates the ones that pass. An
+/// axis-aligned box in the map frame.
+struct SmokeSpec {
+  Box region;
+  /// 1/m: rate of early returns along a beam inside it; a beam crossing L
+  /// metres returns from the smoke with probability 1 - exp(-rate L), at an
+  /// exponentially distributed depth. Light smoke 0.05, dense 0.5.
+  double return_rate = 0.1;
+  /// 1/m: extinction of the beam's power; a target behind L metres of smoke
+  /// returns exp(-2 extinction L) of its power (there and back).
+  double extinction = 0.05;
+};
+
 /// A timed waypoint of a moving actor: where its foot centre is at time t.
 struct ActorWaypoint {
   double t = 0.0;
@@ -87,6 +101,7 @@ struct WorldSpec {
   std::vector<WallSpec> walls;
   std::vector<MeshSpec> meshes;
   std::vector<ActorSpec> actors;
+  std::vector<SmokeSpec> smoke;
   /// A generated world's advice to the mission that flies it: the highest
   /// the vehicle should plan (m), under a roof that a LiDAR below it sees only
   /// overhead. Without it the planner, to which unseen space is free, plans
