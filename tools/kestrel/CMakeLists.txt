@@ -48,6 +48,15 @@ if(KESTREL_BUILD_TESTS)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_config_doc.cmake)
 endif()
 
+# Every mission, variant and fault config in configs/ validates.
+if(KESTREL_BUILD_TESTS)
+  add_test(NAME framework_shipped_configs_validate
+    COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_configs_validate.cmake)
+  set_tests_properties(framework_shipped_configs_validate PROPERTIES
+    ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+endif()
+
 # `kestrel COMMAND --help` prints that command's usage and succeeds.
 if(KESTREL_BUILD_TESTS)
   add_test(NAME framework_cli_command_help COMMAND kestrel compare --help)
