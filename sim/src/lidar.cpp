@@ -1,5 +1,7 @@
 #include "kestrel/sim/lidar.hpp"
 
+#include "geometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -246,6 +248,41 @@ void LidarModel::airframe_column(int c, float tc, NoiseStream& artefacts, Scan& 
   }
 }
 
+void LidarModel::glass_column(const std::vector<GlassSpec>& glass, const Vec3& origin, const Vec3f* dirs, int n,
+                              NoiseStream& artefacts, float* ranges, float* cosi) const {
+  for (const GlassSpec& g : glass) {
+    const detail::OrientedBox pane(g.pane);
+    const Vec3 o = pane.local(origin);
+    // The pane's thinnest axis is its normal.
+    int normal_axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (pane.half[a] < pane.half[normal_axis]) normal_axis = a;
+    for (int k = 0; k < n; ++k) {
+      const Vec3 dw = dirs[k].cast<double>();
+      const Vec3 d(pane.c * dw.x() + pane.s * dw.y(), -pane.s * dw.x() + pane.c * dw.y(), dw.z());
+      double t0 = 0.0, t1 = std::isfinite(ranges[k]) ? double(ranges[k]) : config_.max_range;
+      bool hit = true;
+      for (int a = 0; a < 3 && hit; ++a) {
+        if (std::abs(d[a]) < 1e-12) {
+          hit = std::abs(o[a]) <= pane.half[a];
+          continue;
+        }
+        double lo = (-pane.half[a] - o[a]) / d[a], hi = (pane.half[a] - o[a]) / d[a];
+        if (lo > hi) std::swap(lo, hi);
+        t0 = std::max(t0, lo);
+        t1 = std::min(t1, hi);
+        hit = t0 <= t1;
+      }
+      if (!hit || t0 <= 0.0) continue;
+      // Most beams pass; a share returns from the glass itself.
+      if (artefacts.uniform() < float(g.reflectance)) {
+        ranges[k] = float(t0);
+        cosi[k] = float(std::abs(d[normal_axis]));
+      }
+    }
+  }
+}
+
 void LidarModel::smoke_column(const std::vector<SmokeSpec>& smoke, const Vec3f& origin, const Vec3f* dirs, int n,
                               NoiseStream& artefacts, float* ranges, float* cosi, float* transmission) const {
   const float max_r = float(config_.max_range);
@@ -315,6 +352,7 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
   const std::vector<SmokeSpec>& smoke = world.spec().smoke;
   if (!smoke.empty()) smoke_column(smoke, T.translation().cast<float>(), world_dirs, n, artefacts, ranges, cosi,
                                    transmission);
+  if (!world.spec().glass.empty()) glass_column(world.spec().glass, T.translation(), world_dirs, n, artefacts, ranges, cosi);
   const bool extra = artefacts_on();
   const float beam_divergence = float(config_.beam_divergence);
   // sqrt(reflectivity) folded in: the limit scales with sqrt(reflectivity * cos).

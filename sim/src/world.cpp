@@ -412,6 +412,8 @@ double World::distance(const Vec3& p, double t, DistanceTo what) const {
     best = std::min(best, b.distance(p));
   }
   for (const CylinderSpec& c : spec_.cylinders) best = std::min(best, detail::cylinder_distance(p, c.base, c.radius, c.height));
+  // Glass is solid to the vehicle though the LiDAR sees through it.
+  for (const GlassSpec& g : spec_.glass) best = std::min(best, detail::OrientedBox(g.pane).distance(p));
   for (const ActorSpec& a : spec_.actors)
     best = std::min(best, detail::cylinder_distance(p, a.position_at(t), a.radius, a.height));
   if (impl_->mesh_scene) {

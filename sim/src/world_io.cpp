@@ -114,6 +114,18 @@ class Reader {
     return m;
   }
 
+  GlassSpec glass(const YAML::Node& n) const {
+    only_keys(n, "glass", {"center", "size", "yaw", "reflectance"});
+    GlassSpec g;
+    g.pane.center = vec<3>(n, "center", "glass");
+    g.pane.size = vec<3>(n, "size", "glass");
+    if (!(g.pane.size.array() > 0).all()) fail(n["size"], "glass.size must be positive on every axis");
+    g.pane.yaw = number(n, "yaw", "glass", 0.0);
+    g.reflectance = number(n, "reflectance", "glass", g.reflectance);
+    if (!(g.reflectance >= 0 && g.reflectance <= 1)) fail(n, "glass.reflectance must be in [0, 1]");
+    return g;
+  }
+
   CylinderSpec cylinder(const YAML::Node& n) const {
     only_keys(n, "cylinder", {"base", "radius", "height"});
     CylinderSpec c;
@@ -218,7 +230,7 @@ class Reader {
     if (const YAML::Node objs = root["objects"]) {
       if (!objs.IsSequence()) fail(objs, "objects must be a list");
       for (const YAML::Node& o : objs) {
-        if (!o.IsMap() || o.size() != 1) fail(o, "each object is a map with one key: box, cylinder, wall, mesh or smoke");
+        if (!o.IsMap() || o.size() != 1) fail(o, "each object is a map with one key: box, cylinder, wall, mesh, smoke or glass");
         const std::string kind = o.begin()->first.as<std::string>();
         const YAML::Node body = o.begin()->second;
         if (kind == "box") w.boxes.push_back(box(body));
@@ -226,7 +238,8 @@ class Reader {
         else if (kind == "wall") w.walls.push_back(wall(body));
         else if (kind == "mesh") w.meshes.push_back(mesh(body));
         else if (kind == "smoke") w.smoke.push_back(smoke(body));
-        else fail(o, "unknown object '" + kind + "' (expected box, cylinder, wall, mesh or smoke)");
+        else if (kind == "glass") w.glass.push_back(glass(body));
+        else fail(o, "unknown object '" + kind + "' (expected box, cylinder, wall, mesh, smoke or glass)");
       }
     }
     if (const YAML::Node acts = root["actors"]) {
@@ -323,6 +336,15 @@ std::string to_yaml(const WorldSpec& s) {
       e << YAML::EndSeq;
     }
     e << YAML::EndMap << YAML::EndMap;
+  }
+  for (const GlassSpec& g : s.glass) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "glass" << YAML::Value << YAML::BeginMap << YAML::Key << "center"
+      << YAML::Value;
+    v3(g.pane.center);
+    e << YAML::Key << "size" << YAML::Value;
+    v3(g.pane.size);
+    e << YAML::Key << "yaw" << YAML::Value << g.pane.yaw << YAML::Key << "reflectance" << YAML::Value << g.reflectance
+      << YAML::EndMap << YAML::EndMap;
   }
   for (const SmokeSpec& m : s.smoke) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "smoke" << YAML::Value << YAML::BeginMap << YAML::Key << "min"

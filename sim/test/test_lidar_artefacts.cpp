@@ -312,3 +312,31 @@ TEST(LidarArtefacts, SmokeIsReadFromTheWorldFileWithItsErrorsLocated) {
     EXPECT_NE(std::string(e.what()).find("smoke.min must be below smoke.max"), std::string::npos) << e.what();
   }
 }
+
+TEST(LidarArtefacts, GlassReturnsItsShareOfTheBeamsAndPassesTheRest) {
+  // A pane across the room at x = 5: the LiDAR sees the wall behind it through it, the vehicle may not fly there.
+  WorldSpec s = closed_room()->spec();
+  GlassSpec g;
+  g.pane = {Vec3(5, 0, 3), Vec3(0.01, 20, 10), 0.0};
+  g.reflectance = 0.2;
+  s.glass.push_back(g);
+  const World glassy(s);
+  Rng rng(12);
+  long through = 0, from_glass = 0;
+  for (const LidarPoint& p : LidarModel(ideal()).sweep(glassy, origin, 0.0, rng).points) {
+    if (p.x <= 0.f) continue;
+    const double x = p.x;
+    if (std::abs(x - 5.0) < 0.01) ++from_glass;
+    else if (x > 5.01) ++through;  // beyond the pane: it spans the room, so these beams crossed it
+  }
+  const double share = double(from_glass) / double(from_glass + through);
+  std::printf("glass with reflectance 0.2: %ld returns from the pane, %ld through it (share %.3f)\n", from_glass,
+              through, share);
+  EXPECT_NEAR(share, 0.2, 0.01);
+  EXPECT_LT(glassy.distance(Vec3(5.2, 0, 1), 0.0), 0.21) << "solid to the vehicle";
+  EXPECT_GT(closed_room()->distance(Vec3(5.2, 0, 1), 0.0), 2.5);
+  const WorldSpec parsed = parse_world_spec(
+      "name: g\nobjects:\n  - glass: {center: [5, 0, 3], size: [0.01, 20, 10], reflectance: 0.2}\n", "g.yaml", ".");
+  ASSERT_EQ(parsed.glass.size(), 1u);
+  EXPECT_DOUBLE_EQ(parsed.glass[0].reflectance, 0.2);
+}

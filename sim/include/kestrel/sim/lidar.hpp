@@ -151,6 +151,9 @@ class LidarModel {
   /// transmission[k] is the two-way power share that reaches a target behind it.
   void smoke_column(const std::vector<SmokeSpec>& smoke, const Vec3f& origin, const Vec3f* dirs, int n,
                     NoiseStream& artefacts, float* ranges, float* cosi, float* transmission) const;
+  /// Glass panes along a column's beams: a share `reflectance` returns from the pane, the rest passes.
+  void glass_column(const std::vector<GlassSpec>& glass, const Vec3& origin, const Vec3f* dirs, int n,
+                    NoiseStream& artefacts, float* ranges, float* cosi) const;
   /// Airframe returns of column c (beams the airframe blocks), if they are on.
   void airframe_column(int c, float tc, NoiseStream& artefacts, Scan& scan) const;
   bool artefacts_on() const;

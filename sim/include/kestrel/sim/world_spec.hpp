@@ -64,6 +64,14 @@ struct SmokeSpec {
   double extinction = 0.05;
 };
 
+/// A glass pane (issue 23): solid to the vehicle, but a LiDAR beam passes
+/// through it, only a share `reflectance` of the beams returning from it.
+/// The map built from the LiDAR therefore misses most of it.
+struct GlassSpec {
+  BoxSpec pane;               ///< a thin box
+  double reflectance = 0.1;   ///< share of the beams that return from the glass
+};
+
 /// A timed waypoint of a moving actor: where its foot centre is at time t.
 struct ActorWaypoint {
   double t = 0.0;
@@ -102,6 +110,7 @@ struct WorldSpec {
   std::vector<MeshSpec> meshes;
   std::vector<ActorSpec> actors;
   std::vector<SmokeSpec> smoke;
+  std::vector<GlassSpec> glass;
   /// A generated world's advice to the mission that flies it: the highest
   /// the vehicle should plan (m), under a roof that a LiDAR below it sees only
   /// overhead. Without it the planner, to which unseen space is free, plans
