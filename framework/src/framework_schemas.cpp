@@ -41,7 +41,11 @@ const ParamSchema& supervisor_schema() {
       .add_double("estimator_timeout", 0.2, "s", 0.01, 10, "estimator state older than this trips its watchdog")
       .add_int("planner_failures", 3, "", 1, 100, "consecutive failed plans before holding position")
       .add_double("hold_timeout", 3.0, "s", 0, 600, "a cause that persists this long in hold escalates to land")
-      .add_double("land_timeout", 30.0, "s", 1, 600, "landing longer than this escalates to disarm")
+      .add_double("land_timeout", 30.0, "s", 1, 600,
+                  "a landing longer than this is logged; what follows is land_timeout_action")
+      .add_enum("land_timeout_action", "descend", {"descend", "terminate"},
+                "after land_timeout: descend on until the touchdown is detected (never disarm in the air), or "
+                "terminate (cut the motors wherever the vehicle is: only where a fall is safer than a flyaway)")
       .add_double("land_speed", 0.5, "m/s", 0.1, 2, "descent speed when landing")
       .add_vector("geofence_min", {-1e4, -1e4, -1}, "m", 3, std::nullopt, std::nullopt, "geofence lower corner (map)")
       .add_vector("geofence_max", {1e4, 1e4, 100}, "m", 3, std::nullopt, std::nullopt, "geofence upper corner (map)")

@@ -1,5 +1,6 @@
 #include "kestrel/supervisor.hpp"
 
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -49,6 +50,7 @@ Supervisor::Supervisor(const Params& p)
       hold_timeout_(p.get_double("hold_timeout")),
       land_timeout_(p.get_double("land_timeout")),
       degenerate_timeout_(p.get_double("degenerate_timeout")),
+      terminate_on_land_timeout_(p.get_string("land_timeout_action") == "terminate"),
       planner_failures_limit_(static_cast<int>(p.get_int("planner_failures"))),
       max_alt_(p.get_double("max_altitude")),
       min_plan_alt_(p.get_double("min_plan_altitude")),
@@ -181,8 +183,21 @@ SafetyMode Supervisor::update(double t, const Vec3& position, bool landed) {
         set_mode(t, SafetyMode::Land, cause + " (persisted " + std::to_string(hold_timeout_) + " s in hold)");
       break;
     case SafetyMode::Land:
-      if (landed) set_mode(t, SafetyMode::Disarm, "landed");
-      else if (t - mode_since_ > land_timeout_) set_mode(t, SafetyMode::Disarm, "landing took longer than land_timeout");
+      if (landed) {
+        set_mode(t, SafetyMode::Disarm, "landed");
+      } else if (t - mode_since_ > land_timeout_) {
+        // A landing that started high, or a slow one, is no reason to cut the motors in the air
+        // (from 30 m at 0.5 m/s a landing takes 60 s): it descends on until the touchdown is detected.
+        if (terminate_on_land_timeout_) {
+          set_mode(t, SafetyMode::Disarm, "landing took longer than land_timeout (land_timeout_action: terminate)");
+        } else if (!land_timeout_noted_) {
+          land_timeout_noted_ = true;
+          char z[64];
+          std::snprintf(z, sizeof z, "%.1f", position.z());
+          events_.push_back({t, mode_, mode_, std::string("landing took longer than land_timeout, ") + z +
+                                                   " m up: descending on until the touchdown"});
+        }
+      }
       break;
     case SafetyMode::Disarm:
       break;

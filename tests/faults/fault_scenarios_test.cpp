@@ -91,6 +91,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Scenario{"imu_nan", {"land", "disarm"}, "imu_stale", false},
                       Scenario{"planner_fail", {"hold", "nominal"}, "planner_failing", true},
                       Scenario{"planner_overrun", {"hold", "land", "disarm"}, "planner_failing", false},
+                      // From 25 m the landing outlasts land_timeout: logged (land -> land), never disarmed in the air.
+                      Scenario{"high_landing", {"hold", "land", "land", "disarm"}, "planner_failing", false},
                       Scenario{"plugin_throw", {"hold", "nominal"}, "mapping", true},
                       // goal_in_obstacle and wall_appears have tests of their own, below.
                       Scenario{"plugin_throw_control", {"hold", "nominal"}, "control", true}),

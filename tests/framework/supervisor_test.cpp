@@ -161,8 +161,33 @@ TEST(Supervisor, StreamThatNeverStartedTrips) {
   EXPECT_EQ(s.update(1.0, Vec3::Zero(), false), SafetyMode::Land);
 }
 
-TEST(Supervisor, LandingThatNeverEndsDisarms) {
+TEST(Supervisor, ALandingThatTakesLongerThanLandTimeoutNeverDisarmsInTheAir) {
+  // From 25 m at 0.5 m/s a landing takes 50 s, past the 30 s land_timeout: it is logged once
+  // and goes on; the motors stop only at the touchdown.
   Supervisor s = make();
+  healthy(s, 0);
+  s.request_land(0, "operator");
+  double t = 0;
+  for (; t < 49; t += 0.1) {
+    healthy(s, t);
+    s.update(t, Vec3(0, 0, 25.0 - 0.5 * t), false);
+  }
+  EXPECT_EQ(s.mode(), SafetyMode::Land);
+  int noted = 0;
+  for (const auto& e : s.events()) noted += e.cause.find("land_timeout") != std::string::npos;
+  EXPECT_EQ(noted, 1);
+  EXPECT_NE(s.events().back().cause.find("descending on"), std::string::npos) << s.events().back().cause;
+  healthy(s, t);
+  s.update(t, Vec3(0, 0, 0.3), true);
+  EXPECT_EQ(s.mode(), SafetyMode::Disarm);
+  EXPECT_EQ(s.events().back().cause, "landed");
+}
+
+TEST(Supervisor, TheTerminatePolicyDisarmsAfterLandTimeout) {
+  Params p = Params::defaults(supervisor_schema());
+  p.set("land_timeout_action", std::string("terminate"));
+  Supervisor s(p);
+  s.arm(0.0);
   healthy(s, 0);
   s.request_land(0, "operator");
   for (double t = 0; t < 31; t += 0.1) {
@@ -170,7 +195,7 @@ TEST(Supervisor, LandingThatNeverEndsDisarms) {
     s.update(t, Vec3(0, 0, 3), false);
   }
   EXPECT_EQ(s.mode(), SafetyMode::Disarm);
-  EXPECT_NE(s.events().back().cause.find("land_timeout"), std::string::npos);
+  EXPECT_NE(s.events().back().cause.find("terminate"), std::string::npos);
 }
 
 TEST(Supervisor, NewEventsAreHandedOutOnce) {

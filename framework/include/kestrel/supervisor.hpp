@@ -79,6 +79,8 @@ class Supervisor {
   bool armed_ = false;
   double armed_at_ = 0;
   double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
+  bool terminate_on_land_timeout_ = false;  ///< land_timeout_action: terminate
+  bool land_timeout_noted_ = false;         ///< the overlong landing has been logged
   int planner_failures_limit_;
   Box geofence_;
   double max_alt_, min_plan_alt_, fence_margin_;
