@@ -44,7 +44,8 @@ const ParamSchema& supervisor_schema() {
       .add_double("land_timeout", 30.0, "s", 1, 600,
                   "a landing longer than this is logged; what follows is land_timeout_action")
       .add_enum("land_timeout_action", "descend", {"descend", "terminate"},
-                "after land_timeout: descend on until the touchdown is detected (never disarm in the air), or "
+                "after land_timeout: descend on until the touchdown is detected or the open-loop descent at "
+                "land_speed has covered the height the landing started from (never disarm in the air), or "
                 "terminate (cut the motors wherever the vehicle is: only where a fall is safer than a flyaway)")
       .add_double("land_speed", 0.5, "m/s", 0.1, 2, "descent speed when landing")
       .add_vector("geofence_min", {-1e4, -1e4, -1}, "m", 3, std::nullopt, std::nullopt, "geofence lower corner (map)")

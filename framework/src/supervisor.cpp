@@ -1,5 +1,6 @@
 #include "kestrel/supervisor.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -51,6 +52,7 @@ Supervisor::Supervisor(const Params& p)
       land_timeout_(p.get_double("land_timeout")),
       degenerate_timeout_(p.get_double("degenerate_timeout")),
       terminate_on_land_timeout_(p.get_string("land_timeout_action") == "terminate"),
+      land_speed_(p.get_double("land_speed")),
       planner_failures_limit_(static_cast<int>(p.get_int("planner_failures"))),
       max_alt_(p.get_double("max_altitude")),
       min_plan_alt_(p.get_double("min_plan_altitude")),
@@ -113,6 +115,10 @@ void Supervisor::request_land(double t, const std::string& cause) {
 
 void Supervisor::set_mode(double t, SafetyMode m, const std::string& cause) {
   if (m == mode_) return;
+  if (mode_ == SafetyMode::Land) {  // a later landing measures its own start
+    land_start_height_ = std::numeric_limits<double>::quiet_NaN();
+    land_timeout_noted_ = false;
+  }
   events_.push_back({t, mode_, m, cause});
   mode_ = m;
   mode_since_ = t;
@@ -183,19 +189,27 @@ SafetyMode Supervisor::update(double t, const Vec3& position, bool landed) {
         set_mode(t, SafetyMode::Land, cause + " (persisted " + std::to_string(hold_timeout_) + " s in hold)");
       break;
     case SafetyMode::Land:
+      if (std::isnan(land_start_height_)) land_start_height_ = position.z() - (std::isnan(start_alt_) ? 0.0 : start_alt_);
       if (landed) {
         set_mode(t, SafetyMode::Disarm, "landed");
       } else if (t - mode_since_ > land_timeout_) {
-        // A landing that started high, or a slow one, is no reason to cut the motors in the air
-        // (from 30 m at 0.5 m/s a landing takes 60 s): it descends on until the touchdown is detected.
+        // A landing that started high is no reason to cut the motors in the air (from 30 m at
+        // 0.5 m/s it takes 60 s). The descent is commanded open loop at land_speed, so once it has
+        // covered the height it started from (and a metre) the vehicle is down whatever the
+        // estimate says (a stale one stays up); until then it descends on.
+        const double covered = land_speed_ * (t - mode_since_);
+        char h[96];
+        std::snprintf(h, sizeof h, "%.1f m up at the start, %.1f m now", land_start_height_, position.z());
         if (terminate_on_land_timeout_) {
           set_mode(t, SafetyMode::Disarm, "landing took longer than land_timeout (land_timeout_action: terminate)");
+        } else if (covered >= land_start_height_ + 1.0) {
+          set_mode(t, SafetyMode::Disarm,
+                   std::string("landing took longer than land_timeout and its descent at land_speed has covered the "
+                               "height it started from (") + h + ")");
         } else if (!land_timeout_noted_) {
           land_timeout_noted_ = true;
-          char z[64];
-          std::snprintf(z, sizeof z, "%.1f", position.z());
-          events_.push_back({t, mode_, mode_, std::string("landing took longer than land_timeout, ") + z +
-                                                   " m up: descending on until the touchdown"});
+          events_.push_back({t, mode_, mode_, std::string("landing took longer than land_timeout (") + h +
+                                                   "): descending on until the touchdown"});
         }
       }
       break;

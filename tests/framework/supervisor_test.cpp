@@ -166,11 +166,12 @@ TEST(Supervisor, ALandingThatTakesLongerThanLandTimeoutNeverDisarmsInTheAir) {
   // and goes on; the motors stop only at the touchdown.
   Supervisor s = make();
   healthy(s, 0);
+  s.update(0, Vec3(0, 0, 0.3), false);  // the take-off point
   s.request_land(0, "operator");
-  double t = 0;
+  double t = 0.1;
   for (; t < 49; t += 0.1) {
     healthy(s, t);
-    s.update(t, Vec3(0, 0, 25.0 - 0.5 * t), false);
+    s.update(t, Vec3(0, 0, 25.3 - 0.5 * t), false);
   }
   EXPECT_EQ(s.mode(), SafetyMode::Land);
   int noted = 0;
@@ -181,6 +182,22 @@ TEST(Supervisor, ALandingThatTakesLongerThanLandTimeoutNeverDisarmsInTheAir) {
   s.update(t, Vec3(0, 0, 0.3), true);
   EXPECT_EQ(s.mode(), SafetyMode::Disarm);
   EXPECT_EQ(s.events().back().cause, "landed");
+}
+
+TEST(Supervisor, AStaleEstimateStillDisarmsOnceTheDescentHasCoveredTheStartHeight) {
+  // The estimate freezes 1.5 m up (odometry silent): the open-loop descent at land_speed has
+  // long reached the ground when land_timeout passes, so the motors stop then.
+  Supervisor s = make();
+  healthy(s, 0);
+  s.update(0, Vec3(0, 0, 0.3), false);
+  s.request_land(0, "operator");
+  for (double t = 0.1; t < 31; t += 0.1) {
+    healthy(s, t);
+    s.update(t, Vec3(0, 0, 1.8), false);
+  }
+  EXPECT_EQ(s.mode(), SafetyMode::Disarm);
+  EXPECT_NE(s.events().back().cause.find("covered the height it started from"), std::string::npos)
+      << s.events().back().cause;
 }
 
 TEST(Supervisor, TheTerminatePolicyDisarmsAfterLandTimeout) {

@@ -81,6 +81,8 @@ class Supervisor {
   double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
   bool terminate_on_land_timeout_ = false;  ///< land_timeout_action: terminate
   bool land_timeout_noted_ = false;         ///< the overlong landing has been logged
+  double land_speed_ = 0.5;                 ///< m/s, the landing's open-loop descent rate
+  double land_start_height_ = std::numeric_limits<double>::quiet_NaN();  ///< above the take-off point
   int planner_failures_limit_;
   Box geofence_;
   double max_alt_, min_plan_alt_, fence_margin_;
