@@ -10,13 +10,6 @@
 #include <vector>
 
 namespace kestrel::sim {
-namespace {
-
-/// A standard normal from the artefacts' stream, for a sensor without base range noise.
-float noise_normal_fallback(NoiseStream& artefacts) { return artefacts.normal(); }
-
-}  // namespace
-
 void LidarConfig::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("LiDAR config: " + what); };
   if (rings < 1 || rings > 4096) fail("rings must be in [1, 4096], got " + std::to_string(rings));
@@ -252,6 +245,7 @@ void LidarModel::glass_column(const std::vector<GlassSpec>& glass, const Vec3& o
                               NoiseStream& artefacts, float* ranges, float* cosi) const {
   for (const GlassSpec& g : glass) {
     const detail::OrientedBox pane(g.pane);
+    const Box local_box{-pane.half, pane.half};  // the pane in its own frame
     const Vec3 o = pane.local(origin);
     // The pane's thinnest axis is its normal.
     int normal_axis = 0;
@@ -260,20 +254,8 @@ void LidarModel::glass_column(const std::vector<GlassSpec>& glass, const Vec3& o
     for (int k = 0; k < n; ++k) {
       const Vec3 dw = dirs[k].cast<double>();
       const Vec3 d(pane.c * dw.x() + pane.s * dw.y(), -pane.s * dw.x() + pane.c * dw.y(), dw.z());
-      double t0 = 0.0, t1 = std::isfinite(ranges[k]) ? double(ranges[k]) : config_.max_range;
-      bool hit = true;
-      for (int a = 0; a < 3 && hit; ++a) {
-        if (std::abs(d[a]) < 1e-12) {
-          hit = std::abs(o[a]) <= pane.half[a];
-          continue;
-        }
-        double lo = (-pane.half[a] - o[a]) / d[a], hi = (pane.half[a] - o[a]) / d[a];
-        if (lo > hi) std::swap(lo, hi);
-        t0 = std::max(t0, lo);
-        t1 = std::min(t1, hi);
-        hit = t0 <= t1;
-      }
-      if (!hit || t0 <= 0.0) continue;
+      const double t0 = ray_box(o, d, local_box, std::isfinite(ranges[k]) ? double(ranges[k]) : config_.max_range);
+      if (t0 <= 0.0) continue;  // missed, or the sensor is inside the pane
       // Most beams pass; a share returns from the glass itself.
       if (artefacts.uniform() < float(g.reflectance)) {
         ranges[k] = float(t0);
@@ -402,7 +384,7 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
       // one Gaussian of the summed variance, on the classic stream's draw (no extra draw).
       const float grow = float(config_.range_noise_per_m) * geometric;
       const float foot = 0.5f * geometric * beam_divergence * std::sqrt(1.f - c_inc * c_inc) / c_inc;
-      const float unit = sigma > 0 ? e / sigma : noise_normal_fallback(artefacts);
+      const float unit = sigma > 0 ? e / sigma : artefacts.normal();  // no base noise: a draw of its own
       range = geometric + unit * std::sqrt(sigma * sigma + grow * grow + foot * foot);
       if (config_.detection_range > 0) {
         // Detection fades out around a range that shrinks with the returned energy.
