@@ -8,6 +8,12 @@ add_library(kestrel_sim STATIC
   src/world_io.cpp
   src/mesh_io.cpp
   src/world_generator.cpp
+  src/worlds/mesh_builder.cpp
+  src/worlds/terrain.cpp
+  src/worlds/rubble.cpp
+  src/worlds/forest_yard.cpp
+  src/worlds/tunnel.cpp
+  src/worlds/smoke_hall.cpp
   src/lidar.cpp
   src/attitude_filter.cpp
   src/imu.cpp

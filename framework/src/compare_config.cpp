@@ -28,7 +28,7 @@ const ParamSchema& compare_problem_schema() {
   static const ParamSchema s = ParamSchema()
       .add_string("name", "", "problem name").required()
       .add_string("world", "", "a world file (relative to this config); its static geometry becomes the map")
-      .add_enum("generator", "none", {"none", "city", "cluttered_hall", "pillar_forest", "rooms"},
+      .add_enum("generator", "none", {"none", "city", "cluttered_hall", "pillar_forest", "rooms", "rubble", "forest_yard", "tunnel", "smoke_hall"},
                 "or a generated map: city is the ICRA 2021 protocol's outdoor map with buildings")
       .add_vector("size", {128, 128, 10}, "m", 3, 1, 1000, "generated map size")
       .add_double("density", 0.3, "", 0, 1, "generated clutter / building density")

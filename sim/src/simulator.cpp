@@ -55,6 +55,7 @@ Simulator::Simulator(WorldPtr world, const SimConfig& config)
       mav_(config.mav),
       wind_(config.wind) {
   if (!world_) throw std::invalid_argument("Simulator: no world");
+  for (const MeshSpec& m : world_->spec().meshes) has_terrain_ = has_terrain_ || m.ground;
   mav_.reset(world_->start());
   cmd_.armed = true;
   cmd_.climb_rate = 0.0;
@@ -118,6 +119,12 @@ void Simulator::record_truth(const TruthState& s) {
 void Simulator::check_collision(const TruthState& s) {
   const Vec3& p = s.pose.position;
   clearance_ = world_->distance(p, s.t, DistanceTo::NotGround) - config_.body_radius;
+  if (has_terrain_) {
+    // The vehicle rests on terrain on its gear, which keeps base_link
+    // gear_height above it; closer than half that, the body itself touches.
+    const double to_terrain = world_->distance(p, s.t, DistanceTo::Terrain) - 0.5 * config_.mav.gear_height;
+    clearance_ = std::min(clearance_, to_terrain);
+  }
   min_clearance_ = std::min(min_clearance_, clearance_);
   if (clearance_ < 0.0) {
     if (!in_collision_) {
@@ -142,7 +149,8 @@ void Simulator::physics_step() {
     s = kinematic_truth(step_count_ * dt);
   } else {
     const Vec3 wind = wind_.step(dt, wind_rng_);
-    mav_.step(cmd_, dt, wind, world_->ground_z());
+    const Vec3& at = mav_.state().position;
+    mav_.step(cmd_, dt, wind, has_terrain_ ? world_->ground_height(at.x(), at.y()) : world_->ground_z());
     s = dynamic_truth();
   }
   record_truth(s);

@@ -95,11 +95,14 @@ struct MeshQuery {
   const std::vector<MeshSpec>* meshes;
   const std::vector<unsigned>* geom_to_mesh;
   double best;
+  DistanceTo what;
 };
 
 bool mesh_point_query(RTCPointQueryFunctionArguments* args) {
   auto* q = static_cast<MeshQuery*>(args->userPtr);
   const MeshSpec& m = (*q->meshes)[(*q->geom_to_mesh)[args->geomID]];
+  // Terrain is ground: not an obstacle to NotGround, the only thing to Terrain.
+  if ((q->what == DistanceTo::NotGround && m.ground) || (q->what == DistanceTo::Terrain && !m.ground)) return false;
   const Eigen::Vector3i& tri = m.triangles[args->primID];
   const Vec3 p(args->query->x, args->query->y, args->query->z);
   const Vec3 c = detail::closest_point_on_triangle(p, m.vertices[tri[0]], m.vertices[tri[1]], m.vertices[tri[2]]);
@@ -117,7 +120,9 @@ bool mesh_point_query(RTCPointQueryFunctionArguments* args) {
 struct World::Impl {
   RTCScene scene = nullptr;       ///< everything static
   RTCScene mesh_scene = nullptr;  ///< meshes only, for closest-point queries
+  RTCScene terrain_scene = nullptr;  ///< ground meshes only, for the height under the vehicle
   unsigned cylinder_geom = RTC_INVALID_GEOMETRY_ID;
+  unsigned terrain_geom = RTC_INVALID_GEOMETRY_ID;  ///< the ground meshes in `scene`
   size_t triangles = 0;
   CylinderSet cylinders;
   std::vector<detail::OrientedBox> boxes;  ///< boxes and wall pieces
@@ -125,6 +130,7 @@ struct World::Impl {
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (mesh_scene) rtcReleaseScene(mesh_scene);
+    if (terrain_scene) rtcReleaseScene(terrain_scene);
   }
 };
 
@@ -141,6 +147,26 @@ RTCGeometry make_triangles(const std::vector<float>& v, const std::vector<unsign
   std::copy(idx.begin(), idx.end(), ib);
   rtcCommitGeometry(g);
   return g;
+}
+
+/// One ray for rtcIntersect1, nothing hit yet.
+RTCRayHit single_ray(const Vec3& origin, const Vec3& dir, double tnear, double tfar) {
+  RTCRayHit rh;
+  rh.ray.org_x = float(origin.x());
+  rh.ray.org_y = float(origin.y());
+  rh.ray.org_z = float(origin.z());
+  rh.ray.dir_x = float(dir.x());
+  rh.ray.dir_y = float(dir.y());
+  rh.ray.dir_z = float(dir.z());
+  rh.ray.tnear = float(tnear);
+  rh.ray.tfar = float(tfar);
+  rh.ray.time = 0.f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
 }
 
 void mesh_arrays(const MeshSpec& m, std::vector<float>* v, std::vector<unsigned>* idx) {
@@ -175,8 +201,13 @@ World::World(WorldSpec spec) : spec_(std::move(spec)), impl_(std::make_unique<Im
     append_box_triangles(b, &v, &idx);
     m.boxes.emplace_back(b);
   }
-  for (const MeshSpec& mesh : spec_.meshes) mesh_arrays(mesh, &v, &idx);
-  m.triangles = idx.size() / 3;
+  std::vector<float> tv;  // terrain: its own geometry, so that a hit on it is a ground hit
+  std::vector<unsigned> tidx;
+  for (const MeshSpec& mesh : spec_.meshes) {
+    if (mesh.ground) mesh_arrays(mesh, &tv, &tidx);
+    else mesh_arrays(mesh, &v, &idx);
+  }
+  m.triangles = (idx.size() + tidx.size()) / 3;
 
   RTCDevice dev = shared_device();
   m.scene = rtcNewScene(dev);
@@ -187,6 +218,16 @@ World::World(WorldSpec spec) : spec_(std::move(spec)), impl_(std::make_unique<Im
     RTCGeometry g = make_triangles(v, idx);
     rtcAttachGeometry(m.scene, g);
     rtcReleaseGeometry(g);
+  }
+  if (!tidx.empty()) {
+    RTCGeometry g = make_triangles(tv, tidx);
+    m.terrain_geom = rtcAttachGeometry(m.scene, g);
+    rtcReleaseGeometry(g);
+    m.terrain_scene = rtcNewScene(dev);
+    RTCGeometry gt = make_triangles(tv, tidx);
+    rtcAttachGeometry(m.terrain_scene, gt);
+    rtcReleaseGeometry(gt);
+    rtcCommitScene(m.terrain_scene);
   }
   m.cylinders.cyl = spec_.cylinders;
   if (!m.cylinders.cyl.empty()) {
@@ -252,28 +293,14 @@ std::optional<RayHit> World::raycast(const Vec3& origin, const Vec3& dir, double
   }
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  rh.ray.org_x = float(origin.x());
-  rh.ray.org_y = float(origin.y());
-  rh.ray.org_z = float(origin.z());
-  rh.ray.dir_x = float(dir.x());
-  rh.ray.dir_y = float(dir.y());
-  rh.ray.dir_z = float(dir.z());
-  rh.ray.tnear = float(min_range);
-  rh.ray.tfar = float(tmax);
-  rh.ray.time = 0.f;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = single_ray(origin, dir, min_range, tmax);
   rtcIntersect1(impl_->scene, &ctx, &rh);
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     tmax = rh.ray.tfar;
     Vec3 n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
     n.normalize();
     if (n.dot(dir) > 0) n = -n;
-    best = RayHit{tmax, n, HitKind::Static};
+    best = RayHit{tmax, n, rh.hit.geomID == impl_->terrain_geom ? HitKind::Ground : HitKind::Static};
   }
   for (const ActorSpec& a : spec_.actors) {
     double s;
@@ -406,6 +433,7 @@ double World::distance(const Vec3& p, double t, DistanceTo what) const {
   if (!p.allFinite()) throw std::invalid_argument("World::distance: point is not finite");
   double best = kInf;
   if (spec_.has_ground && what == DistanceTo::Everything) best = std::max(p.z() - spec_.ground_z, 0.0);
+  if (what == DistanceTo::Terrain) return impl_->terrain_scene ? mesh_distance(p, what, best) : kInf;
   for (const detail::OrientedBox& b : impl_->boxes) {
     // Cheap reject by the bounding sphere before the exact test.
     if ((p - b.center).norm() - b.bound_radius >= best) continue;
@@ -416,20 +444,33 @@ double World::distance(const Vec3& p, double t, DistanceTo what) const {
   for (const GlassSpec& g : spec_.glass) best = std::min(best, detail::OrientedBox(g.pane).distance(p));
   for (const ActorSpec& a : spec_.actors)
     best = std::min(best, detail::cylinder_distance(p, a.position_at(t), a.radius, a.height));
-  if (impl_->mesh_scene) {
-    MeshQuery q{&spec_.meshes, &impl_->geom_to_mesh, std::isfinite(best) ? best : 1e6};
-    RTCPointQuery pq;
-    pq.x = float(p.x());
-    pq.y = float(p.y());
-    pq.z = float(p.z());
-    pq.time = 0.f;
-    pq.radius = float(q.best);
-    RTCPointQueryContext pctx;
-    rtcInitPointQueryContext(&pctx);
-    rtcPointQuery(impl_->mesh_scene, &pq, &pctx, mesh_point_query, &q);
-    best = std::min(best, q.best);
-  }
+  if (impl_->mesh_scene) best = std::min(best, mesh_distance(p, what, best));
   return best;
+}
+
+double World::mesh_distance(const Vec3& p, DistanceTo what, double within) const {
+  MeshQuery q{&spec_.meshes, &impl_->geom_to_mesh, std::isfinite(within) ? within : 1e6, what};
+  RTCPointQuery pq;
+  pq.x = float(p.x());
+  pq.y = float(p.y());
+  pq.z = float(p.z());
+  pq.time = 0.f;
+  pq.radius = float(q.best);
+  RTCPointQueryContext pctx;
+  rtcInitPointQueryContext(&pctx);
+  rtcPointQuery(impl_->mesh_scene, &pq, &pctx, mesh_point_query, &q);
+  return q.best >= 1e6 ? kInf : q.best;
+}
+
+double World::ground_height(double x, double y) const {
+  if (!impl_->terrain_scene) return spec_.ground_z;
+  // Straight down onto the terrain from above the world.
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh = single_ray(Vec3(x, y, spec_.bounds.max.z() + 1.0), -Vec3::UnitZ(), 0.0, kInf);
+  rtcIntersect1(impl_->terrain_scene, &ctx, &rh);
+  const double terrain = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -kInf : spec_.bounds.max.z() + 1.0 - rh.ray.tfar;
+  return spec_.has_ground ? std::max(terrain, spec_.ground_z) : (std::isfinite(terrain) ? terrain : spec_.ground_z);
 }
 
 }  // namespace kestrel::sim

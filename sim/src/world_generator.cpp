@@ -3,41 +3,15 @@
 // draws come in a fixed order so a seed always gives the same world.
 #include "kestrel/sim/world_generator.hpp"
 
+#include "worlds/generators.hpp"
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
 
-namespace kestrel::sim {
+namespace kestrel::sim::gen {
 namespace {
-
-using Rng = std::mt19937_64;
-
-// How far under a roof a mission keeps: the vehicle's half height plus the
-// planner's clearance, so that a roof first seen on the way up is no surprise.
-constexpr double kRoofClearance = 1.0;
-// The paper's planner keeps d_min = 1 m from every obstacle (plus a voxel).
-constexpr double kPlannerClearance = 1.25;
-
-double uni(Rng& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-
-Pose ground_pose(double x, double y, double z, double yaw) {
-  Pose p;
-  p.position = Vec3(x, y, z);
-  p.orientation = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
-  return p;
-}
-
-/// Horizontal keep-out discs (start, goal, openings).
-struct KeepOut {
-  std::vector<Eigen::Vector3d> discs;  // x, y, radius
-  bool clear(double x, double y, double r) const {
-    for (const auto& d : discs)
-      if (std::hypot(x - d.x(), y - d.y()) < r + d.z()) return false;
-    return true;
-  }
-  void add(double x, double y, double r) { discs.emplace_back(x, y, r); }
-};
 
 void add_closed_walls(WorldSpec* w, double x0, double y0, double x1, double y1, double h, double t) {
   w->walls.push_back({{x0, y0}, {x1, y0}, 0.0, h, t, {}});
@@ -75,6 +49,8 @@ void add_yard(Rng& rng, WorldSpec* w, const GeneratorParams& p, double x_min) {
     }
   }
 }
+
+}  // namespace
 
 WorldSpec cluttered_hall(Rng& rng, const GeneratorParams& p) {
   WorldSpec w;
@@ -191,20 +167,60 @@ WorldSpec rooms(Rng& rng, const GeneratorParams& p) {
   return w;
 }
 
-}  // namespace
+}  // namespace kestrel::sim::gen
+
+namespace kestrel::sim {
+
+const std::vector<std::string>& world_kind_names() {
+  // In WorldKind's order.
+  static const std::vector<std::string> names = {"cluttered_hall", "pillar_forest", "rooms", "rubble",
+                                                 "forest_yard",    "tunnel",        "smoke_hall"};
+  return names;
+}
+
+WorldKind world_kind(const std::string& name) {
+  const auto& names = world_kind_names();
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return WorldKind(i);
+  std::string all;
+  for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown world kind '" + name + "' (one of " + all + ")");
+}
+
+const std::string& name_of(WorldKind kind) { return world_kind_names().at(size_t(kind)); }
 
 WorldSpec generate_world(WorldKind kind, uint64_t seed, const GeneratorParams& p) {
   if (!(p.length > 0 && p.width > 0 && p.height > 0)) throw std::invalid_argument("generate_world: sizes must be > 0");
   if (!(p.density >= 0 && p.density <= 1)) throw std::invalid_argument("generate_world: density must be in [0, 1]");
   if (!(p.door_width > 0 && p.gate_width > 0 && p.keep_free >= 0))
     throw std::invalid_argument("generate_world: door_width, gate_width must be > 0 and keep_free >= 0");
-  Rng rng(seed);
+  gen::Rng rng(seed);
+  WorldSpec w;
   switch (kind) {
-    case WorldKind::ClutteredHall: return cluttered_hall(rng, p);
-    case WorldKind::PillarForest: return pillar_forest(rng, p);
-    case WorldKind::Rooms: return rooms(rng, p);
+    case WorldKind::ClutteredHall: w = gen::cluttered_hall(rng, p); break;
+    case WorldKind::PillarForest: w = gen::pillar_forest(rng, p); break;
+    case WorldKind::Rooms: w = gen::rooms(rng, p); break;
+    case WorldKind::Rubble: w = gen::rubble(rng, p); break;
+    case WorldKind::ForestYard: w = gen::forest_yard(rng, p); break;
+    case WorldKind::Tunnel: w = gen::tunnel(rng, p); break;
+    case WorldKind::SmokeHall: w = gen::smoke_hall(rng, p); break;
+    default: throw std::invalid_argument("generate_world: unknown world kind");
   }
-  throw std::invalid_argument("generate_world: unknown world kind");
+  // A reference makes the world again only where the other parameters are
+  // the defaults it assumes.
+  const GeneratorParams d;
+  if (p.door_width == d.door_width && p.gate_width == d.gate_width && p.keep_free == d.keep_free)
+    w.generated = GeneratorRef{name_of(kind), seed, Vec3(p.length, p.width, p.height), p.density};
+  return w;
+}
+
+WorldSpec generate_world(const GeneratorRef& ref) {
+  GeneratorParams p;
+  p.length = ref.size.x();
+  p.width = ref.size.y();
+  p.height = ref.size.z();
+  p.density = ref.density;
+  return generate_world(world_kind(ref.kind), ref.seed, p);
 }
 
 }  // namespace kestrel::sim

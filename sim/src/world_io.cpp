@@ -3,6 +3,8 @@
 // in a world never silently becomes an empty yard.
 #include "kestrel/sim/world_io.hpp"
 
+#include "kestrel/sim/world_generator.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -201,8 +203,33 @@ class Reader {
     return a;
   }
 
+  /// `generate: {kind, seed, size, density}`: a generated world by reference.
+  WorldSpec generated(const YAML::Node& root) const {
+    only_keys(root, "a generated world", {"name", "generate"});
+    const YAML::Node g = root["generate"];
+    only_keys(g, "generate", {"kind", "seed", "size", "density"});
+    GeneratorRef ref;
+    if (!g["kind"]) fail(g, "generate needs 'kind'");
+    ref.kind = g["kind"].as<std::string>();
+    const double seed = number(g, "seed", "generate", 0.0);
+    if (!(seed >= 0 && seed == std::floor(seed) && seed < 9.007e15)) fail(g["seed"], "generate.seed must be a whole number >= 0");
+    ref.seed = uint64_t(seed);
+    ref.size = vec<3>(g, "size", "generate", ref.size);
+    ref.density = number(g, "density", "generate", ref.density);
+    WorldSpec w;
+    try {
+      w = generate_world(ref);
+    } catch (const std::invalid_argument& e) {
+      fail(g, std::string("generate: ") + e.what());
+    }
+    if (root["name"]) w.name = root["name"].as<std::string>();
+    w.source = source_;
+    return w;
+  }
+
   WorldSpec world(const YAML::Node& root) const {
     if (!root.IsMap()) fail(root, "a world file must be a map");
+    if (root["generate"]) return generated(root);
     only_keys(root, "world", {"name", "ground", "bounds", "start", "poses", "objects", "actors"});
     WorldSpec w;
     w.source = source_;
@@ -278,6 +305,18 @@ WorldSpec load_world_spec(const std::string& path) {
 std::string to_yaml(const WorldSpec& s) {
   YAML::Emitter e;
   e.SetDoublePrecision(9);
+  if (!s.meshes.empty()) {
+    // Thousands of generated triangles are written as the generator's
+    // reference; a mesh from a file has no inline form.
+    if (!s.generated) throw std::invalid_argument("to_yaml: worlds with meshes cannot be written inline (only generated ones)");
+    const GeneratorRef& g = *s.generated;
+    e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name << YAML::Key << "generate" << YAML::Value
+      << YAML::Flow << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << g.kind << YAML::Key << "seed"
+      << YAML::Value << g.seed << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << g.size.x()
+      << g.size.y() << g.size.z() << YAML::EndSeq << YAML::Key << "density" << YAML::Value << g.density
+      << YAML::EndMap << YAML::EndMap;
+    return std::string(e.c_str()) + "\n";
+  }
   auto v3 = [&](const Vec3& v) { e << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq; };
   auto yaw_of = [](const Quat& q) {
     const Mat3 R = q.toRotationMatrix();
@@ -306,7 +345,6 @@ std::string to_yaml(const WorldSpec& s) {
     }
     e << YAML::EndMap;
   }
-  if (!s.meshes.empty()) throw std::invalid_argument("to_yaml: worlds with meshes cannot be written inline");
   e << YAML::Key << "objects" << YAML::Value << YAML::BeginSeq;
   for (const BoxSpec& b : s.boxes) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "box" << YAML::Value << YAML::BeginMap << YAML::Key << "center" << YAML::Value;

@@ -8,4 +8,5 @@ kestrel_add_gtest(sim_test
     test_lidar_artefacts.cpp
     test_dynamics.cpp
     test_simulator.cpp
+    test_mesh_worlds.cpp
   LIBS kestrel_sim)

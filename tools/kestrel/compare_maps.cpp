@@ -73,10 +73,7 @@ ProblemMap build_problem_map(const Params& p, uint64_t seed) {
     g.width = size.y();
     g.height = size.z();
     g.density = p.get_double("density");
-    const sim::WorldKind k = gen == "cluttered_hall" ? sim::WorldKind::ClutteredHall
-                             : gen == "pillar_forest" ? sim::WorldKind::PillarForest
-                                                      : sim::WorldKind::Rooms;
-    spec = sim::generate_world(k, seed, g);
+    spec = sim::generate_world(sim::world_kind(gen), seed, g);
   }
   spec.actors.clear();  // planning problems are static
   const sim::World world(spec);

@@ -127,6 +127,7 @@ class Simulator : public GroundTruthSource {
   std::deque<TruthState> history_;
   std::vector<CollisionEvent> collision_events_;
   bool in_collision_ = false;
+  bool has_terrain_ = false;  ///< the world has ground meshes: rough ground under the gear
   double clearance_ = 0.0;
   double min_clearance_ = INFINITY;
   int rejected_commands_ = 0;

@@ -21,7 +21,9 @@ struct RayHit {
 };
 
 /// Which geometry a distance query considers.
-enum class DistanceTo { Everything, NotGround };
+/// NotGround leaves out the ground plane and the terrain meshes (what the
+/// vehicle rests on); Terrain is the terrain meshes alone (+inf without).
+enum class DistanceTo { Everything, NotGround, Terrain };
 
 class World {
  public:
@@ -59,10 +61,16 @@ class World {
   /// inside a solid is not reported: 0 inside).
   double distance(const Vec3& p, double t, DistanceTo what = DistanceTo::Everything) const;
 
+  /// The height of the ground under (x, y): the terrain meshes' top surface
+  /// there, or the ground plane (ground_z() where there is neither).
+  double ground_height(double x, double y) const;
+
   /// Foot centres of the actors at time t, in spec order.
   std::vector<Vec3> actor_positions(double t) const;
 
  private:
+  /// Distance to the meshes `what` selects, searched within `within`.
+  double mesh_distance(const Vec3& p, DistanceTo what, double within) const;
   struct Impl;
   WorldSpec spec_;
   std::unique_ptr<Impl> impl_;

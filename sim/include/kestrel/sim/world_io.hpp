@@ -16,6 +16,8 @@
 //   actors:
 //     - {name: person, radius: 0.3, height: 1.8,
 //        waypoints: [{t: 0, position: [x, y, z]}, {t: 5, position: [x, y, z]}]}
+// or a generated world by reference (world_generator.hpp), nothing else but `name`:
+//   generate: {kind: rubble, seed: 3, size: [30, 20, 8], density: 0.5}
 #include <stdexcept>
 #include <string>
 
@@ -37,8 +39,8 @@ WorldSpec load_world_spec(const std::string& path);
 WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source_name,
                            const std::string& base_dir);
 
-/// Writes a spec as world YAML (meshes are written inline as their file
-/// reference, so generated worlds should not contain meshes).
+/// Writes a spec as world YAML. A world with meshes is written only if it was
+/// generated (WorldSpec::generated), as its `generate:` reference.
 std::string to_yaml(const WorldSpec& spec);
 
 /// Loads a triangle mesh from .ply, .obj or .stl; throws std::invalid_argument

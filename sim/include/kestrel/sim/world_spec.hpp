@@ -2,6 +2,7 @@
 // A world as plain data: what a world YAML (configs/worlds/*.yaml) or the
 // random-world generator describes, before it is turned into a ray-castable
 // scene (world.hpp). ENU map frame, metres, radians.
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -48,6 +49,20 @@ struct MeshSpec {
   std::string file;  ///< where it came from, for messages
   std::vector<Vec3> vertices;
   std::vector<Eigen::Vector3i> triangles;
+  /// Terrain: the vehicle rests on it (the simulator's ground under the gear
+  /// is its height there), the collision check treats it as the ground plane,
+  /// and a LiDAR hit on it is a ground hit.
+  bool ground = false;
+};
+
+/// The generator a world came from (world_generator.hpp). A generated world
+/// of meshes is written to YAML as this reference, not as its triangles; the
+/// reader regenerates it, which the generator's determinism makes exact.
+struct GeneratorRef {
+  std::string kind;   ///< a world_kind_names() entry
+  uint64_t seed = 0;
+  Vec3 size = Vec3(30, 20, 8);  ///< length, width, height, m
+  double density = 0.5;        ///< 0..1
 };
 
 /// A volume of smoke or dust (issue 23): no obstacle to fly into, but to a
@@ -116,6 +131,8 @@ struct WorldSpec {
   /// overhead. Without it the planner, to which unseen space is free, plans
   /// over the walls through the roof. Not part of the world file.
   std::optional<double> flight_ceiling;
+  /// Set by the generator: how to make this world again.
+  std::optional<GeneratorRef> generated;
 };
 
 /// Checks sizes, finiteness, bounds and actor waypoint order; throws
