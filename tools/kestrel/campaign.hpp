@@ -28,6 +28,9 @@ struct CampaignWorld {
 struct CampaignConfig {
   std::string file, name;
   std::string pipeline;  ///< the pipeline generated worlds fly (absolute)
+  /// Configs every run includes after its mission or pipeline (absolute):
+  /// a sim profile such as configs/profiles/realistic.yaml.
+  std::vector<std::string> profiles;
   int seeds = 10;
   uint64_t first_seed = 1;
   double max_time = 300;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "campaign.hpp"
+#include "kestrel/sim/world_generator.hpp"
 
 namespace fs = std::filesystem;
 
@@ -54,7 +55,7 @@ CampaignConfig load_campaign(const std::string& path) {
     throw std::runtime_error(c.file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) throw std::runtime_error(c.file + ": expected a map");
-  rd.only(root, "the campaign", {"name", "pipeline", "seeds", "first_seed", "max_time", "randomise", "worlds"});
+  rd.only(root, "the campaign", {"name", "pipeline", "profiles", "seeds", "first_seed", "max_time", "randomise", "worlds"});
   try {
     c.name = root["name"] ? root["name"].as<std::string>() : fs::path(c.file).stem().string();
     if (root["seeds"]) c.seeds = root["seeds"].as<int>();
@@ -65,6 +66,10 @@ CampaignConfig load_campaign(const std::string& path) {
   }
   if (c.seeds < 1) rd.fail(root["seeds"], "seeds must be at least 1");
   if (root["pipeline"]) c.pipeline = rd.path(root["pipeline"]);
+  if (const YAML::Node ps = root["profiles"]) {
+    if (!ps.IsSequence()) rd.fail(ps, "profiles: a list of config files every run includes");
+    for (const YAML::Node& p : ps) c.profiles.push_back(rd.path(p));
+  }
   if (const YAML::Node r = root["randomise"]) {
     rd.only(r, "randomise", {"hardware", "wind_speed"});
     if (r["wind_speed"]) c.wind_speed = rd.range(r["wind_speed"], "wind_speed");
@@ -81,8 +86,11 @@ CampaignConfig load_campaign(const std::string& path) {
     if (w["mission"]) cw.mission = rd.path(w["mission"]);
     if (w["generate"]) {
       cw.generate = w["generate"].as<std::string>();
-      if (cw.generate != "cluttered_hall" && cw.generate != "pillar_forest" && cw.generate != "rooms")
-        rd.fail(w["generate"], "generate: one of cluttered_hall, pillar_forest, rooms");
+      try {
+        sim::world_kind(cw.generate);
+      } catch (const std::invalid_argument& e) {
+        rd.fail(w["generate"], std::string("generate: ") + e.what());
+      }
       if (c.pipeline.empty()) rd.fail(w, "a generated world needs the campaign's 'pipeline'");
     }
     if (cw.mission.empty() == cw.generate.empty()) rd.fail(w, "a world has either 'mission' or 'generate'");

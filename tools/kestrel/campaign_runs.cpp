@@ -37,12 +37,6 @@ std::string num(double v) {
 
 std::string vec(const Vec3& v) { return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]"; }
 
-sim::WorldKind kind_of(const std::string& g) {
-  if (g == "cluttered_hall") return sim::WorldKind::ClutteredHall;
-  if (g == "pillar_forest") return sim::WorldKind::PillarForest;
-  return sim::WorldKind::Rooms;
-}
-
 // The run's config: the mission (or the pipeline plus a generated world and
 // its mission) with this run's seed and randomised hardware.
 std::string run_config(const CampaignConfig& c, const CampaignWorld& w, uint64_t seed, const std::string& dir) {
@@ -50,7 +44,14 @@ std::string run_config(const CampaignConfig& c, const CampaignWorld& w, uint64_t
   auto draw = [&](const Range& r) { return std::uniform_real_distribution<double>(r.lo, r.hi)(rng); };
   std::ostringstream y;
   y << "# Campaign " << c.name << ", world " << w.name << ", seed " << seed << " (written by kestrel campaign)\n";
-  y << "include: " << (w.mission.empty() ? c.pipeline : w.mission) << "\n";
+  const std::string base = w.mission.empty() ? c.pipeline : w.mission;
+  if (c.profiles.empty()) {
+    y << "include: " << base << "\n";
+  } else {  // the profiles after the mission: theirs are the sensor and vehicle settings
+    y << "include: [" << base;
+    for (const std::string& p : c.profiles) y << ", " << p;
+    y << "]\n";
+  }
   y << "seed: " << seed << "\n";
   y << "hardware:\n  params:\n";
   for (const auto& [key, r] : c.hardware) y << "    " << key << ": " << num(draw(r)) << "\n";
@@ -64,7 +65,7 @@ std::string run_config(const CampaignConfig& c, const CampaignWorld& w, uint64_t
     gp.width = w.size[1];
     gp.height = w.size[2];
     gp.density = w.density;
-    const sim::WorldSpec spec = sim::generate_world(kind_of(w.generate), seed, gp);
+    const sim::WorldSpec spec = sim::generate_world(sim::world_kind(w.generate), seed, gp);
     std::ofstream(dir + "/world.yaml") << sim::to_yaml(spec);
     const Pose& goal = spec.poses.at("goal");
     VehicleState s;
