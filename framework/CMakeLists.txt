@@ -13,6 +13,8 @@ add_library(kestrel_framework SHARED
   src/compare_config.cpp
   src/recorder.cpp
   src/supervisor.cpp
+  src/command_response.cpp
+  src/blind_descent.cpp
   src/trajectory_guard.cpp
   src/mission_runner.cpp
   src/flight_metrics.cpp

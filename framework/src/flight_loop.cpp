@@ -1,5 +1,6 @@
 #include "flight_loop.hpp"
 
+
 #include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
@@ -85,8 +86,22 @@ void FlightLoop::handle_sensors(double t) {
   for (ScanPtr& scan : scans_) {
     // Odometry first: it is what the controller waits for; recording and the
     // console take the scan while it runs.
-    PendingOdometry po{post<std::optional<OdometryEstimate>>(
-                           odometry_worker_, t, [this, scan](std::optional<OdometryEstimate>& est) { est = p_.odometry->on_scan(*scan); }),
+    // The estimator's state as the odometry's prior, in the odometry's frame.
+    std::optional<VehicleState> prior;
+    if (state_.valid) {
+      const Iso3 T_odom_map = T_map_odom_.inverse();
+      VehicleState s = state_;
+      s.position = T_odom_map * state_.position;
+      s.velocity = T_odom_map.rotation() * state_.velocity;
+      s.acceleration = T_odom_map.rotation() * state_.acceleration;
+      s.orientation = Quat(T_odom_map.rotation()) * state_.orientation;
+      prior = s;
+    }
+    PendingOdometry po{post<std::optional<OdometryEstimate>>(odometry_worker_, t,
+                                                             [this, scan, prior](std::optional<OdometryEstimate>& est) {
+                                                               if (prior) p_.odometry->on_state(*prior);
+                                                               est = p_.odometry->on_scan(*scan);
+                                                             }),
                        scan, since(wall0_)};
     pending_odom_.push_back(std::move(po));
     if (rec_) rec_->write_scan(scan);
@@ -426,6 +441,17 @@ void FlightLoop::step_control(double t) {
   AttitudeCommand cmd = hover_command(t);
   if (mode_ == SafetyMode::Disarm || (mission_done_ && landed_)) {
     cmd.armed = false;
+  } else if (sup_.active(Fault::EstimateUnresponsive) || blind_) {
+    // The estimate has come loose: brake and descend on the commands alone.
+    if (!blind_) {
+      const Eigen::Vector2d v = state_.velocity.head<2>() + sup_.velocity_error();
+      blind_.emplace(v.allFinite() ? v : Eigen::Vector2d::Zero(), std::isfinite(state_.yaw()) ? state_.yaw() : 0.0);
+      if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"},
+                                       {"msg", "blind descent: braking from an estimated true velocity of (" +
+                                                   std::to_string(v.x()) + ", " + std::to_string(v.y()) + ") m/s"}});
+    }
+    cmd = blind_->step(t, ctrl_ticks_ * dt_, cfg_.supervisor.get_double("land_speed"));
+    if (landed_) cmd.armed = false;
   } else if (finite_state(state_)) {
     guarded(t, "control", [&] { cmd = p_.controller->step(state_, waypoint_, t); });
     const bool landing = mode_ == SafetyMode::Land || intent_.kind == MissionIntent::Land;
@@ -440,6 +466,9 @@ void FlightLoop::step_control(double t) {
   }
   cmd.t = t;
   p_.hardware->command(cmd);
+  // Off the ground only: on its gear the vehicle does not follow a tilt.
+  const bool airborne = !landed_ && mode_ != SafetyMode::Disarm && state_.position.z() - initial_.position.z() > 0.5;
+  sup_.control(t, cmd, state_, airborne);
   if (opts_.realtime) {
     const auto now = Clock::now();
     if (t > 0) metrics_.control_period(std::chrono::duration<double>(now - last_ctrl_wall_).count(), ctrl_ticks_ * dt_);

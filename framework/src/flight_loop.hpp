@@ -1,5 +1,6 @@
 #pragma once
 // One flight: the executive's tick loop over a built pipeline.
+#include "blind_descent.hpp"
 #include <deque>
 #include <future>
 #include <stdexcept>
@@ -119,6 +120,7 @@ class FlightLoop : public SensorSink {
   double hold_yaw_ = 0;
   LandDetector land_detector_;
   bool landed_ = false;
+  std::optional<BlindDescent> blind_;  ///< set once the estimate came loose (Fault::EstimateUnresponsive)
   bool mission_done_ = false;
   double done_t_ = -1;
   int odom_rejected_ = 0;

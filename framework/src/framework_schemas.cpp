@@ -38,6 +38,13 @@ const ParamSchema& supervisor_schema() {
                   "odometry that reports degenerate geometry (a direction its scans leave unconstrained, so the pose "
                   "drifts along it) this long without a break trips a fault: hold, then land; short spells, such as "
                   "an open yard at take-off, are normal (0 disables)")
+      .add_double("command_response_window", 4.0, "s", 0, 60,
+                  "window over which the estimated velocity must follow the commanded tilt (g tan(tilt) "
+                  "integrated); an estimate that does not has come loose from the vehicle, as a LiDAR "
+                  "odometry held still in a featureless tunnel: land (0 disables)")
+      .add_double("command_response_limit", 2.0, "m/s", 0.1, 100,
+                  "largest difference over command_response_window between the commanded and the estimated "
+                  "change of horizontal velocity (drag, wind and the attitude's lag stay well under it)")
       .add_double("estimator_timeout", 0.2, "s", 0.01, 10, "estimator state older than this trips its watchdog")
       .add_int("planner_failures", 3, "", 1, 100, "consecutive failed plans before holding position")
       .add_double("hold_timeout", 3.0, "s", 0, 600, "a cause that persists this long in hold escalates to land")

@@ -28,6 +28,7 @@ const char* to_string(Fault f) {
     case Fault::Geofence: return "geofence";
     case Fault::OdometryJump: return "odometry_jump";
     case Fault::OdometryDegenerate: return "odometry_degenerate";
+    case Fault::EstimateUnresponsive: return "estimate_unresponsive";
   }
   return "?";
 }
@@ -37,6 +38,7 @@ namespace {
 SafetyMode required_mode(Fault f) {
   switch (f) {
     case Fault::ImuStale:
+    case Fault::EstimateUnresponsive:  // holding on an estimate that has come loose holds nothing
     case Fault::EstimatorStale: return SafetyMode::Land;
     default: return SafetyMode::Hold;
   }
@@ -51,6 +53,8 @@ Supervisor::Supervisor(const Params& p)
       hold_timeout_(p.get_double("hold_timeout")),
       land_timeout_(p.get_double("land_timeout")),
       degenerate_timeout_(p.get_double("degenerate_timeout")),
+      response_(p.get_double("command_response_window")),
+      response_limit_(p.get_double("command_response_limit")),
       terminate_on_land_timeout_(p.get_string("land_timeout_action") == "terminate"),
       land_speed_(p.get_double("land_speed")),
       planner_failures_limit_(static_cast<int>(p.get_int("planner_failures"))),
@@ -128,6 +132,16 @@ std::vector<SafetyEvent> Supervisor::take_new_events() {
   std::vector<SafetyEvent> out(events_.begin() + static_cast<long>(reported_), events_.end());
   reported_ = events_.size();
   return out;
+}
+
+void Supervisor::control(double t, const AttitudeCommand& cmd, const VehicleState& estimate, bool airborne) {
+  response_.add(t, cmd, estimate, airborne && armed_);
+  if (!(response_.window() > 0)) return;
+  std::ostringstream os;
+  os.precision(3);
+  os << "the estimated velocity changed " << response_.discrepancy() << " m/s less or more than the commanded tilt "
+     << "asked for over " << response_.window() << " s (limit " << response_limit_ << " m/s)";
+  set_fault(t, Fault::EstimateUnresponsive, response_.discrepancy() > response_limit_, os.str());
 }
 
 void Supervisor::arm(double t) {

@@ -1,6 +1,8 @@
 // The supervisor's watchdogs and the escalation hold -> land -> disarm.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "kestrel/config.hpp"
 #include "kestrel/supervisor.hpp"
 
@@ -230,4 +232,61 @@ TEST(Supervisor, NoWatchdogTripsDuringStartupGrace) {
   EXPECT_EQ(s.update(5.0, Vec3::Zero(), false), SafetyMode::Nominal);
   EXPECT_TRUE(s.armed());
   EXPECT_EQ(s.update(5.3, Vec3::Zero(), false), SafetyMode::Land);
+}
+
+namespace {
+// A step of a vehicle tilted `pitch` forward (yaw 0) whose estimate moves at `v_est`.
+void control_step(Supervisor& s, double t, double pitch, double v_est) {
+  healthy(s, t);
+  AttitudeCommand cmd;
+  cmd.armed = true;
+  cmd.pitch = pitch;
+  VehicleState est;
+  est.t = t;
+  est.valid = true;
+  est.velocity = Vec3(v_est, 0, 0);
+  s.control(t, cmd, est, true);
+  s.update(t, Vec3(0, 0, 1.5), false);
+}
+}  // namespace
+
+TEST(Supervisor, AnEstimateThatFollowsTheCommandedTiltStaysNominal) {
+  Supervisor s = make();
+  // 0.1 rad forward for 3 s, then back: the estimate accelerates and brakes with it.
+  double v = 0;
+  for (double t = 0; t < 12; t += 0.02) {
+    const double pitch = t < 3 ? 0.1 : t < 6 ? -0.1 : 0.0;
+    v += 9.81 * std::tan(pitch) * 0.02;
+    control_step(s, t, pitch, v * 0.9);  // drag and lag: a tenth less than commanded
+  }
+  EXPECT_TRUE(s.events().empty()) << s.events()[0].cause;
+}
+
+TEST(Supervisor, AnEstimateStuckWhileTheVehicleIsTiltedLands) {
+  Supervisor s = make();
+  // The odometry holds the estimate still (a tunnel) while the controller,
+  // seeing no progress, keeps the vehicle tilted 0.1 rad: 0.98 m/s^2 for nothing.
+  double t = 0;
+  for (; t < 10 && s.events().empty(); t += 0.02) control_step(s, t, 0.1, 0.0);
+  ASSERT_EQ(s.events().size(), 1u);
+  EXPECT_EQ(s.events()[0].to, SafetyMode::Land);
+  EXPECT_NE(s.events()[0].cause.find("estimate_unresponsive"), std::string::npos) << s.events()[0].cause;
+  // A full window (4 s) is needed before it can say; 2 m/s at 0.98 m/s^2 is reached within it.
+  EXPECT_GE(s.events()[0].t, 4.0 - 1e-9);
+  EXPECT_LT(s.events()[0].t, 4.1);
+}
+
+TEST(Supervisor, OnTheGroundATiltCommandIsNoFault) {
+  Supervisor s = make();
+  for (double t = 0; t < 10; t += 0.02) {
+    healthy(s, t);
+    AttitudeCommand cmd;
+    cmd.armed = true;
+    cmd.pitch = 0.2;
+    VehicleState est;
+    est.valid = true;
+    s.control(t, cmd, est, false);
+    s.update(t, Vec3::Zero(), false);
+  }
+  EXPECT_TRUE(s.events().empty());
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "kestrel/command_response.hpp"
 #include "kestrel/params.hpp"
 #include "kestrel/types.hpp"
 
@@ -31,6 +32,7 @@ enum class Fault {
   Geofence,         ///< outside the geofence or above max altitude -> hold
   OdometryJump,     ///< the odometry jumped implausibly -> hold
   OdometryDegenerate,  ///< the scans have not constrained every direction for a long while: drifting -> hold, then land
+  EstimateUnresponsive,  ///< the estimate does not follow the commanded tilt (command_response.hpp): it has come loose -> land
 };
 const char* to_string(Fault f);
 
@@ -44,6 +46,12 @@ class Supervisor {
   void odometry(double t, bool valid, bool degenerate = false);
   void estimator(double t, bool valid);
   void plan(double t, bool usable);
+  /// The command of a control step and the estimate it came from: the
+  /// estimate must follow the commanded tilt (CommandResponseMonitor).
+  void control(double t, const AttitudeCommand& cmd, const VehicleState& estimate, bool airborne);
+  /// How much faster the vehicle moves than estimated (x, y), as the last
+  /// command-response check measured it.
+  const Eigen::Vector2d& velocity_error() const { return response_.velocity_error(); }
   /// A fault raised from outside (a plugin threw, a jump detected); `detail` goes into the cause.
   void raise(double t, Fault f, const std::string& detail);
   /// Clears a raised fault (e.g. the plugin stepped fine again).
@@ -79,6 +87,8 @@ class Supervisor {
   bool armed_ = false;
   double armed_at_ = 0;
   double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
+  CommandResponseMonitor response_;
+  double response_limit_;
   bool terminate_on_land_timeout_ = false;  ///< land_timeout_action: terminate
   bool land_timeout_noted_ = false;         ///< the overlong landing has been logged
   double land_speed_ = 0.5;                 ///< m/s, the landing's open-loop descent rate

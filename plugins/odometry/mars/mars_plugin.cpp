@@ -65,6 +65,11 @@ kestrel::ParamSchema mars_schema() {
                   "(calibrated by NEES on simulated pairs)")
       .add_double("degeneracy_ratio", d.degeneracy_ratio, "", 1e-6, 0.99,
                   "min/max information eigenvalue ratio below which geometry is degenerate")
+      .add_bool("degenerate_remap", d.degenerate_remap,
+                "along degenerate translation directions take the estimator's prediction (solution remapping) "
+                "and report degenerate_sigma there, so that the estimator carries the pose on the IMU")
+      .add_double("degenerate_sigma", d.degenerate_sigma, "m", 0.01, 1e4,
+                  "standard deviation reported along a remapped (degenerate) direction")
       .add_int("threads", d.threads, "", 1, 64, "Ceres solver threads")
       .add_int("workers", d.workers, "", 1, 64,
                "threads that build surfels, associate and deskew a sweep, the odometry's own included "
@@ -112,6 +117,8 @@ class MarsPlugin : public kestrel::Odometry {
     c.imu_rotation_prediction = p.get_bool("imu_rotation_prediction");
     c.residual_correlation = p.get_double("residual_correlation");
     c.degeneracy_ratio = p.get_double("degeneracy_ratio");
+    c.degenerate_remap = p.get_bool("degenerate_remap");
+    c.degenerate_sigma = p.get_double("degenerate_sigma");
     c.threads = static_cast<int>(p.get_int("threads"));
     c.workers = static_cast<int>(p.get_int("workers"));
     c.stream_nice = static_cast<int>(p.get_int("stream_nice"));
@@ -137,6 +144,7 @@ class MarsPlugin : public kestrel::Odometry {
   }
 
   void on_imu(const kestrel::ImuSample& imu) override { core_->add_imu(imu); }
+  void on_state(const kestrel::VehicleState& state) override { core_->set_state_prior(state); }
 
   bool deskewed_last_scan(const kestrel::Scan& scan, std::vector<kestrel::Vec3f>* points) const override {
     if (!core_ || !points) return false;

@@ -31,6 +31,14 @@ class KESTREL_API Odometry : public Plugin {
   virtual void on_scan_progress(const ScanProgress& /*progress*/) {}
   /// IMU samples, for plugins that use them (initial gravity, motion prior).
   virtual void on_imu(const ImuSample& /*imu*/) {}
+  /// Optional: the estimator's latest state in the odometry's own frame
+  /// (base_link relative to the first scan, as the estimates), given on the
+  /// odometry's worker just before on_scan() whenever the estimator has a
+  /// valid one; offline tools give none. A loosely coupled odometry may take
+  /// it as its estimate along directions its scans leave unconstrained (a
+  /// tunnel's axis), where the estimator carries the pose on the IMU, and
+  /// must then report no information there. Default: ignored.
+  virtual void on_state(const VehicleState& /*state*/) {}
   /// Optional: the last scan's points moved to its end time, in base_link.
   /// `scan` is the one last given to on_scan(), again: a plugin may keep
   /// only the sweep's poses and deskew on request (in flight no one asks).

@@ -64,7 +64,21 @@ struct MarsConfig {
   /// the reported covariance only (registration.cpp): the errors made on
   /// independent simulated pairs (mean NEES) match the covariance with it.
   double residual_correlation = 4.0;
-  double degeneracy_ratio = 0.02; ///< min/max information eigenvalue below which a direction is degenerate
+  /// min/max information eigenvalue, and min/max translation localizability
+  /// (RegistrationResult::localizability), below which a direction is degenerate.
+  double degeneracy_ratio = 0.02;
+  /// Solution remapping (Zhang, Kaess and Singh, ICRA 2016) against the
+  /// estimator's state: along translation directions the scans leave
+  /// unconstrained, the pose is the estimator's prediction (which carries
+  /// it on the IMU) instead of wherever the weak residuals pulled it, and
+  /// its reported standard deviation there is degenerate_sigma, so that the
+  /// estimator does not count its own prediction as a measurement. Without
+  /// it a tunnel's scans can hold the pose still while the vehicle flies on.
+  /// Off by default: where the weak direction still has some real
+  /// information (an open yard at take-off) the IMU's dead reckoning is
+  /// worse than it (measured in docs/simulator.md).
+  bool degenerate_remap = false;
+  double degenerate_sigma = 10.0;  ///< m
   int threads = 1;                ///< Ceres threads
   /// Threads that build a sweep's surfels, associate and deskew it (the
   /// caller's included). Any count gives the same estimate, bit for bit.

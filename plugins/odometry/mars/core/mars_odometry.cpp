@@ -1,5 +1,7 @@
 #include "mars_odometry.hpp"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -167,6 +169,7 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   MarsConfig round_cfg = cfg_;
   if (first_free == spline_.first_index()) round_cfg.iterations = std::max(cfg_.iterations, 10);
   last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_);
+  const Mat3 remapped = remap_degenerate(last_reg_, first_free, scan.end_time());
   spline_.drop_before(window_.front().stamp);
 
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
@@ -176,9 +179,45 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
                                 .angle()};
   est.pose = Pose::from_iso(T_start_map_ * T_map_lidar * T_base_lidar_.inverse());
   fill_covariance(last_reg_.information, T_map_lidar, &est);
+  if (!remapped.isZero()) {
+    // The remapped directions hold the estimator's own prediction: no information.
+    const Mat3 R = T_start_map_.rotation();
+    est.covariance.block<3, 3>(0, 0) += cfg_.degenerate_sigma * cfg_.degenerate_sigma * R * remapped * R.transpose();
+    est.note += "remapped to the estimator's prediction; ";
+  }
   keep_sweep(raw, T_map_lidar);
   maybe_keyframe(scan, T_map_lidar);
   return est;
+}
+
+Mat3 MarsOdometry::weak_translation(const RegistrationResult& r) const {
+  Mat3 P = Mat3::Zero();
+  const double strongest = r.localizability.maxCoeff();
+  for (int i = 0; i < 3; ++i)
+    if (!(r.localizability[i] >= cfg_.degeneracy_ratio * strongest))
+      P += r.localizability_directions.col(i) * r.localizability_directions.col(i).transpose();
+  return P;
+}
+
+void MarsOdometry::set_state_prior(const VehicleState& state) {
+  if (state.valid && state.position.allFinite() && state.velocity.allFinite()) prior_ = state;
+}
+
+Mat3 MarsOdometry::remap_degenerate(const RegistrationResult& reg_result, long first_free, double t_end) {
+  if (!cfg_.degenerate_remap || !prior_) return Mat3::Zero();
+  const Mat3 P = weak_translation(reg_result);
+  if (P.isZero()) return P;
+  // The estimator's base_link at the sweep's end, then the LiDAR there, in the internal map.
+  const Vec3 p_start = prior_->position + prior_->velocity * (t_end - prior_->t);
+  const SplineSample<double> reg = spline_.sample(t_end);
+  const Iso3 T_map_start = T_start_map_.inverse();
+  const Mat3 R_map_base = reg.q.toRotationMatrix() * T_base_lidar_.rotation().transpose();
+  const Vec3 lidar_pred = T_map_start * p_start + R_map_base * T_base_lidar_.translation();
+  const Vec3 shift = P * (lidar_pred - reg.p);
+  // A uniform B-spline's control points are weights summing to one: moving
+  // the free ones moves the trajectory past the window's fixed start.
+  for (long j = std::max(first_free, spline_.first_index()); j < spline_.end_index(); ++j) spline_.at(j).p += shift;
+  return P;
 }
 
 void MarsOdometry::restart_at(const Scan& scan, const Iso3& T_map_lidar) {
@@ -193,6 +232,18 @@ void MarsOdometry::fill_covariance(const Mat6& info, const Iso3& T_map_lidar, Od
   const odom::DegeneracyReport d = odom::check_degeneracy(info, cfg_.degeneracy_ratio);
   est->degenerate = d.degenerate;
   est->note = d.note;
+  const Mat3 weak = weak_translation(last_reg_);
+  if (!weak.isZero()) {
+    // The eigenvalues can miss it: many weak terms add up (localizability).
+    const Eigen::Index i = [&] { Eigen::Index k; last_reg_.localizability.minCoeff(&k); return k; }();
+    const Vec3 dir = last_reg_.localizability_directions.col(i);
+    std::ostringstream os;
+    os.precision(2);
+    os << "translation localizability along (" << dir.x() << ", " << dir.y() << ", " << dir.z() << ") "
+       << last_reg_.localizability[i] / std::max(last_reg_.localizability.maxCoeff(), 1e-300) << " of the strongest; ";
+    est->degenerate = true;
+    est->note += os.str();
+  }
   if (last_reg_.associations < 50) {
     est->degenerate = true;
     est->note += "only " + std::to_string(last_reg_.associations) + " surfel associations; ";

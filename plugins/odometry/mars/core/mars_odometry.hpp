@@ -31,6 +31,11 @@ class MarsOdometry {
   /// samples inside its sweep (MarsConfig::imu_tilt_std).
   void add_imu(const ImuSample& imu);
 
+  /// The estimator's latest state, base_link relative to the first scan's
+  /// (the frame of process()'s estimates): the prediction a degenerate
+  /// direction is remapped to (MarsConfig::degenerate_remap).
+  void set_state_prior(const VehicleState& state);
+
   /// The next sweep as it is fired (any thread, returns at once): its
   /// finished segments' surfels are built in the background, and process()
   /// builds only the rest. The estimate is the same with or without.
@@ -105,6 +110,13 @@ class MarsOdometry {
   /// Sets the rotation of every control point whose knot is past t_from from the gyro.
   void predict_rotation(double t_from);
   void fill_covariance(const Mat6& info, const Iso3& T_map_lidar_end, OdometryEstimate* est) const;
+  /// Moves the free part of the trajectory along the poorly constrained
+  /// translation directions to the estimator's prediction; returns the
+  /// projector onto them (zero: nothing remapped).
+  Mat3 remap_degenerate(const RegistrationResult& reg, long first_free, double t_end);
+  /// Projector onto the translation directions whose localizability is
+  /// below degeneracy_ratio of the strongest's (zero: none).
+  Mat3 weak_translation(const RegistrationResult& reg) const;
   /// Waits for the keyframe insertion under way (rethrows what it threw).
   void finish_map_update() const;
 
@@ -120,6 +132,7 @@ class MarsOdometry {
   bool gravity_aligned_ = false;   ///< the map frame was levelled by the IMU (tilt priors apply)
   Iso3 last_keyframe_ = Iso3::Identity();
   Iso3 T_start_map_ = Iso3::Identity();  ///< inverse of the first base pose in the internal map
+  std::optional<VehicleState> prior_;    ///< the estimator's latest state (set_state_prior)
   Sweep sweep_;
   RegistrationResult last_reg_;
   CoarseAlignment last_coarse_;

@@ -1,5 +1,7 @@
 #include "registration.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <ceres/ceres.h>
 
 #include <cmath>
@@ -152,6 +154,29 @@ struct SmoothnessCost {
 
 }  // namespace
 
+/// Fills result->localizability from the associations' translation
+/// information terms (RegistrationResult::localizability).
+static void localizability(const std::vector<Eigen::Matrix3d>& terms, RegistrationResult* result) {
+  // A term counts along v when v^T A v is at least this share of its trace:
+  // a surfel's normal within acos(sqrt(0.1)) = 72 deg of v.
+  constexpr double kStrong = 0.1;
+  const Mat6& H = result->information;
+  const Mat3 Hrr = H.block<3, 3>(3, 3) + Mat3::Identity() * 1e-9;
+  const Mat3 marginal = H.block<3, 3>(0, 0) - H.block<3, 3>(0, 3) * Hrr.ldlt().solve(H.block<3, 3>(3, 0));
+  Eigen::SelfAdjointEigenSolver<Mat3> es(marginal);
+  result->localizability_directions = es.eigenvectors();
+  result->localizability.setZero();
+  for (const Eigen::Matrix3d& A : terms) {
+    const double tr = A.trace();
+    if (!(tr > 0)) continue;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 v = es.eigenvectors().col(i);
+      const double c = v.dot(A * v);
+      if (c >= kStrong * tr) result->localizability[i] += c;
+    }
+  }
+}
+
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
                                    const LocalSurfelMap& map, const MarsConfig& cfg, long first_free,
                                    WorkerPool* pool) {
@@ -295,6 +320,8 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
     const double half = 0.5 * grid.side(s.level + 1);
     return s.mean.cwiseAbs().maxCoeff() < half;
   };
+  std::vector<Eigen::Matrix3d> translation_terms;
+  translation_terms.reserve(found.size());
   for (size_t k = 0; k < found.size(); ++k) {  // ... summed in surfel order
     const Found& f = found[k];
     ++result.newest_surfels;
@@ -305,7 +332,9 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
     D.block<3, 3>(0, 0).setIdentity();
     D.block<3, 3>(0, 3) = -hat<double>(Eigen::Vector3d(f.a.q - end.p));
     result.information.noalias() += D.transpose() * (f.a.w * f.a.omega) * D;
+    translation_terms.push_back(f.a.w * f.a.omega);
   }
+  localizability(translation_terms, &result);
   // Nor are the residuals independent: a surfel's mean is off by where in
   // its cell the points fell, much the same way for its neighbours on one
   // structure. Measured over independent simulated pairs (NEES, test_pair_

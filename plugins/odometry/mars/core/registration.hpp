@@ -64,6 +64,15 @@ void index_segments(WindowScan* w, int segments);
 
 struct RegistrationResult {
   Mat6 information = Mat6::Zero();  ///< newest scan, at its end pose: [position, rotation]
+  /// Translation localizability (after X-ICP, Tuna et al., T-RO 2023): along
+  /// each eigenvector of the marginal translation information (the columns,
+  /// ascending), the information of the associations that constrain that
+  /// direction strongly, their own principal direction within ~70 deg of it.
+  /// A smooth tunnel's many surfels each add a little along its axis, from
+  /// noise and the beams' ring pattern, which moves with the sensor; the
+  /// eigenvalue counts that, this does not.
+  Mat3 localizability_directions = Mat3::Identity();
+  Vec3 localizability = Vec3::Zero();
   int rounds = 0;
   int associations = 0;             ///< newest scan, last round
   int newest_surfels = 0;

@@ -224,6 +224,46 @@ TEST(MarsOdometry, CorridorIsReportedDegenerate) {
   EXPECT_NE(run.estimates.back().note.find("translation"), std::string::npos) << run.estimates.back().note;
 }
 
+// Solution remapping (degenerate_remap): along the corridor's axis the pose
+// is the estimator's prediction, reported with degenerate_sigma there; across
+// it the scans still place it. Without the estimator's state nothing changes.
+TEST(MarsOdometry, CorridorAxisIsRemappedToTheEstimatorsPrediction) {
+  const synth::BoxWorld world = synth::corridor();
+  synth::Recorder rec{&world, {}, synth::line(Vec3(-3, 0, 1.5), Vec3(1, 0, 0), 0.5, 0.0)};
+  rec.spec.max_range = 20.0;
+  MarsConfig c;
+  c.degenerate_remap = true;
+  MarsOdometry odo(c, Iso3::Identity());
+  const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
+  double worst_axis = 0.0, worst_across = 0.0;
+  int remapped = 0;
+  for (int k = 0; k < 12; ++k) {
+    const Scan s = rec.scan(k);
+    odo.add_imu(attitude_at(rec, s));
+    // The estimator's state: here the truth, a little late, as the flight loop gives it.
+    VehicleState prior;
+    prior.t = s.stamp;
+    prior.position = (T0.inverse() * rec.flight.base(s.stamp)).translation();
+    prior.velocity = Vec3(0.5, 0, 0);
+    prior.valid = true;
+    odo.set_state_prior(prior);
+    const OdometryEstimate e = odo.process(s);
+    if (k == 0) continue;
+    const Vec3 truth = (T0.inverse() * rec.flight.base(e.t)).translation();
+    worst_axis = std::max(worst_axis, std::abs(e.pose.position.x() - truth.x()));
+    worst_across = std::max(worst_across, (e.pose.position - truth).tail<2>().norm());
+    if (e.note.find("remapped") != std::string::npos) {
+      ++remapped;
+      EXPECT_GT(std::sqrt(e.covariance(0, 0)), 0.9 * c.degenerate_sigma);
+      EXPECT_LT(std::sqrt(e.covariance(1, 1)), 0.1) << "across the corridor the scans still constrain it";
+    }
+  }
+  std::printf("corridor remapped: %d of 11 sweeps, worst error along %.3f m, across %.3f m\n", remapped, worst_axis, worst_across);
+  EXPECT_GE(remapped, 9);
+  EXPECT_LT(worst_axis, 0.05);
+  EXPECT_LT(worst_across, 0.05);
+}
+
 TEST(MarsOdometry, OpenFieldIsReportedDegenerate) {
   const synth::BoxWorld world = synth::open_field();
   synth::Recorder rec{&world, {}, synth::line(Vec3(0, 0, 2.0), Vec3(1, 0, 0), 0.5, 0.0)};
