@@ -28,7 +28,7 @@ X derivative(const MavConfig& c, const X& x, const Input& u, Vec3* acc) {
   const Vec3 v = x.segment<3>(3);
   const double roll = x[6], pitch = x[7], yaw = x[8], yaw_rate = x[9];
   const Vec3 air = v - u.wind;
-  const Vec3 drag = -c.drag_linear * air - c.drag_quadratic * air.norm() * air;
+  const Vec3 drag = air_drag(c, air);
   // The flight controller's climb-rate loop: thrust for a first-order
   // approach to the commanded climb rate, compensating tilt and drag.
   const double tilt_cos = std::cos(roll) * std::cos(pitch);
@@ -87,28 +87,39 @@ void MavDynamics::reset(const Pose& ground_pose) {
   state_.on_ground = true;
 }
 
-void MavDynamics::step(const AttitudeCommand& cmd, double dt, const Vec3& wind, double ground_z) {
-  if (!(dt > 0)) throw std::invalid_argument("MavDynamics::step: dt must be > 0");
+LimitedCommand limit_command(const MavConfig& c, const AttitudeCommand& cmd) {
   const double finite_or_zero[4] = {std::isfinite(cmd.roll) ? cmd.roll : 0.0, std::isfinite(cmd.pitch) ? cmd.pitch : 0.0,
                                     std::isfinite(cmd.climb_rate) ? cmd.climb_rate : 0.0,
                                     std::isfinite(cmd.yaw_rate) ? cmd.yaw_rate : 0.0};
-  Input u;
+  LimitedCommand u;
   // The DJI controller clips commands to its limits; a tilt limit applies to
   // the combined tilt, so roll and pitch are scaled together.
   double roll = finite_or_zero[0], pitch = finite_or_zero[1];
   const double tilt = std::hypot(roll, pitch);
-  if (tilt > config_.max_tilt) {
-    roll *= config_.max_tilt / tilt;
-    pitch *= config_.max_tilt / tilt;
+  if (tilt > c.max_tilt) {
+    roll *= c.max_tilt / tilt;
+    pitch *= c.max_tilt / tilt;
   }
   // The project's command convention (AttitudeCommand, the controllers, the
   // framework's testbed): positive roll accelerates to the left, +y of FLU.
   // About +x by the right-hand rule that is a negative roll angle.
   u.roll = -roll;
   u.pitch = pitch;
-  u.climb = std::clamp(finite_or_zero[2], -config_.max_descent, config_.max_climb);
-  u.yaw_rate = std::clamp(finite_or_zero[3], -config_.max_yaw_rate, config_.max_yaw_rate);
+  u.climb = std::clamp(finite_or_zero[2], -c.max_descent, c.max_climb);
+  u.yaw_rate = std::clamp(finite_or_zero[3], -c.max_yaw_rate, c.max_yaw_rate);
   u.armed = cmd.armed;
+  return u;
+}
+
+void MavDynamics::step(const AttitudeCommand& cmd, double dt, const Vec3& wind, double ground_z) {
+  if (!(dt > 0)) throw std::invalid_argument("MavDynamics::step: dt must be > 0");
+  const LimitedCommand l = limit_command(config_, cmd);
+  Input u;
+  u.roll = l.roll;
+  u.pitch = l.pitch;
+  u.climb = l.climb;
+  u.yaw_rate = l.yaw_rate;
+  u.armed = l.armed;
   u.wind = wind;
 
   MavState& s = state_;

@@ -64,17 +64,44 @@ struct MavState {
   Quat orientation() const;
 };
 
-class MavDynamics {
+/// The command as the low-level controller takes it: non-finite fields read
+/// as zero, roll and pitch scaled together to the tilt limit, the rates
+/// clamped. `roll` here is the physical angle about +x (minus the command's).
+struct LimitedCommand {
+  double roll = 0.0, pitch = 0.0, climb = 0.0, yaw_rate = 0.0;
+  bool armed = true;
+};
+LimitedCommand limit_command(const MavConfig& c, const AttitudeCommand& cmd);
+
+/// Air drag per unit mass on the air-relative velocity: rotor (linear) and body (quadratic).
+inline Vec3 air_drag(const MavConfig& c, const Vec3& air) {
+  return -c.drag_linear * air - c.drag_quadratic * air.norm() * air;
+}
+
+/// What the Simulator flies: the lagged model below (the vehicle as its
+/// low-level controller presents it) or a rigid body with rotors and an
+/// onboard attitude controller (rigid_body.hpp). Both take the same command
+/// and report the same state.
+class VehicleDynamics {
+ public:
+  virtual ~VehicleDynamics() = default;
+  /// Puts the vehicle at rest on its gear at `ground_pose` (z = ground height).
+  virtual void reset(const Pose& ground_pose) = 0;
+  /// Integrates one step of dt under `cmd`, air moving at `wind`, the ground
+  /// at height ground_z. Disarmed: no thrust.
+  virtual void step(const AttitudeCommand& cmd, double dt, const Vec3& wind, double ground_z) = 0;
+  virtual const MavState& state() const = 0;
+};
+
+class MavDynamics : public VehicleDynamics {
  public:
   explicit MavDynamics(const MavConfig& config);
   const MavConfig& config() const { return config_; }
 
-  /// Puts the vehicle at rest on its gear at `ground_pose` (z = ground height).
-  void reset(const Pose& ground_pose);
-  /// Integrates one step of dt (RK4) under `cmd`, air moving at `wind`,
-  /// the ground at height ground_z. Disarmed: no thrust.
-  void step(const AttitudeCommand& cmd, double dt, const Vec3& wind, double ground_z);
-  const MavState& state() const { return state_; }
+  void reset(const Pose& ground_pose) override;
+  /// One RK4 step of dt.
+  void step(const AttitudeCommand& cmd, double dt, const Vec3& wind, double ground_z) override;
+  const MavState& state() const override { return state_; }
 
  private:
   MavConfig config_;
