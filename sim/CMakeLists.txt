@@ -13,6 +13,9 @@ add_library(kestrel_sim STATIC
   src/imu.cpp
   src/gnss.cpp
   src/dynamics.cpp
+  src/quad_mixer.cpp
+  src/flight_controller.cpp
+  src/rigid_body.cpp
   src/simulator.cpp
 )
 add_library(Kestrel::sim ALIAS kestrel_sim)

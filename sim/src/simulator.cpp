@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "kestrel/sim/rigid_body.hpp"
 #include "geometry.hpp"
 
 namespace kestrel::sim {
@@ -35,6 +36,7 @@ void SimConfig::validate() const {
   imu.validate();
   gnss.validate();
   mav.validate();
+  if (dynamics == DynamicsModel::RigidBody) rigid_body.validate();
   wind.validate();
   if (!(physics_rate_hz >= 200 && physics_rate_hz <= 10000))
     throw std::invalid_argument("sim config: physics_rate_hz must be in [200, 10000]");
@@ -52,10 +54,12 @@ Simulator::Simulator(WorldPtr world, const SimConfig& config)
       lidar_(config.lidar),
       imu_(config.imu, imu_rng_),
       gnss_(config.gnss),
-      mav_(config.mav),
+      mav_(config.dynamics == DynamicsModel::RigidBody
+               ? std::unique_ptr<VehicleDynamics>(std::make_unique<RigidBodyDynamics>(config.mav, config.rigid_body))
+               : std::make_unique<MavDynamics>(config.mav)),
       wind_(config.wind) {
   if (!world_) throw std::invalid_argument("Simulator: no world");
-  mav_.reset(world_->start());
+  mav_->reset(world_->start());
   cmd_.armed = true;
   cmd_.climb_rate = 0.0;
   const TruthState s = dynamic_truth();
@@ -82,7 +86,7 @@ void Simulator::command(const AttitudeCommand& cmd) {
 }
 
 TruthState Simulator::dynamic_truth() const {
-  const MavState& m = mav_.state();
+  const MavState& m = mav_->state();
   TruthState s;
   s.t = step_count_ * physics_dt();
   s.pose.position = m.position;
@@ -142,7 +146,7 @@ void Simulator::physics_step() {
     s = kinematic_truth(step_count_ * dt);
   } else {
     const Vec3 wind = wind_.step(dt, wind_rng_);
-    mav_.step(cmd_, dt, wind, world_->ground_z());
+    mav_->step(cmd_, dt, wind, world_->ground_z());
     s = dynamic_truth();
   }
   record_truth(s);

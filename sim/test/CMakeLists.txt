@@ -7,5 +7,6 @@ kestrel_add_gtest(sim_test
     test_attitude_filter.cpp
     test_lidar_artefacts.cpp
     test_dynamics.cpp
+    test_rigid_body.cpp
     test_simulator.cpp
   LIBS kestrel_sim)

@@ -15,15 +15,23 @@
 #include "kestrel/sim/dynamics.hpp"
 #include "kestrel/sim/imu.hpp"
 #include "kestrel/sim/lidar.hpp"
+#include "kestrel/sim/rigid_body_config.hpp"
 #include "kestrel/sim/world.hpp"
 
 namespace kestrel::sim {
+
+/// Which vehicle model flies: the vehicle as its low-level controller
+/// presents it (first-order lags, MavDynamics), or a rigid body with rotors
+/// and an onboard attitude controller (RigidBodyDynamics).
+enum class DynamicsModel { Lagged, RigidBody };
 
 struct SimConfig {
   LidarConfig lidar;
   ImuConfig imu;
   GnssConfig gnss;
-  MavConfig mav;
+  MavConfig mav;  ///< the lagged model; its limits, drag and gear also the rigid body's
+  DynamicsModel dynamics = DynamicsModel::Lagged;
+  RigidBodyConfig rigid_body;  ///< used with DynamicsModel::RigidBody
   WindConfig wind;
   double physics_rate_hz = 400.0;  ///< RK4 steps per second (>= 200)
   double body_radius = 0.5;        ///< m, the vehicle's collision sphere about base_link
@@ -81,7 +89,9 @@ class Simulator : public GroundTruthSource {
   const SimConfig& config() const { return config_; }
   const LidarModel& lidar() const { return lidar_; }
   Iso3 lidar_extrinsic() const { return config_.lidar.extrinsic; }
-  const MavState& mav_state() const { return mav_.state(); }
+  const MavState& mav_state() const { return mav_->state(); }
+  /// The vehicle model flying (MavDynamics or RigidBodyDynamics).
+  const VehicleDynamics& dynamics() const { return *mav_; }
   const std::vector<CollisionEvent>& collision_events() const { return collision_events_; }
   bool in_collision() const { return in_collision_; }
 
@@ -110,7 +120,7 @@ class Simulator : public GroundTruthSource {
   LidarModel lidar_;
   ImuModel imu_;
   GnssModel gnss_;
-  MavDynamics mav_;
+  std::unique_ptr<VehicleDynamics> mav_;
   WindModel wind_;
   MotionFn motion_;
   AttitudeCommand cmd_;
