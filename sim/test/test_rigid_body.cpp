@@ -8,6 +8,7 @@
 
 #include "kestrel/sim/rigid_body.hpp"
 #include "kestrel/sim/simulator.hpp"
+#include "kestrel/sim/world.hpp"
 
 using namespace kestrel;
 using namespace kestrel::sim;
@@ -303,4 +304,29 @@ TEST(RigidBody, ConfigErrorsNameTheParameter) {
   EXPECT_NE(message(c).find("rigid_motor_tau"), std::string::npos);
   RigidBodyDynamics m(MavConfig{}, RigidBodyConfig{});
   EXPECT_THROW(m.step(AttitudeCommand{}, 0.0, Vec3::Zero(), 0.0), std::invalid_argument);
+}
+
+TEST(RigidBody, FliesInTheSimulatorWithItsSensors) {
+  WorldSpec w;
+  w.name = "open";
+  w.boxes.push_back({Vec3(30, 0, 3), Vec3(0.2, 20, 6), 0.0});
+  SimConfig c;
+  c.dynamics = DynamicsModel::RigidBody;
+  Simulator sim(std::make_shared<World>(w), c);
+  EXPECT_NE(dynamic_cast<const RigidBodyDynamics*>(&sim.dynamics()), nullptr);
+  std::vector<ImuSample> imu;
+  sim.advance(1.0, {}, [&](const ImuSample& m) { imu.push_back(m); });
+  EXPECT_TRUE(sim.mav_state().on_ground);
+  sim.command(climb(1.0));
+  sim.advance(4.0, {}, [&](const ImuSample& m) { imu.push_back(m); });
+  EXPECT_GT(sim.truth().pose.position.z(), 2.0);
+  // Hovering, the accelerometer reads the gravity reaction along body z.
+  sim.command(climb(0.0));
+  imu.clear();
+  sim.advance(12.0, {}, [&](const ImuSample& m) { imu.push_back(m); });
+  ASSERT_FALSE(imu.empty());
+  EXPECT_NEAR(imu.back().specific_force.z(), kGravity, 0.2);
+  EXPECT_EQ(sim.collisions(), 0);
+  c.rigid_body.mass = -1;
+  EXPECT_THROW(Simulator(std::make_shared<World>(w), c), std::invalid_argument);
 }

@@ -17,8 +17,11 @@ using namespace kestrel;
 using kestrel::sim::SimConfig;
 
 
+std::vector<double> values(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
 ParamSchema sim_schema() {
   const SimConfig d;
+  const sim::RigidBodyConfig& rb = d.rigid_body;
   ParamSchema s;
   // LiDAR (Ouster OS0-128 defaults).
   s.add_int("lidar_rings", d.lidar.rings, "", 1, 512, "LiDAR beams (rings), evenly spread over the vertical field of view")
@@ -101,6 +104,38 @@ ParamSchema sim_schema() {
       .add_double("drag_quadratic", d.mav.drag_quadratic, "1/m", 0, 1, "quadratic (body) drag on air-relative velocity")
       .add_double("gear_height", d.mav.gear_height, "m", 0, 1, "base_link height above ground when landed")
       .add_double("physics_rate", d.physics_rate_hz, "Hz", 200, 5000, "RK4 integration steps per second")
+      // The rigid-body model (issue 23): a plant that is not the MPC's first-order model.
+      .add_enum("dynamics", "lagged", {"lagged", "rigid_body"},
+                "vehicle model: first-order lags as the DJI low-level controller presents the vehicle (lagged), or "
+                "a 6-DoF rigid body with four rotors and an onboard PX4-style attitude controller (rigid_body; "
+                "the rigid_* parameters, with the limits, drag and gear above)")
+      .add_double("rigid_mass", rb.mass, "kg", 0.5, 20, "rigid_body: take-off mass (M210 v2 with two TB55: 4.8)")
+      .add_vector("rigid_inertia", values(rb.inertia), "kg m^2", 3, 1e-3, 5,
+                  "rigid_body: principal moments of inertia about body x, y, z")
+      .add_double("rigid_arm_length", rb.arm_length, "m", 0.05, 2, "rigid_body: hub to rotor axis (M210: 643 mm wheelbase)")
+      .add_double("rigid_rotor_max_thrust", rb.rotor_max_thrust, "N", 0.5, 200,
+                  "rigid_body: thrust of one rotor at rigid_rotor_max_speed (thrust k_f w^2)")
+      .add_double("rigid_rotor_max_speed", rb.rotor_max_speed, "rad/s", 50, 5000, "rigid_body: rotor speed limit")
+      .add_double("rigid_rotor_idle_speed", rb.rotor_idle_speed, "rad/s", 0, 2000,
+                  "rigid_body: the slowest an armed rotor turns (the mixer's lower limit)")
+      .add_double("rigid_torque_ratio", rb.torque_ratio, "m", 0.001, 0.1,
+                  "rigid_body: rotor reaction torque per newton of thrust (k_m / k_f)")
+      .add_double("rigid_motor_tau", rb.motor_tau, "s", 0.005, 0.3, "rigid_body: first-order lag of each rotor's speed")
+      .add_double("rigid_fc_rate", rb.fc_rate, "Hz", 50, 2000,
+                  "rigid_body: flight controller loop rate (the physics is sub-stepped to at least this)")
+      .add_vector("rigid_attitude_p", values(rb.attitude_p), "1/s", 3, 0, 50,
+                  "rigid_body: attitude error to body-rate setpoint, roll, pitch, yaw (PX4 MC_*_P)")
+      .add_vector("rigid_rate_p", values(rb.rate_p), "1/s", 3, 0, 200,
+                  "rigid_body: body-rate error to angular acceleration")
+      .add_vector("rigid_rate_i", values(rb.rate_i), "1/s^2", 3, 0, 500, "rigid_body: body-rate integral gain")
+      .add_vector("rigid_rate_d", values(rb.rate_d), "", 3, 0, 5,
+                  "rigid_body: measured angular acceleration fed back (the rate loop's D, low-passed at 30 Hz)")
+      .add_vector("rigid_max_rate", values(rb.max_rate), "rad/s", 3, 0.1, 20, "rigid_body: body-rate setpoint limits")
+      .add_double("rigid_climb_p", rb.climb_p, "1/s", 0.1, 50,
+                  "rigid_body: climb-rate error to vertical acceleration (PX4 MPC_Z_VEL_P_ACC)")
+      .add_double("rigid_climb_i", rb.climb_i, "1/s^2", 0, 50, "rigid_body: climb-rate integral gain (PX4 MPC_Z_VEL_I_ACC)")
+      .add_double("rigid_hover_thrust_error", rb.hover_thrust_error, "", -0.45, 0.45,
+                  "rigid_body: the controller's hover-thrust estimate is off by this fraction (its integrator takes it out)")
       // Wind.
       .add_vector("wind_mean", {0, 0, 0}, "m/s", 3, -20, 20, "mean wind in map")
       .add_double("wind_gust_sigma", d.wind.gust_sigma, "m/s", 0, 10, "1-sigma horizontal gust speed")
@@ -188,6 +223,25 @@ SimConfig to_config(const Params& p, uint64_t seed) {
   c.mav.drag_quadratic = p.get_double("drag_quadratic");
   c.mav.gear_height = p.get_double("gear_height");
   c.physics_rate_hz = p.get_double("physics_rate");
+  c.dynamics = p.get_string("dynamics") == "rigid_body" ? sim::DynamicsModel::RigidBody : sim::DynamicsModel::Lagged;
+  sim::RigidBodyConfig& rb = c.rigid_body;
+  rb.mass = p.get_double("rigid_mass");
+  rb.inertia = vec3(p, "rigid_inertia");
+  rb.arm_length = p.get_double("rigid_arm_length");
+  rb.rotor_max_thrust = p.get_double("rigid_rotor_max_thrust");
+  rb.rotor_max_speed = p.get_double("rigid_rotor_max_speed");
+  rb.rotor_idle_speed = p.get_double("rigid_rotor_idle_speed");
+  rb.torque_ratio = p.get_double("rigid_torque_ratio");
+  rb.motor_tau = p.get_double("rigid_motor_tau");
+  rb.fc_rate = p.get_double("rigid_fc_rate");
+  rb.attitude_p = vec3(p, "rigid_attitude_p");
+  rb.rate_p = vec3(p, "rigid_rate_p");
+  rb.rate_i = vec3(p, "rigid_rate_i");
+  rb.rate_d = vec3(p, "rigid_rate_d");
+  rb.max_rate = vec3(p, "rigid_max_rate");
+  rb.climb_p = p.get_double("rigid_climb_p");
+  rb.climb_i = p.get_double("rigid_climb_i");
+  rb.hover_thrust_error = p.get_double("rigid_hover_thrust_error");
   c.wind.mean = vec3(p, "wind_mean");
   c.wind.gust_sigma = p.get_double("wind_gust_sigma");
   c.wind.gust_tau = p.get_double("wind_gust_tau");

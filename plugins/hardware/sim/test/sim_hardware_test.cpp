@@ -236,3 +236,30 @@ TEST(SimPlugin, TheMountHandedToThePluginsCarriesTheConfiguredError) {
   EXPECT_NEAR(Eigen::AngleAxisd(truth.linear().transpose() * told.linear()).angle(), 0.005, 1e-9);
   EXPECT_TRUE(make(p, ctx)->lidar_extrinsic().isApprox(told)) << "the same seed, the same error";
 }
+
+TEST(SimPlugin, RigidBodyDynamicsTakeOffAndTheirErrorsNameTheParameter) {
+  FakeContext ctx;
+  ctx.world = kWorld;
+  Params p = Params::defaults(*descriptor()->schema());
+  EXPECT_EQ(p.get_string("dynamics"), "lagged");
+  p.set("dynamics", std::string("rigid_body"));
+  auto hw = make(p, ctx);
+  Sink sink;
+  AttitudeCommand c;
+  c.climb_rate = 1.0;
+  hw->command(c);
+  hw->advance(3.0, sink);
+  c.climb_rate = 0.0;
+  hw->command(c);
+  hw->advance(6.0, sink);
+  EXPECT_GT(hw->ground_truth()->truth().pose.position.z(), 2.3);
+  EXPECT_NEAR(sink.imu.back().specific_force.z(), 9.81, 0.3);
+  p.set("rigid_mass", 15.0);  // more than its rotors lift
+  try {
+    make(p, ctx);
+    ADD_FAILURE() << "an unflyable rigid body was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rigid_rotor_max_thrust"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("rigid_mass"), std::string::npos) << e.what();
+  }
+}
