@@ -121,7 +121,7 @@ TEST(RigidBody, PitchStepSettlesAndIsNotTheLaggedModelsFirstOrderLag) {
               r.rise, 100 * r.overshoot, r.settle, 100 * r.at_tau, l.rise, 100 * l.overshoot, l.settle, 100 * l.at_tau,
               100 * gap);
   EXPECT_NEAR(yr.back(), 0.1, 1e-3);
-  EXPECT_LT(r.overshoot, 0.15);
+  EXPECT_LT(r.overshoot, 0.05);
   EXPECT_LT(r.settle, 1.0);
   EXPECT_GT(r.rise, 0.05);
   // The mismatch the MPC meets: a first-order lag rises at once, the cascade
@@ -215,8 +215,8 @@ TEST(RigidBody, SaturatedRotorsKeepTheAttitude) {
   std::printf("saturated: worst tilt %.3f rad (limit %.3f), climb %.2f m/s\n", worst_tilt, limits.max_tilt,
               m.state().velocity.z());
   EXPECT_TRUE(saturated);
-  // A full-tilt step overshoots as a small one does (measured 0.607 rad
-  // against the 0.524 limit), and no more.
+  // A full-tilt step, under the body-rate limit and the saturated rotors,
+  // overshoots a little (measured 0.551 rad against the 0.524 limit).
   EXPECT_LT(worst_tilt, limits.max_tilt + 0.1);
   // Back to level hover.
   run(m, climb(0.0), 6.0);

@@ -30,3 +30,9 @@ kestrel_add_gtest(time_optimal_plugin_test SOURCES test/plugin_test.cpp LIBS Kes
 if(TARGET time_optimal_plugin_test)
   add_dependencies(time_optimal_plugin_test kestrel_control_time_optimal)
 endif()
+
+# The MPC against the simulator's rigid body, a plant it does not model (issue 23).
+if(TARGET kestrel_sim)
+  kestrel_add_gtest(time_optimal_rigid_body_test SOURCES test/mpc_rigid_body_test.cpp
+    LIBS kestrel_time_optimal_core kestrel_sim Eigen3::Eigen)
+endif()

@@ -27,8 +27,12 @@ struct RigidBodyConfig {
   // The flight controller.
   double fc_rate = 400.0;                  ///< Hz, control loop rate (the physics is sub-stepped to at least this)
   Vec3 attitude_p = Vec3(6.5, 6.5, 2.8);   ///< 1/s, attitude error to body-rate setpoint (PX4 MC_*_P)
-  Vec3 rate_p = Vec3(18.0, 18.0, 6.0);     ///< 1/s, rate error to angular acceleration
-  Vec3 rate_i = Vec3(24.0, 24.0, 3.0);     ///< 1/s^2
+  /// 1/s, rate error to angular acceleration. PX4's default (0.15 of full
+  /// torque per rad/s) is about 16 on this airframe; 25 is a tuned heavy
+  /// quad's rate loop, about 4 Hz. The MPC's margin depends on it: see
+  /// docs/simulator.md, "Rigid-body dynamics".
+  Vec3 rate_p = Vec3(25.0, 25.0, 12.0);
+  Vec3 rate_i = Vec3(33.0, 33.0, 6.0);     ///< 1/s^2, PX4's I/P ratios (1.33, 0.5)
   Vec3 rate_d = Vec3(0.3, 0.3, 0.0);       ///< 1 (s * 1/s), on the measured angular acceleration
   Vec3 max_rate = Vec3(3.8, 3.8, 3.5);     ///< rad/s, body-rate setpoint limits (PX4: 220, 220, 200 deg/s)
   double climb_p = 4.0;                    ///< 1/s, climb-rate error to vertical acceleration (PX4 MPC_Z_VEL_P_ACC)
