@@ -11,9 +11,7 @@ namespace {
 // Integrated state: position, velocity, roll, pitch, yaw, yaw rate.
 using X = Eigen::Matrix<double, 10, 1>;
 
-struct Input {
-  double roll, pitch, climb, yaw_rate;  // already clipped to the limits
-  bool armed;
+struct Input : LimitedCommand {  // already clipped to the limits
   Vec3 wind;
 };
 
@@ -113,14 +111,7 @@ LimitedCommand limit_command(const MavConfig& c, const AttitudeCommand& cmd) {
 
 void MavDynamics::step(const AttitudeCommand& cmd, double dt, const Vec3& wind, double ground_z) {
   if (!(dt > 0)) throw std::invalid_argument("MavDynamics::step: dt must be > 0");
-  const LimitedCommand l = limit_command(config_, cmd);
-  Input u;
-  u.roll = l.roll;
-  u.pitch = l.pitch;
-  u.climb = l.climb;
-  u.yaw_rate = l.yaw_rate;
-  u.armed = l.armed;
-  u.wind = wind;
+  Input u{limit_command(config_, cmd), wind};
 
   MavState& s = state_;
   if (s.on_ground) {

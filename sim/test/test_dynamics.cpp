@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "flight_steps.hpp"
 #include "kestrel/sim/dynamics.hpp"
 
 using namespace kestrel;
@@ -10,18 +11,9 @@ using namespace kestrel::sim;
 
 namespace {
 
-constexpr double kDt = 1.0 / 400;
-
-AttitudeCommand climb(double rate) {
-  AttitudeCommand c;
-  c.climb_rate = rate;
-  return c;
-}
-
-void run(MavDynamics& m, const AttitudeCommand& c, double seconds, const Vec3& wind = Vec3::Zero()) {
-  const int n = int(std::round(seconds / kDt));
-  for (int i = 0; i < n; ++i) m.step(c, kDt, wind, 0.0);
-}
+using test::climb;
+using test::kDt;
+using test::run;
 
 MavDynamics hovering(const MavConfig& cfg = {}) {
   MavDynamics m(cfg);
@@ -35,14 +27,8 @@ MavDynamics hovering(const MavConfig& cfg = {}) {
 
 TEST(Dynamics, RestsOnItsGearAndTakesOff) {
   MavDynamics m{MavConfig{}};
-  m.reset(Pose{});
-  run(m, climb(0.0), 1.0);
-  EXPECT_TRUE(m.state().on_ground);
-  EXPECT_NEAR(m.state().position.z(), 0.3, 1e-12);
-  run(m, climb(1.0), 3.0);
-  EXPECT_FALSE(m.state().on_ground);
-  EXPECT_NEAR(m.state().velocity.z(), 1.0, 0.01);
-  EXPECT_GT(m.state().position.z(), 2.5);
+  test::expect_rests_on_the_gear(m, 0.3);
+  test::expect_takes_off(m, 0.01, 2.5);
 }
 
 TEST(Dynamics, HoverHoldsAltitudeAndPosition) {

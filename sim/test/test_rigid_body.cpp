@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "flight_steps.hpp"
 #include "kestrel/sim/rigid_body.hpp"
 #include "kestrel/sim/simulator.hpp"
 #include "kestrel/sim/world.hpp"
@@ -15,18 +16,9 @@ using namespace kestrel::sim;
 
 namespace {
 
-constexpr double kDt = 1.0 / 400;
-
-AttitudeCommand climb(double rate) {
-  AttitudeCommand c;
-  c.climb_rate = rate;
-  return c;
-}
-
-void run(VehicleDynamics& m, const AttitudeCommand& c, double seconds, const Vec3& wind = Vec3::Zero()) {
-  const int n = int(std::round(seconds / kDt));
-  for (int i = 0; i < n; ++i) m.step(c, kDt, wind, 0.0);
-}
+using test::climb;
+using test::kDt;
+using test::run;
 
 RigidBodyDynamics hovering(const RigidBodyConfig& body = {}) {
   RigidBodyDynamics m(MavConfig{}, body);
@@ -75,17 +67,11 @@ std::vector<double> pitch_step(VehicleDynamics& m, double seconds) {
 
 TEST(RigidBody, RestsOnItsGearAndTakesOff) {
   RigidBodyDynamics m(MavConfig{}, RigidBodyConfig{});
-  m.reset(Pose{});
-  run(m, climb(0.0), 1.0);
-  EXPECT_TRUE(m.state().on_ground);
-  EXPECT_NEAR(m.state().position.z(), 0.3, 1e-12);
+  test::expect_rests_on_the_gear(m, 0.3);
   for (double w : m.rotor_speeds()) EXPECT_EQ(w, m.config().rotor_idle_speed);
-  run(m, climb(1.0), 3.0);
-  EXPECT_FALSE(m.state().on_ground);
   // The climb loop's PI (PX4's gains) has a slow mode at about 0.6 rad/s
   // that also takes out the hover-thrust error: measured 1.067 m/s at 3 s.
-  EXPECT_NEAR(m.state().velocity.z(), 1.0, 0.1);
-  EXPECT_GT(m.state().position.z(), 2.3);
+  test::expect_takes_off(m, 0.1, 2.3);
 }
 
 TEST(RigidBody, HoverIsAnEquilibrium) {

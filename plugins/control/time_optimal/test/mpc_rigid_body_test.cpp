@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
 
 #include "kestrel/sim/rigid_body.hpp"
 #include "mpc.hpp"
@@ -114,26 +115,32 @@ Flight fly_lagged(const Eigen::Vector3d& offset, double goal_yaw, double seconds
   return fly(m, offset, goal_yaw, seconds);
 }
 
+/// The flight on both plants, printed; the rigid body's returned.
+Flight compare(const std::string& what, const Eigen::Vector3d& offset, double goal_yaw, double seconds) {
+  print(("lagged plant, " + what).c_str(), fly_lagged(offset, goal_yaw, seconds));
+  const Flight f = fly_rigid(offset, goal_yaw, seconds);
+  print(("rigid body, " + what).c_str(), f);
+  return f;
+}
+
+/// At the goal, without overshoot or chatter. Measured: errors of 0.2-1.2 mm,
+/// overshoots of 3.6-9.5 mm, settled in 5.3 s, at most 8 flips.
+void expect_clean(const Flight& f) {
+  EXPECT_LT(f.final_error, 0.005);
+  EXPECT_LT(f.overshoot, 0.02);
+  EXPECT_LE(f.sign_flips_near, 10);
+  EXPECT_LT(f.settle_time, 8.0);
+}
+
 }  // namespace
 
 TEST(MpcRigidBody, FourMetreStepWithoutOvershootOrChatter) {
-  print("lagged plant, 4 m step", fly_lagged({4, 0, 0}, 0.0, 20.0));
-  const Flight f = fly_rigid({4, 0, 0}, 0.0, 20.0);
-  print("rigid body, 4 m step", f);
-  EXPECT_LT(f.final_error, 0.02);
-  EXPECT_LT(f.overshoot, 0.05);
-  EXPECT_LE(f.sign_flips_near, 10);
-  EXPECT_LT(f.settle_time, 10.0);
+  expect_clean(compare("4 m step", {4, 0, 0}, 0.0, 20.0));
 }
 
 TEST(MpcRigidBody, DiagonalMoveWithTurnAndDescent) {
-  print("lagged plant, diagonal", fly_lagged({4, 3, -1}, -2.0, 25.0));
-  const Flight f = fly_rigid({4, 3, -1}, -2.0, 25.0);
-  print("rigid body, diagonal", f);
-  EXPECT_LT(f.final_error, 0.02);
-  EXPECT_LT(f.overshoot, 0.05);
-  EXPECT_LE(f.sign_flips_near, 10);
-  EXPECT_LT(f.settle_time, 12.0);
+  const Flight f = compare("diagonal", {4, 3, -1}, -2.0, 25.0);
+  expect_clean(f);
   // The yaw does not settle: the MPC's yaw is a time-optimal feedback that
   // takes its own last command for the yaw rate, and the flight controller's
   // yaw loop answers in about 0.2 s (the lagged model's 0.1 s lag it
@@ -143,15 +150,7 @@ TEST(MpcRigidBody, DiagonalMoveWithTurnAndDescent) {
   EXPECT_LT(f.yaw_swing, 0.03);
 }
 
-TEST(MpcRigidBody, ClimbWithoutOvershootOrChatter) {
-  print("lagged plant, 3 m climb", fly_lagged({0, 0, 3}, 0.0, 15.0));
-  const Flight f = fly_rigid({0, 0, 3}, 0.0, 15.0);
-  print("rigid body, 3 m climb", f);
-  EXPECT_LT(f.final_error, 0.02);
-  EXPECT_LT(f.overshoot, 0.05);
-  EXPECT_LE(f.sign_flips_near, 10);
-  EXPECT_LT(f.settle_time, 10.0);
-}
+TEST(MpcRigidBody, ClimbWithoutOvershootOrChatter) { expect_clean(compare("3 m climb", {0, 0, 3}, 0.0, 15.0)); }
 
 TEST(MpcRigidBody, ASlowerRateLoopMakesASmallBoundedLimitCycle) {
   // The MPC's margin against the attitude loop's inner dynamics: with the

@@ -51,6 +51,17 @@ std::unique_ptr<Hardware> make(const Params& p, FakeContext& ctx) {
   return hw;
 }
 
+/// Climbs at 1 m/s for 3 s, then hovers until t = 6 s.
+void take_off(Hardware& hw, SensorSink& sink) {
+  AttitudeCommand c;
+  c.climb_rate = 1.0;
+  hw.command(c);
+  hw.advance(3.0, sink);
+  c.climb_rate = 0.0;
+  hw.command(c);
+  hw.advance(6.0, sink);
+}
+
 const std::string kWorld = std::string(KESTREL_SOURCE_DIR) + "/configs/worlds/indoor_gate.yaml";
 
 }  // namespace
@@ -96,13 +107,7 @@ TEST(SimPlugin, TakesOffOnCommandAndReports) {
   ctx.world = kWorld;
   auto hw = make(Params::defaults(*descriptor()->schema()), ctx);
   Sink sink;
-  AttitudeCommand c;
-  c.climb_rate = 1.0;
-  hw->command(c);
-  hw->advance(3.0, sink);
-  c.climb_rate = 0.0;
-  hw->command(c);
-  hw->advance(6.0, sink);
+  take_off(*hw, sink);
   EXPECT_GT(hw->ground_truth()->truth().pose.position.z(), 2.5);
   const Json r = hw->report();
   EXPECT_EQ(r["scans"].get<int>(), 60);
@@ -245,13 +250,7 @@ TEST(SimPlugin, RigidBodyDynamicsTakeOffAndTheirErrorsNameTheParameter) {
   p.set("dynamics", std::string("rigid_body"));
   auto hw = make(p, ctx);
   Sink sink;
-  AttitudeCommand c;
-  c.climb_rate = 1.0;
-  hw->command(c);
-  hw->advance(3.0, sink);
-  c.climb_rate = 0.0;
-  hw->command(c);
-  hw->advance(6.0, sink);
+  take_off(*hw, sink);
   EXPECT_GT(hw->ground_truth()->truth().pose.position.z(), 2.3);
   EXPECT_NEAR(sink.imu.back().specific_force.z(), 9.81, 0.3);
   p.set("rigid_mass", 15.0);  // more than its rotors lift
