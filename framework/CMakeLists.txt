@@ -15,6 +15,7 @@ add_library(kestrel_framework SHARED
   src/supervisor.cpp
   src/command_response.cpp
   src/blind_descent.cpp
+  src/mixed_pixels.cpp
   src/trajectory_guard.cpp
   src/mission_runner.cpp
   src/flight_metrics.cpp

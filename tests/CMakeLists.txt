@@ -6,7 +6,7 @@ add_subdirectory(missions)
 add_subdirectory(real_data)
 
 set(_fw_libs Kestrel::framework yaml-cpp)
-kestrel_add_gtest(framework_params_test SOURCES framework/params_test.cpp framework/trajectory_test.cpp
+kestrel_add_gtest(framework_params_test SOURCES framework/params_test.cpp framework/trajectory_test.cpp framework/mixed_pixels_test.cpp
   framework/trajectory_guard_test.cpp LIBS ${_fw_libs})
 kestrel_add_gtest(framework_loader_test SOURCES framework/loader_test.cpp LIBS ${_fw_libs})
 kestrel_add_gtest(framework_config_test SOURCES framework/config_test.cpp LIBS ${_fw_libs})

@@ -29,3 +29,5 @@ hardware:
 mapping:
   params:
     self_filter_radius: 0.7        # the M210's props and legs stay out of the map
+scan_filter:
+  mixed_pixel_angle: 10            # deg: the OS0's mixed pixels at depth edges stay out of the map

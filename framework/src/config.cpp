@@ -363,6 +363,7 @@ PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& defa
   cfg.supervisor = validate_map(root.child("supervisor"), supervisor_schema(), "supervisor", root.loc(), issues);
   cfg.recorder = validate_map(root.child("recorder"), recorder_schema(), "recorder", root.loc(), issues);
   cfg.timing = validate_map(root.child("timing"), timing_schema(), "timing", root.loc(), issues);
+  cfg.scan_filter = validate_map(root.child("scan_filter"), scan_filter_schema(), "scan_filter", root.loc(), issues);
 
   for (const auto& slot : slot_names()) {
     const TreeNode* n = root.child(slot);

@@ -1,5 +1,7 @@
 #include "flight_loop.hpp"
 
+#include "kestrel/mixed_pixels.hpp"
+
 
 #include <pthread.h>
 #include <sched.h>
@@ -54,6 +56,7 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
   plan_ticks_ = ticks_of(cfg.rates.planner, dt_);
   ctrl_ticks_ = ticks_of(cfg.rates.controller, dt_);
+  mixed_pixel_angle_ = cfg.scan_filter.get_double("mixed_pixel_angle") * M_PI / 180.0;
   measured_ = charged_measured(cfg, opts);
   initial_ = p.hardware->initial_pose();
   T_map_odom_ = initial_.iso();
@@ -171,8 +174,13 @@ void FlightLoop::deliver_odometry(double t) {
       rs.origin = T_map_lidar.translation();
       const Eigen::Matrix3f R = T_map_lidar.rotation().cast<float>();
       const Eigen::Vector3f tr = T_map_lidar.translation().cast<float>();
+      const std::vector<uint8_t> mixed = mixed_pixels(*scan, mixed_pixel_angle_);
       rs.points.reserve(scan->points.size());
-      for (const LidarPoint& lp : scan->points) rs.points.push_back(R * Vec3f(lp.x, lp.y, lp.z) + tr);
+      for (size_t i = 0; i < scan->points.size(); ++i) {
+        if (mixed[i]) continue;
+        const LidarPoint& lp = scan->points[i];
+        rs.points.push_back(R * Vec3f(lp.x, lp.y, lp.z) + tr);
+      }
       p_.mapping->insert(rs);
       snap = p_.mapping->obstacles();
       // The guard asks every map for distances: a lazily built index is built

@@ -10,7 +10,7 @@ const std::vector<std::string>& top_level_keys() {
   static const std::vector<std::string> k = {"include", "name", "description", "seed", "world", "plugin_paths",
                                              "rates", "hardware", "odometry", "mapping", "estimation", "planning",
                                              "tracking", "control", "mission", "supervisor", "recorder", "timing",
-                                             "faults"};
+                                             "scan_filter", "faults"};
   return k;
 }
 
@@ -94,6 +94,14 @@ const ParamSchema& timing_schema() {
       .add_enum("charge", "fixed", {"fixed", "measured"},
                 "compute time charged to simulated time: each slot's fixed latency (bit-exact) or measured wall time")
       .add_double("step", 0.005, "s", 0.001, 0.02, "executive tick; every rate's period must be a multiple of it");
+  return s;
+}
+
+const ParamSchema& scan_filter_schema() {
+  static const ParamSchema s = ParamSchema().add_double(
+      "mixed_pixel_angle", 0.0, "deg", 0, 45,
+      "the map leaves out a sweep's mixed pixels: returns whose segments to both azimuth neighbours run within "
+      "this angle of their beam, as a depth edge's straddled footprint gives (mixed_pixels.hpp; 0: keep all)");
   return s;
 }
 

@@ -84,6 +84,8 @@ std::string configuration_reference(const PluginRegistry& reg) {
   table(os, recorder_schema());
   os << "## timing\n\n";
   table(os, timing_schema());
+  os << "## scan_filter\n\nWhat the mapping slot is given of each sweep (the odometry gets it whole).\n\n";
+  table(os, scan_filter_schema());
   os << "## mission\n\n`mission:` holds these keys and `tasks:`, a list of maps each with `type:` and that type's keys.\n\n";
   table(os, mission_schema());
   for (const auto& t : task_types()) {

@@ -78,6 +78,7 @@ struct PipelineConfig {
   Params supervisor;  ///< see framework_schemas.cpp
   Params recorder;
   Params timing;
+  Params scan_filter;  ///< what the map is given of each sweep (scan_filter_schema)
   std::vector<FaultSpec> faults;  ///< injected faults, in file order (usually none)
 };
 
@@ -90,6 +91,7 @@ const ParamSchema& rates_schema();
 const ParamSchema& supervisor_schema();
 const ParamSchema& recorder_schema();
 const ParamSchema& timing_schema();
+const ParamSchema& scan_filter_schema();
 const ParamSchema& mission_schema();
 /// Schema of one mission task type; nullptr for an unknown type.
 const ParamSchema* task_schema(const std::string& type);
