@@ -23,6 +23,27 @@ SourceLoc TreeNode::loc() const { return yaml ? mark_loc(file, yaml.Mark()) : ke
 
 namespace {
 
+/// yaml-cpp keeps both entries of a key given twice and lookups see the
+/// first, so a repeated parameter was silently half-ignored: every map of the
+/// file, in lists too, is checked, and each repeat is an issue at its line.
+void find_duplicate_keys(const YAML::Node& n, const std::string& file, std::vector<ConfigIssue>& issues) {
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string k = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      const auto [first, fresh] = seen.emplace(k, it->first.Mark());
+      if (!fresh) {
+        const SourceLoc at = mark_loc(file, first->second);
+        issues.push_back({mark_loc(file, it->first.Mark()), "duplicate key '" + k + "' (first given at line " +
+                                                                std::to_string(at.line) + "): remove one"});
+      }
+      find_duplicate_keys(it->second, file, issues);
+    }
+  } else if (n.IsSequence()) {
+    for (const YAML::Node& e : n) find_duplicate_keys(e, file, issues);
+  }
+}
+
 TreeNode build(const YAML::Node& n, const std::string& file, SourceLoc key_loc) {
   TreeNode t;
   t.yaml = n;
@@ -82,6 +103,7 @@ TreeNode load_rec(const std::string& path, std::vector<ConfigIssue>& issues, std
     return empty;
   }
   if (root.IsNull()) return empty;
+  find_duplicate_keys(root, canon, issues);
   if (!root.IsMap()) {
     issues.push_back({mark_loc(canon, root.Mark()), "a pipeline file must be a YAML map of sections"});
     return empty;

@@ -33,8 +33,10 @@ class Reader {
   void only_keys(const YAML::Node& n, const std::string& ctx, std::initializer_list<const char*> keys) const {
     if (!n.IsMap()) fail(n, ctx + " must be a map");
     const std::set<std::string> ok(keys.begin(), keys.end());
+    std::set<std::string> seen;
     for (const auto& kv : n) {
       const std::string k = kv.first.as<std::string>();
+      if (!seen.insert(k).second) fail(kv.first, "duplicate key '" + k + "' in " + ctx);
       if (!ok.count(k)) {
         std::string list;
         for (const char* s : keys) list += std::string(list.empty() ? "" : ", ") + s;

@@ -36,6 +36,12 @@ TEST(WorldYaml, UnknownKeyNamesFileLineAndKey) {
   EXPECT_NE(e.find("yaww"), std::string::npos) << e;
 }
 
+TEST(WorldYaml, DuplicateKeyNamesItsLine) {
+  const std::string e = error_of("name: x\nobjects:\n  - cylinder:\n      base: [0, 0, 0]\n      radius: 1\n      radius: 2\n      height: 2\n");
+  EXPECT_NE(e.find("bad.yaml:6:"), std::string::npos) << e;
+  EXPECT_NE(e.find("duplicate key 'radius'"), std::string::npos) << e;
+}
+
 TEST(WorldYaml, WrongTypeNamesLine) {
   const std::string e = error_of("name: x\nobjects:\n  - cylinder:\n      base: [0, 0, 0]\n      radius: wide\n      height: 2\n");
   EXPECT_NE(e.find("bad.yaml:5:"), std::string::npos) << e;

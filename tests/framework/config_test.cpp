@@ -203,3 +203,21 @@ TEST(Config, NonFiniteNumberIsRejected) {
   ASSERT_EQ(e.size(), 1u) << all(e);
   EXPECT_NE(e[0].message.find("finite"), std::string::npos) << e[0].message;
 }
+
+// issue 24: a key given twice was accepted, the first value used and the
+// second silently dropped. Now each repeat is an error at its line, in a
+// plugin's params and in a list's maps alike.
+TEST(Config, DuplicateKeysAreErrorsAtTheirLines) {
+  TempDir d;
+  const auto f = d.write("p.yaml", testbed_pipeline("    - {type: takeoff, altitude: 2, altitude: 3}\n    - {type: land}\n",
+                                                    "", "{}", "{}", "{v_max: 2, v_max: 3}"));
+  const auto e = errors_of(f);
+  ASSERT_EQ(e.size(), 2u) << all(e);
+  for (const auto& i : e) {
+    EXPECT_NE(i.message.find("duplicate key"), std::string::npos) << i.format();
+    EXPECT_EQ(i.loc.file, f);
+  }
+  EXPECT_EQ(e[0].loc.line, 8) << all(e);  // planning's params
+  EXPECT_NE(e[0].message.find("'v_max' (first given at line 8)"), std::string::npos) << e[0].message;
+  EXPECT_NE(e[1].message.find("'altitude'"), std::string::npos) << e[1].message;
+}

@@ -1,6 +1,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 
 #include "campaign.hpp"
@@ -17,8 +18,10 @@ struct Reader {
     throw std::runtime_error(file + ":" + std::to_string(n.Mark().line + 1) + ": " + what);
   }
   void only(const YAML::Node& n, const std::string& where, const std::vector<std::string>& keys) const {
+    std::set<std::string> seen;
     for (const auto& kv : n) {
       const std::string k = kv.first.Scalar();
+      if (!seen.insert(k).second) fail(kv.first, "duplicate key '" + k + "' in " + where);
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
         std::string all;
         for (const auto& s : keys) all += (all.empty() ? "" : ", ") + s;
@@ -74,7 +77,10 @@ CampaignConfig load_campaign(const std::string& path) {
     rd.only(r, "randomise", {"hardware", "wind_speed"});
     if (r["wind_speed"]) c.wind_speed = rd.range(r["wind_speed"], "wind_speed");
     if (const YAML::Node h = r["hardware"])
-      for (const auto& kv : h) c.hardware[kv.first.Scalar()] = rd.range(kv.second, kv.first.Scalar());
+      for (const auto& kv : h) {
+        if (c.hardware.count(kv.first.Scalar())) rd.fail(kv.first, "duplicate key '" + kv.first.Scalar() + "' in randomise.hardware");
+        c.hardware[kv.first.Scalar()] = rd.range(kv.second, kv.first.Scalar());
+      }
   }
   const YAML::Node ws = root["worlds"];
   if (!ws || !ws.IsSequence() || ws.size() == 0) rd.fail(ws ? ws : root, "'worlds' must be a non-empty list");
