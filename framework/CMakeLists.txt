@@ -16,6 +16,7 @@ add_library(kestrel_framework SHARED
   src/command_response.cpp
   src/blind_descent.cpp
   src/mixed_pixels.cpp
+  src/stop_signal.cpp
   src/trajectory_guard.cpp
   src/mission_runner.cpp
   src/flight_metrics.cpp

@@ -1,5 +1,7 @@
 #include "kestrel/executive.hpp"
 
+#include "kestrel/stop_signal.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -37,6 +39,7 @@ int background_nice(const PipelineConfig& cfg, const RunOptions& opts) {
 }
 
 RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry, const RunOptions& opts) {
+  install_stop_handlers();  // SIGINT / SIGTERM land the vehicle (stop_signal.hpp)
   const uint64_t seed = opts.seed ? *opts.seed : cfg.seed;
   std::unique_ptr<Recorder> rec;
   if (!opts.out_dir.empty() && cfg.recorder.get_bool("enabled"))

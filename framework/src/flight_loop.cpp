@@ -1,9 +1,11 @@
 #include "flight_loop.hpp"
 
 #include "kestrel/mixed_pixels.hpp"
+#include "kestrel/stop_signal.hpp"
 
 
 #include <pthread.h>
+#include <csignal>
 #include <sched.h>
 #include <unistd.h>
 
@@ -342,6 +344,15 @@ void FlightLoop::step_mission(double t) {
   // On the ground, by the estimate (never the truth): land_detector.hpp.
   const bool landing = intent_.kind == MissionIntent::Land || mode_ == SafetyMode::Land;
   landed_ = land_detector_.update(t, landing, state_.position.z(), initial_.position.z(), state_.velocity.z());
+  if (const int sig = pending_stop_signal(); sig != 0 && !stop_requested_) {
+    // SIGINT / SIGTERM (stop_signal.hpp): land here, then the run ends as a landed flight does.
+    stop_requested_ = true;
+    const std::string why = std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received: landing, then exiting";
+    sup_.request_land(t, why);
+    mission_.land_now();
+    if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", why}});
+    observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", why); });
+  }
   // A plugin that threw is a fault until it has stepped cleanly for a while.
   constexpr double kThrowMemory = 1.0;
   std::string thrown;

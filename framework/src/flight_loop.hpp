@@ -120,6 +120,7 @@ class FlightLoop : public SensorSink {
   double hold_yaw_ = 0;
   LandDetector land_detector_;
   bool landed_ = false;
+  bool stop_requested_ = false;        ///< a SIGINT / SIGTERM has been turned into a landing
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
   std::optional<BlindDescent> blind_;  ///< set once the estimate came loose (Fault::EstimateUnresponsive)
   bool mission_done_ = false;

@@ -245,6 +245,55 @@ TEST(Executive, KilledRunLeavesReadableLogLackingAtMostOneSecond) {
   EXPECT_GE(last_t, 4.0 - 1.0 - 1.0) << "recording ends at " << last_t;
 }
 
+// issue 24: SIGTERM (or SIGINT) in the air lands, then the executive exits
+// by itself with the summary written; before, it died at once in the air.
+TEST(Executive, StopSignalInTheAirLandsThenExitsWithTheSummary) {
+  TempDir d, out;
+  const std::string cfg = d.write("p.yaml", testbed_pipeline("    - {type: takeoff}\n    - {type: hover, duration: 60}\n"));
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(KESTREL_CLI, KESTREL_CLI, "run", cfg.c_str(), "--realtime", "--quiet", "--out", out.path().c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until the recording shows the vehicle up (simulated time is wall time here).
+  auto airborne = [&] {
+    std::ifstream in(out.path() + "/flight.jsonl");
+    for (std::string l; std::getline(in, l);) {
+      try {
+        const Json j = Json::parse(l);
+        if (j.value("ch", "") == "state" && j["p"][2].get<double>() > 1.0) return true;
+      } catch (const std::exception&) {
+      }
+    }
+    return false;
+  };
+  for (int i = 0; i < 200 && !airborne(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(airborne()) << "never took off";
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  for (int i = 0; i < 600 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  if (!WIFEXITED(status)) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    FAIL() << "still running 60 s after SIGTERM, or killed by it";
+  }
+  std::ifstream sin(out.path() + "/summary.json");
+  ASSERT_TRUE(sin) << "no summary.json";
+  const Json s = Json::parse(sin);
+  bool land = false, disarm = false;
+  for (const Json& e : s["failsafes"]) {
+    if (e.value("to", "") == "land" && e.value("cause", "").find("SIGTERM") != std::string::npos) land = true;
+    if (e.value("to", "") == "disarm") disarm = true;
+  }
+  EXPECT_TRUE(land) << s["failsafes"].dump();
+  EXPECT_TRUE(disarm) << "landed and disarmed before exiting: " << s["failsafes"].dump();
+  EXPECT_EQ(s.value("collisions", -1), 0);
+}
+
 // The deployment executive: on the wall clock, the summary carries the
 // control loop's period jitter and the scan-to-command latency (no bound is
 // asserted on them: this machine is shared; `kestrel run --realtime` reports them).
