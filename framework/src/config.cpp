@@ -1,5 +1,6 @@
 #include "kestrel/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -309,6 +310,29 @@ void read_faults(const TreeNode& node, PipelineConfig& cfg, std::vector<ConfigIs
 
 }  // namespace
 
+/// The loop runs each module every round(1 / (rate step)) ticks: a rate whose
+/// period is no multiple of timing.step would silently run at another rate
+/// (60 Hz on 5 ms ticks is 66.7 Hz). Each such rate is an error at its line.
+static void check_rates_divide_step(const TreeNode& root, const PipelineConfig& cfg, std::vector<ConfigIssue>& issues) {
+  if (!cfg.timing.has("step")) return;
+  const double step = cfg.timing.get_double("step");
+  const std::pair<const char*, double> looped[] = {{"estimator", cfg.rates.estimator},
+                                                   {"planner", cfg.rates.planner},
+                                                   {"tracker", cfg.rates.tracker},
+                                                   {"controller", cfg.rates.controller}};
+  for (const auto& [name, rate] : looped) {
+    const double ticks = 1.0 / (rate * step);
+    if (std::abs(ticks - std::round(ticks)) <= 1e-6 * ticks) continue;
+    const TreeNode* rn = root.child("rates");
+    const TreeNode* at = rn ? rn->child(name) : nullptr;
+    std::ostringstream os;
+    os << "rates." << name << ": " << rate << " Hz is a period of " << 1.0 / rate
+       << " s, not a multiple of timing.step " << step << " s (it would run at "
+       << 1.0 / (std::max(1.0, std::round(ticks)) * step) << " Hz)";
+    issues.push_back({at ? at->loc() : root.loc(), os.str()});
+  }
+}
+
 PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& default_registry) {
   std::vector<ConfigIssue> issues;
   TreeNode root = load_tree(path, issues);
@@ -364,6 +388,7 @@ PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& defa
   cfg.recorder = validate_map(root.child("recorder"), recorder_schema(), "recorder", root.loc(), issues);
   cfg.timing = validate_map(root.child("timing"), timing_schema(), "timing", root.loc(), issues);
   cfg.scan_filter = validate_map(root.child("scan_filter"), scan_filter_schema(), "scan_filter", root.loc(), issues);
+  check_rates_divide_step(root, cfg, issues);
 
   for (const auto& slot : slot_names()) {
     const TreeNode* n = root.child(slot);

@@ -59,6 +59,8 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
   plan_ticks_ = ticks_of(cfg.rates.planner, dt_);
   ctrl_ticks_ = ticks_of(cfg.rates.controller, dt_);
   mixed_pixel_angle_ = cfg.scan_filter.get_double("mixed_pixel_angle") * M_PI / 180.0;
+  scan_rate_ = SensorRateCheck("scan", cfg.rates.scan);
+  imu_rate_ = SensorRateCheck("imu", cfg.rates.imu);
   measured_ = charged_measured(cfg, opts);
   initial_ = p.hardware->initial_pose();
   T_map_odom_ = initial_.iso();
@@ -75,12 +77,19 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
 
 double FlightLoop::charge(double fixed, double measured) const { return measured_ ? measured : fixed; }
 
+void FlightLoop::warn_config(double t, const std::string& msg) {
+  std::cerr << "\n[warn] " << msg << "\n";
+  if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", msg}});
+  observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", msg); });
+}
+
 void FlightLoop::handle_sensors(double t) {
   for (const ImuSample& imu : imus_) {
     const bool ok = std::isfinite(imu.t) && imu.specific_force.allFinite() && imu.angular_velocity.allFinite() &&
                     all_finite(imu.orientation);
     sup_.imu(imu.t, ok);
     if (!ok) continue;
+    if (auto w = imu_rate_.sample(imu.t)) warn_config(t, *w);
     guarded(t, "estimation", [&] { p_.estimation->on_imu(imu); });
     odometry_imu_calls_.push_back(odometry_worker_.post(t, [this, imu] { p_.odometry->on_imu(imu); }));
     if (rec_) rec_->write("imu", imu.t, {{"f", vec(imu.specific_force)}, {"w", vec(imu.angular_velocity)},
@@ -89,6 +98,7 @@ void FlightLoop::handle_sensors(double t) {
   imus_.clear();
   finish_odometry_calls(t, false);
   for (ScanPtr& scan : scans_) {
+    if (auto w = scan_rate_.sample(scan->stamp)) warn_config(t, *w);
     // Odometry first: it is what the controller waits for; recording and the
     // console take the scan while it runs.
     // The estimator's state as the odometry's prior, in the odometry's frame.
@@ -485,6 +495,8 @@ void FlightLoop::step_control(double t) {
   }
   cmd.t = t;
   p_.hardware->command(cmd);
+  // Off its checked path the vehicle is where no plan was checked against the map.
+  sup_.tracking(t, following_ && mode_ == SafetyMode::Nominal ? path_distance(state_.position, path_) : 0.0);
   // Off the ground only: on its gear the vehicle does not follow a tilt.
   const bool airborne = !landed_ && mode_ != SafetyMode::Disarm && state_.position.z() - initial_.position.z() > 0.5;
   sup_.control(t, cmd, state_, airborne);
@@ -643,6 +655,8 @@ RunResult FlightLoop::run() {
   s["collisions"] = gt ? gt->collisions() : 0;
   s["min_clearance_m"] = gt ? Json(metrics_.min_clearance()) : Json(nullptr);
   s["max_tracking_error_m"] = metrics_.max_tracking_error();
+  s["sensor_rates_hz"] = {{"scan", {{"configured", scan_rate_.configured()}, {"measured", scan_rate_.measured()}}},
+                          {"imu", {{"configured", imu_rate_.configured()}, {"measured", imu_rate_.measured()}}}};
   s["replans"] = metrics_.replans();
   Json m = metrics_.summary();
   for (auto it = m.begin(); it != m.end(); ++it) s[it.key()] = it.value();

@@ -1,6 +1,7 @@
 #pragma once
 // One flight: the executive's tick loop over a built pipeline.
 #include "blind_descent.hpp"
+#include "sensor_rates.hpp"
 #include <deque>
 #include <future>
 #include <stdexcept>
@@ -52,6 +53,8 @@ class FlightLoop : public SensorSink {
   };
 
   void handle_sensors(double t);
+  /// A config that does not match what the vehicle does: a warning on the terminal, in the log, to the console.
+  void warn_config(double t, const std::string& msg);
   void deliver_odometry(double t);
   void step_mission(double t);
   void maybe_plan(double t, bool from_current_state);
@@ -120,6 +123,7 @@ class FlightLoop : public SensorSink {
   double hold_yaw_ = 0;
   LandDetector land_detector_;
   bool landed_ = false;
+  SensorRateCheck scan_rate_{"scan", 10.0}, imu_rate_{"imu", 50.0};  ///< rates.scan / rates.imu against the stamps delivered
   bool stop_requested_ = false;        ///< a SIGINT / SIGTERM has been turned into a landing
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
   std::optional<BlindDescent> blind_;  ///< set once the estimate came loose (Fault::EstimateUnresponsive)

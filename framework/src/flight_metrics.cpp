@@ -43,8 +43,9 @@ void FlightMetrics::odometry(const Pose& odom, const TruthState& truth_then) {
   ++ate_n_;
 }
 
-double FlightMetrics::tracking(const Vec3& p, const std::vector<Vec3>& path) {
+double path_distance(const Vec3& p, const std::vector<Vec3>& path) {
   if (path.empty()) return 0.0;
+  if (path.size() == 1) return (path[0] - p).norm();
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const Vec3 a = path[i], d = path[i + 1] - path[i];
@@ -52,9 +53,14 @@ double FlightMetrics::tracking(const Vec3& p, const std::vector<Vec3>& path) {
     const double u = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
     best = std::min(best, (a + u * d - p).norm());
   }
-  if (path.size() == 1) best = (path[0] - p).norm();
-  max_tracking_ = std::max(max_tracking_, best);
   return best;
+}
+
+double FlightMetrics::tracking(const Vec3& p, const std::vector<Vec3>& path) {
+  if (path.empty()) return 0.0;
+  const double d = path_distance(p, path);
+  max_tracking_ = std::max(max_tracking_, d);
+  return d;
 }
 
 void FlightMetrics::plan(double t, bool usable) {

@@ -14,6 +14,8 @@ struct Percentiles {
   size_t count = 0;
 };
 Percentiles percentiles(std::vector<double> v);
+/// Distance from p to the polyline `path` (its only point if it has one; 0 if empty).
+double path_distance(const Vec3& p, const std::vector<Vec3>& path);
 Json to_json(const Percentiles& p);
 
 class FlightMetrics {
@@ -21,7 +23,6 @@ class FlightMetrics {
   void truth(const TruthState& s, double clearance, int collisions);
   void estimate(const VehicleState& est, const TruthState& truth);
   void odometry(const Pose& odom_in_map, const TruthState& truth_then);
-  /// Distance of the true position to the planned path while following it.
   /// Distance from the true position to the planned path (returned, and its maximum kept).
   double tracking(const Vec3& true_position, const std::vector<Vec3>& path);
   void plan(double plan_time_s, bool usable);

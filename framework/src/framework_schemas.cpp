@@ -64,7 +64,9 @@ const ParamSchema& supervisor_schema() {
       .add_double("min_plan_altitude", 0.5, "m", -100, 100,
                   "planned trajectories stay this high above the start (the take-off point): the LiDAR never "
                   "sees below the ground, and unseen space is planned through as free")
-      .add_double("max_tracking_error", 1.0, "m", 0.1, 10, "estimated distance to the planned path that is a fault")
+      .add_double("max_tracking_error", 1.0, "m", 0.1, 10,
+                  "an estimate farther than this from the planned path it follows is a fault: hold, then the "
+                  "mission replans from the hover")
       // The trajectory guard (flight_guard.cpp): each new map against the trajectory ahead.
       .add_double("guard_clearance", 0.75, "m", 0, 10,
                   "a trajectory ahead that comes closer than this to an obstacle centre of the newest map is blocked "

@@ -29,6 +29,7 @@ const char* to_string(Fault f) {
     case Fault::OdometryJump: return "odometry_jump";
     case Fault::OdometryDegenerate: return "odometry_degenerate";
     case Fault::EstimateUnresponsive: return "estimate_unresponsive";
+    case Fault::TrackingError: return "tracking_error";
   }
   return "?";
 }
@@ -55,6 +56,7 @@ Supervisor::Supervisor(const Params& p)
       degenerate_timeout_(p.get_double("degenerate_timeout")),
       response_(p.get_double("command_response_window")),
       response_limit_(p.get_double("command_response_limit")),
+      max_tracking_error_(p.get_double("max_tracking_error")),
       terminate_on_land_timeout_(p.get_string("land_timeout_action") == "terminate"),
       land_speed_(p.get_double("land_speed")),
       planner_failures_limit_(static_cast<int>(p.get_int("planner_failures"))),
@@ -142,6 +144,13 @@ void Supervisor::control(double t, const AttitudeCommand& cmd, const VehicleStat
   os << "the estimated velocity changed " << response_.discrepancy() << " m/s less or more than the commanded tilt "
      << "asked for over " << response_.window() << " s (limit " << response_limit_ << " m/s)";
   set_fault(t, Fault::EstimateUnresponsive, response_.discrepancy() > response_limit_, os.str());
+}
+
+void Supervisor::tracking(double t, double distance) {
+  std::ostringstream os;
+  os.precision(3);
+  os << "the estimate is " << distance << " m from the planned path (limit " << max_tracking_error_ << " m)";
+  set_fault(t, Fault::TrackingError, distance > max_tracking_error_, os.str());
 }
 
 void Supervisor::arm(double t) {

@@ -221,3 +221,17 @@ TEST(Config, DuplicateKeysAreErrorsAtTheirLines) {
   EXPECT_NE(e[0].message.find("'v_max' (first given at line 8)"), std::string::npos) << e[0].message;
   EXPECT_NE(e[1].message.find("'altitude'"), std::string::npos) << e[1].message;
 }
+
+// issue 24: a rate whose period is no multiple of timing.step was rounded
+// silently (60 Hz on 5 ms ticks ran at 66.7 Hz). Now it is an error at its line.
+TEST(Config, ARateTheStepDoesNotDivideIsAnError) {
+  TempDir d;
+  const auto f = d.write("p.yaml", testbed_pipeline(kMission, "rates: {controller: 60}\n"));
+  const auto e = errors_of(f);
+  ASSERT_EQ(e.size(), 1u) << all(e);
+  EXPECT_EQ(e[0].loc.line, 11) << e[0].format();  // the rates line, after the slots
+  EXPECT_NE(e[0].message.find("rates.controller: 60 Hz"), std::string::npos) << e[0].message;
+  EXPECT_NE(e[0].message.find("66.6"), std::string::npos) << e[0].message;
+  // 40 Hz is 5 ticks of 5 ms: fine.
+  EXPECT_TRUE(errors_of(d.write("q.yaml", testbed_pipeline(kMission, "rates: {controller: 40}\n"))).empty());
+}

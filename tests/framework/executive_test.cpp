@@ -245,6 +245,27 @@ TEST(Executive, KilledRunLeavesReadableLogLackingAtMostOneSecond) {
   EXPECT_GE(last_t, 4.0 - 1.0 - 1.0) << "recording ends at " << last_t;
 }
 
+// issue 24: rates.scan and rates.imu were validated and documented, never
+// read. The executive measures what the hardware delivers and warns once
+// when the config is off by more than 10 %; the summary has both.
+TEST(Executive, SensorRatesOffTheConfigAreWarnedAndReported) {
+  TempDir out;
+  const RunResult r = fly(testbed_pipeline(kHopMission, "rates: {imu: 200}\n"), out.path());
+  const Json& rates = r.summary["sensor_rates_hz"];
+  EXPECT_DOUBLE_EQ(rates["imu"]["configured"].get<double>(), 200.0);
+  const double imu = rates["imu"]["measured"].get<double>(), scan = rates["scan"]["measured"].get<double>();
+  EXPECT_GT(imu, 0.0);
+  EXPECT_NEAR(scan, rates["scan"]["configured"].get<double>(), 0.1 * scan) << "the scan rate matches: no warning for it";
+  int imu_warnings = 0, scan_warnings = 0;
+  for (const Json& l : channel(out.path(), "log")) {
+    const std::string m = l.value("msg", "");
+    imu_warnings += m.find("rates.imu is 200 Hz but the hardware delivers") != std::string::npos;
+    scan_warnings += m.find("rates.scan") != std::string::npos;
+  }
+  EXPECT_EQ(imu_warnings, 1) << "measured " << imu << " Hz";
+  EXPECT_EQ(scan_warnings, 0);
+}
+
 // issue 24: SIGTERM (or SIGINT) in the air lands, then the executive exits
 // by itself with the summary written; before, it died at once in the air.
 TEST(Executive, StopSignalInTheAirLandsThenExitsWithTheSummary) {

@@ -290,3 +290,23 @@ TEST(Supervisor, OnTheGroundATiltCommandIsNoFault) {
   }
   EXPECT_TRUE(s.events().empty());
 }
+
+TEST(Supervisor, StrayingFromThePlannedPathHoldsAndRecovers) {
+  Supervisor s = make();
+  double t = 0;
+  for (; t < 2; t += 0.02) {
+    healthy(s, t);
+    s.tracking(t, 0.4);  // within max_tracking_error (1 m)
+    s.update(t, Vec3(0, 0, 1.5), false);
+  }
+  EXPECT_TRUE(s.events().empty());
+  healthy(s, t);
+  s.tracking(t, 1.3);
+  EXPECT_EQ(s.update(t, Vec3(0, 0, 1.5), false), SafetyMode::Hold);
+  EXPECT_NE(s.events().back().cause.find("tracking_error"), std::string::npos) << s.events().back().cause;
+  // In hold the vehicle follows no path: the fault clears and the mission resumes.
+  t += 0.02;
+  healthy(s, t);
+  s.tracking(t, 0.0);
+  EXPECT_EQ(s.update(t, Vec3(0, 0, 1.5), false), SafetyMode::Nominal);
+}

@@ -33,6 +33,7 @@ enum class Fault {
   OdometryJump,     ///< the odometry jumped implausibly -> hold
   OdometryDegenerate,  ///< the scans have not constrained every direction for a long while: drifting -> hold, then land
   EstimateUnresponsive,  ///< the estimate does not follow the commanded tilt (command_response.hpp): it has come loose -> land
+  TrackingError,    ///< the estimate is farther than max_tracking_error from the planned path -> hold (then replan)
 };
 const char* to_string(Fault f);
 
@@ -49,6 +50,8 @@ class Supervisor {
   /// The command of a control step and the estimate it came from: the
   /// estimate must follow the commanded tilt (CommandResponseMonitor).
   void control(double t, const AttitudeCommand& cmd, const VehicleState& estimate, bool airborne);
+  /// The estimate's distance to the path it follows (0 when it follows none).
+  void tracking(double t, double distance);
   /// How much faster the vehicle moves than estimated (x, y), as the last
   /// command-response check measured it.
   const Eigen::Vector2d& velocity_error() const { return response_.velocity_error(); }
@@ -89,6 +92,7 @@ class Supervisor {
   double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
   CommandResponseMonitor response_;
   double response_limit_;
+  double max_tracking_error_;
   bool terminate_on_land_timeout_ = false;  ///< land_timeout_action: terminate
   bool land_timeout_noted_ = false;         ///< the overlong landing has been logged
   double land_speed_ = 0.5;                 ///< m/s, the landing's open-loop descent rate
