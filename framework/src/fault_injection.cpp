@@ -182,9 +182,28 @@ class ThrowingController final : public Forwarding<Controller> {
   Thrower th_;
 };
 
+// The hardware's link failing: advance() throws (no sensors, no time passes
+// for the executive's view of it) until the window ends.
+class ThrowingHardware final : public Forwarding<Hardware> {
+ public:
+  ThrowingHardware(std::shared_ptr<Hardware> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  void advance(double t_end, SensorSink& sink) override {
+    th_.maybe_throw();
+    inner_->advance(t_end, sink);
+  }
+  void command(const AttitudeCommand& cmd) override { inner_->command(cmd); }
+  Iso3 lidar_extrinsic() const override { return inner_->lidar_extrinsic(); }
+  const GroundTruthSource* ground_truth() const override { return inner_->ground_truth(); }
+  Pose initial_pose() const override { return inner_->initial_pose(); }
+  bool finished() const override { return inner_->finished(); }
+ private:
+  Thrower th_;
+};
+
 void wrap_thrower(Pipeline& p, Thrower th) {
   const std::string& s = th.slot;
-  if (s == "odometry") p.odometry = std::make_shared<ThrowingOdometry>(p.odometry, th);
+  if (s == "hardware") p.hardware = std::make_shared<ThrowingHardware>(p.hardware, th);
+  else if (s == "odometry") p.odometry = std::make_shared<ThrowingOdometry>(p.odometry, th);
   else if (s == "mapping") p.mapping = std::make_shared<ThrowingMapping>(p.mapping, th);
   else if (s == "estimation") p.estimation = std::make_shared<ThrowingEstimation>(p.estimation, th);
   else if (s == "planning") p.planner = std::make_shared<ThrowingPlanner>(p.planner, th);

@@ -470,8 +470,8 @@ void FlightLoop::step_control(double t) {
   AttitudeCommand cmd = hover_command(t);
   if (mode_ == SafetyMode::Disarm || (mission_done_ && landed_)) {
     cmd.armed = false;
-  } else if (sup_.active(Fault::EstimateUnresponsive) || blind_) {
-    // The estimate has come loose: brake and descend on the commands alone.
+  } else if (sup_.active(Fault::EstimateUnresponsive) || sup_.active(Fault::EstimatorStale) || blind_) {
+    // The estimate has come loose or stopped: brake and descend on the commands alone.
     if (!blind_) {
       const Eigen::Vector2d v = state_.velocity.head<2>() + sup_.velocity_error();
       blind_.emplace(v.allFinite() ? v : Eigen::Vector2d::Zero(), std::isfinite(state_.yaw()) ? state_.yaw() : 0.0);
@@ -494,7 +494,12 @@ void FlightLoop::step_control(double t) {
     if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "control"}, {"msg", "non-finite command replaced by hover"}});
   }
   cmd.t = t;
-  p_.hardware->command(cmd);
+  try {
+    p_.hardware->command(cmd);
+  } catch (const std::exception& e) {
+    sup_.raise(t, Fault::HardwareError, std::string("command: ") + e.what());
+    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", std::string("command: ") + e.what()}});
+  }
   // Off its checked path the vehicle is where no plan was checked against the map.
   sup_.tracking(t, following_ && mode_ == SafetyMode::Nominal ? path_distance(state_.position, path_) : 0.0);
   // Off the ground only: on its gear the vehicle does not follow a tilt.
@@ -571,10 +576,23 @@ RunResult FlightLoop::run() {
     else if (opts_.pace > 0) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t / opts_.pace)));
     try {
       p_.hardware->advance(t, *this);
+      hardware_failing_since_ = -1;
     } catch (const std::exception& e) {
-      std::cerr << "\nkestrel: hardware plugin failed: " << e.what() << "\n";
-      if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", e.what()}});
-      break;
+      // The vehicle is still up there: land it, on whatever the link still
+      // carries, and end the flight only if the hardware stays dead.
+      if (hardware_failing_since_ < 0) {
+        hardware_failing_since_ = t;
+        std::cerr << "\nkestrel: hardware plugin failed: " << e.what() << "\n";
+        if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", e.what()}});
+      }
+      sup_.raise(t, Fault::HardwareError, e.what());
+      constexpr double kGiveUp = 10.0;  // s of a dead hardware link
+      if (t - hardware_failing_since_ > kGiveUp) {
+        const std::string why = "hardware plugin failing for " + std::to_string(kGiveUp) + " s: the flight ends";
+        std::cerr << "kestrel: " << why << "\n";
+        if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", why}});
+        break;
+      }
     }
     handle_sensors(t);
     deliver_odometry(t);

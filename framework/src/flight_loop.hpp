@@ -124,7 +124,8 @@ class FlightLoop : public SensorSink {
   LandDetector land_detector_;
   bool landed_ = false;
   SensorRateCheck scan_rate_{"scan", 10.0}, imu_rate_{"imu", 50.0};  ///< rates.scan / rates.imu against the stamps delivered
-  bool stop_requested_ = false;        ///< a SIGINT / SIGTERM has been turned into a landing
+  bool stop_requested_ = false;
+  double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)        ///< a SIGINT / SIGTERM has been turned into a landing
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
   std::optional<BlindDescent> blind_;  ///< set once the estimate came loose (Fault::EstimateUnresponsive)
   bool mission_done_ = false;

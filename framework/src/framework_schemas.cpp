@@ -170,7 +170,7 @@ const ParamSchema* fault_schema(const std::string& type) {
   static const ParamSchema thrower = ParamSchema()
       .add_double("at", 0, "s", 0, 1e5, "simulated time the plugin starts throwing").required()
       .add_double("duration", 1.0, "s", 0, 1e5, "every step call in this window throws")
-      .add_enum("slot", "mapping", {"odometry", "mapping", "estimation", "planning", "tracking", "control"},
+      .add_enum("slot", "mapping", {"hardware", "odometry", "mapping", "estimation", "planning", "tracking", "control"},
                 "the slot whose plugin throws");
   if (type == "lidar_dropout") return &lidar;
   if (type == "imu_nan") return &imu;

@@ -30,6 +30,7 @@ const char* to_string(Fault f) {
     case Fault::OdometryDegenerate: return "odometry_degenerate";
     case Fault::EstimateUnresponsive: return "estimate_unresponsive";
     case Fault::TrackingError: return "tracking_error";
+    case Fault::HardwareError: return "hardware_error";
   }
   return "?";
 }
@@ -39,6 +40,7 @@ namespace {
 SafetyMode required_mode(Fault f) {
   switch (f) {
     case Fault::ImuStale:
+    case Fault::HardwareError:
     case Fault::EstimateUnresponsive:  // holding on an estimate that has come loose holds nothing
     case Fault::EstimatorStale: return SafetyMode::Land;
     default: return SafetyMode::Hold;
@@ -147,10 +149,17 @@ void Supervisor::control(double t, const AttitudeCommand& cmd, const VehicleStat
 }
 
 void Supervisor::tracking(double t, double distance) {
+  // A replan starts its path a second ahead of the vehicle, and a brake
+  // leaves the path behind: transients of a metre are normal. Off the path
+  // for kTrackingPersistence on end is not.
+  constexpr double kTrackingPersistence = 3.0;
+  if (!(distance > max_tracking_error_)) off_path_since_ = -1;
+  else if (off_path_since_ < 0) off_path_since_ = t;
   std::ostringstream os;
   os.precision(3);
-  os << "the estimate is " << distance << " m from the planned path (limit " << max_tracking_error_ << " m)";
-  set_fault(t, Fault::TrackingError, distance > max_tracking_error_, os.str());
+  os << "the estimate has been more than " << max_tracking_error_ << " m from the planned path for "
+     << kTrackingPersistence << " s (now " << distance << " m)";
+  set_fault(t, Fault::TrackingError, off_path_since_ >= 0 && t - off_path_since_ > kTrackingPersistence, os.str());
 }
 
 void Supervisor::arm(double t) {

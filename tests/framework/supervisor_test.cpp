@@ -300,9 +300,26 @@ TEST(Supervisor, StrayingFromThePlannedPathHoldsAndRecovers) {
     s.update(t, Vec3(0, 0, 1.5), false);
   }
   EXPECT_TRUE(s.events().empty());
+  // A replan's transient of 2 s off the path is no fault; 3 s and more is.
+  const double from = t;
+  for (; t < from + 2; t += 0.02) {
+    healthy(s, t);
+    s.tracking(t, 1.3);
+    s.update(t, Vec3(0, 0, 1.5), false);
+  }
   healthy(s, t);
-  s.tracking(t, 1.3);
-  EXPECT_EQ(s.update(t, Vec3(0, 0, 1.5), false), SafetyMode::Hold);
+  s.tracking(t, 0.2);
+  s.update(t, Vec3(0, 0, 1.5), false);
+  EXPECT_TRUE(s.events().empty());
+  const double off = t;
+  for (; s.events().empty() && t < off + 10; t += 0.02) {
+    healthy(s, t);
+    s.tracking(t, 1.3);
+    s.update(t, Vec3(0, 0, 1.5), false);
+  }
+  ASSERT_EQ(s.events().size(), 1u);
+  EXPECT_EQ(s.mode(), SafetyMode::Hold);
+  EXPECT_NEAR(s.events().back().t, off + 3.0, 0.05);
   EXPECT_NE(s.events().back().cause.find("tracking_error"), std::string::npos) << s.events().back().cause;
   // In hold the vehicle follows no path: the fault clears and the mission resumes.
   t += 0.02;

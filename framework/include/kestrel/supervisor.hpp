@@ -34,6 +34,7 @@ enum class Fault {
   OdometryDegenerate,  ///< the scans have not constrained every direction for a long while: drifting -> hold, then land
   EstimateUnresponsive,  ///< the estimate does not follow the commanded tilt (command_response.hpp): it has come loose -> land
   TrackingError,    ///< the estimate is farther than max_tracking_error from the planned path -> hold (then replan)
+  HardwareError,    ///< the hardware plugin threw (its link failed) -> land
 };
 const char* to_string(Fault f);
 
@@ -93,6 +94,7 @@ class Supervisor {
   CommandResponseMonitor response_;
   double response_limit_;
   double max_tracking_error_;
+  double off_path_since_ = -1;  ///< start of the current stretch off the planned path (-1: on it)
   bool terminate_on_land_timeout_ = false;  ///< land_timeout_action: terminate
   bool land_timeout_noted_ = false;         ///< the overlong landing has been logged
   double land_speed_ = 0.5;                 ///< m/s, the landing's open-loop descent rate
