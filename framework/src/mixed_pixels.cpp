@@ -41,9 +41,15 @@ std::vector<uint8_t> mixed_pixels(const Scan& scan, double min_angle) {
     // The ring closes on itself: the first column's neighbour is the last.
     const int left = at[row + size_t((p.column + columns - 1) % columns)];
     const int right = at[row + size_t((p.column + 1) % columns)];
-    if (left < 0 || right < 0) continue;
     const Vec3f c = xyz(int(i));
-    if (edge_on(c, xyz(left), cos_min) && edge_on(c, xyz(right), cos_min)) flag[i] = 1;
+    if (left >= 0 && right >= 0 && edge_on(c, xyz(left), cos_min) && edge_on(c, xyz(right), cos_min)) {
+      flag[i] = 1;
+      continue;
+    }
+    // Across the rings, the same column: horizontal edges (a wall's top).
+    if (p.ring == 0 || int(p.ring) + 1 >= rings) continue;
+    const int below = at[row - size_t(columns) + p.column], above = at[row + size_t(columns) + p.column];
+    if (below >= 0 && above >= 0 && edge_on(c, xyz(below), cos_min) && edge_on(c, xyz(above), cos_min)) flag[i] = 1;
   }
   return flag;
 }

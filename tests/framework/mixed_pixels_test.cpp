@@ -73,3 +73,25 @@ TEST(MixedPixels, OffKeepsEverything) {
   const Scan s = ring([](int c) { return c == 111 ? 12.0 : 20.0; });
   for (uint8_t f : mixed_pixels(s, 0.0)) EXPECT_EQ(f, 0);
 }
+
+TEST(MixedPixels, AReturnAcrossAWallsTopGoesToo) {
+  // One column, 32 rings 1 deg apart: a wall at 5 m up to ring 15, the
+  // background at 20 m above it; ring 16 straddles the top and returns 12 m.
+  Scan s;
+  for (int r = 0; r < 32; ++r) {
+    const double el = (r - 16) * M_PI / 180, range = r <= 15 ? 5.0 : r == 16 ? 12.0 : 20.0;
+    for (int c = 0; c < 3; ++c) {  // three columns, so that azimuth neighbours exist and see a face-on wall
+      const double az = (c - 1) * M_PI / 180;
+      LidarPoint p;
+      p.x = float(range * std::cos(el) * std::cos(az));
+      p.y = float(range * std::cos(el) * std::sin(az));
+      p.z = float(range * std::sin(el));
+      p.ring = uint16_t(r);
+      p.column = uint16_t(c);
+      s.points.push_back(p);
+    }
+  }
+  const std::vector<uint8_t> f = mixed_pixels(s, 10 * M_PI / 180);
+  for (size_t i = 0; i < f.size(); ++i)
+    EXPECT_EQ(f[i], s.points[i].ring == 16 ? 1 : 0) << "ring " << s.points[i].ring << " column " << s.points[i].column;
+}

@@ -9,10 +9,12 @@
 // that is not there. Such a point lies on a "surface" seen edge-on: the
 // segments to both its neighbours along the ring run almost along its beam.
 // That is the test (as ROS's laser_filters ScanShadowsFilter does it): a
-// point is flagged when, towards both azimuth neighbours, the angle between
-// its beam and the segment is under `min_angle` (or over 180 deg minus it).
-// Real surfaces seen at such a grazing angle go too; they come back when the
-// vehicle is nearer. Edges across rings (a wall's top) are not tested.
+// point is flagged when, towards both azimuth neighbours (a vertical edge) or
+// towards both neighbouring rings in its column (a horizontal edge, a wall's
+// top), the angle between its beam and the segment is under `min_angle` (or
+// over 180 deg minus it). Real surfaces seen at such a grazing angle go too
+// (the ground farther than about 6 times the sensor's height, at 10 deg);
+// they come back when the vehicle is nearer.
 #include <cstdint>
 #include <vector>
 
