@@ -108,6 +108,23 @@ class FailingPlanner final : public Forwarding<Planner> {
   PlanStatus status_;
 };
 
+// The estimator stops: every state in the window is invalid, as a filter
+// that has diverged and says so, or one that no longer answers in time.
+class StaleEstimation final : public Forwarding<Estimation> {
+ public:
+  StaleEstimation(std::shared_ptr<Estimation> in, Window w) : Forwarding(std::move(in)), w_(w) {}
+  void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
+  void on_odometry(const OdometryEstimate& odom) override { inner_->on_odometry(odom); }
+  VehicleState state(double t) override {
+    VehicleState s = inner_->state(t);
+    if (w_.contains(t)) s.valid = false;
+    return s;
+  }
+  EstimatorHealth health() const override { return inner_->health(); }
+ private:
+  Window w_;
+};
+
 // A plugin that throws from its step calls for a while (not from its lifecycle).
 struct Thrower {
   Clock clock;
@@ -226,6 +243,7 @@ void inject_faults(const PipelineConfig& cfg, const Clock& clock, Pipeline& p) {
     } else if (f.type == "planner_fail") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::NoSolution);
     else if (f.type == "planner_overrun") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::Timeout);
     else if (f.type == "plugin_throw") wrap_thrower(p, Thrower{clock, w, f.params.get_string("slot")});
+    else if (f.type == "estimator_stale") p.estimation = std::make_shared<StaleEstimation>(p.estimation, w);
     else throw std::invalid_argument("unknown fault type '" + f.type + "'");  // the config's schema prevents this
   }
   p.by_slot = {{"hardware", p.hardware}, {"odometry", p.odometry}, {"mapping", p.mapping},

@@ -149,7 +149,7 @@ const ParamSchema* task_schema(const std::string& type) {
 
 const std::vector<std::string>& fault_types() {
   static const std::vector<std::string> t = {"lidar_dropout", "imu_nan", "odometry_jump", "planner_fail",
-                                             "planner_overrun", "plugin_throw"};
+                                             "planner_overrun", "plugin_throw", "estimator_stale"};
   return t;
 }
 
@@ -167,6 +167,9 @@ const ParamSchema* fault_schema(const std::string& type) {
   static const ParamSchema planner = ParamSchema()
       .add_double("at", 0, "s", 0, 1e5, "simulated time of the first affected plan").required()
       .add_double("duration", 5.0, "s", 0, 1e5, "plans requested in this window are affected");
+  static const ParamSchema stale = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the estimator stops giving a valid state").required()
+      .add_double("duration", 5.0, "s", 0, 1e5, "how long every state is invalid");
   static const ParamSchema thrower = ParamSchema()
       .add_double("at", 0, "s", 0, 1e5, "simulated time the plugin starts throwing").required()
       .add_double("duration", 1.0, "s", 0, 1e5, "every step call in this window throws")
@@ -177,6 +180,7 @@ const ParamSchema* fault_schema(const std::string& type) {
   if (type == "odometry_jump") return &jump;
   if (type == "planner_fail" || type == "planner_overrun") return &planner;
   if (type == "plugin_throw") return &thrower;
+  if (type == "estimator_stale") return &stale;
   return nullptr;
 }
 

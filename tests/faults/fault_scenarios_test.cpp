@@ -96,7 +96,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Scenario{"plugin_throw", {"hold", "nominal"}, "mapping", true},
                       // goal_in_obstacle and wall_appears have tests of their own, below.
                       Scenario{"plugin_throw_control", {"hold", "nominal"}, "control", true},
-                      Scenario{"hardware_throw", {"land", "disarm"}, "hardware_error", false}),
+                      Scenario{"hardware_throw", {"land", "disarm"}, "hardware_error", false},
+                      Scenario{"estimator_stale", {"land", "disarm"}, "estimator_stale", false}),
     [](const auto& info) { return info.param.name; });
 
 // The goal inside a container: the vehicle must stop short and the goto time
