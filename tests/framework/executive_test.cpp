@@ -223,8 +223,22 @@ TEST(Executive, KilledRunLeavesReadableLogLackingAtMostOneSecond) {
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // In real time, simulated time is wall time since the loop started.
-  std::this_thread::sleep_for(std::chrono::milliseconds(4000));
+  // Synchronised on the log, not on a sleep: kill once the recording has
+  // reached 4 s of flight (simulated time is wall time here).
+  auto recorded_until = [&] {
+    double last = -1;
+    std::ifstream in(out.path() + "/flight.jsonl");
+    for (std::string l; std::getline(in, l);) {
+      try {
+        last = std::max(last, Json::parse(l)["t"].get<double>());
+      } catch (const std::exception&) {
+      }
+    }
+    return last;
+  };
+  for (int i = 0; i < 300 && recorded_until() < 4.0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const double before_kill = recorded_until();
+  ASSERT_GE(before_kill, 4.0) << "the run never got 4 s into its flight";
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -241,8 +255,8 @@ TEST(Executive, KilledRunLeavesReadableLogLackingAtMostOneSecond) {
   }
   EXPECT_LE(broken, 1);
   EXPECT_GT(lines, 100);
-  // Start-up (loading plugins) takes well under a second; the log lags the kill by at most the flush period.
-  EXPECT_GE(last_t, 4.0 - 1.0 - 1.0) << "recording ends at " << last_t;
+  // Nothing flushed before the kill is lost.
+  EXPECT_GE(last_t, before_kill) << "recording ends at " << last_t;
 }
 
 // issue 24: rates.scan and rates.imu were validated and documented, never
@@ -337,6 +351,11 @@ TEST(Executive, RealtimeRunReportsJitterAndLatency) {
     EXPECT_TRUE(std::isfinite(l) && l >= 0) << k;
   }
   EXPECT_LE(s["control_jitter_us"]["median"].get<double>(), s["control_jitter_us"]["max"].get<double>());
+  // It measures every control period (issue 24: the check above alone could
+  // not fail): one sample per 50 Hz tick of the flight, bar the first.
+  const double ticks = s["wall_time_s"].get<double>() * 50.0;
+  EXPECT_GT(s["control_jitter_us"]["count"].get<double>(), 0.8 * s["mission_time_s"].get<double>() * 50.0);
+  EXPECT_LT(s["control_jitter_us"]["count"].get<double>(), ticks + 50.0);
   EXPECT_TRUE(s["realtime"].get<bool>());
   // Real time: the wall clock ran about as long as the flight.
   EXPECT_GT(s["wall_time_s"].get<double>(), 0.8 * s["mission_time_s"].get<double>());
