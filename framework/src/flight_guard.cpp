@@ -25,7 +25,7 @@ void FlightLoop::guard_trajectory(double t) {
   const std::optional<GuardHit> hit = first_blocked(trajectory_, from, to, *map_, clearance);
   if (!hit) return;
 
-  const double a_brake = cfg_.supervisor.get_double("brake_acceleration");
+  const double a_brake = brake_acceleration_;
   // A plan under way that was made on a map already showing this obstacle
   // avoids it. If it splices in early enough for the vehicle to stop after
   // the splice, wait for it: braking now would throw it away, and with it

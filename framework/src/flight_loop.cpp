@@ -59,6 +59,7 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
   plan_ticks_ = ticks_of(cfg.rates.planner, dt_);
   ctrl_ticks_ = ticks_of(cfg.rates.controller, dt_);
   mixed_pixel_angle_ = cfg.scan_filter.get_double("mixed_pixel_angle") * M_PI / 180.0;
+  brake_acceleration_ = cfg.supervisor.get_double("brake_acceleration");
   scan_rate_ = SensorRateCheck("scan", cfg.rates.scan);
   imu_rate_ = SensorRateCheck("imu", cfg.rates.imu);
   measured_ = charged_measured(cfg, opts);

@@ -124,6 +124,7 @@ class FlightLoop : public SensorSink {
   LandDetector land_detector_;
   bool landed_ = false;
   SensorRateCheck scan_rate_{"scan", 10.0}, imu_rate_{"imu", 50.0};  ///< rates.scan / rates.imu against the stamps delivered
+  double brake_acceleration_ = 1.0;   ///< supervisor.brake_acceleration (the guard's stop)
   bool stop_requested_ = false;
   double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)        ///< a SIGINT / SIGTERM has been turned into a landing
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle

@@ -1,5 +1,9 @@
 #include "kestrel/params.hpp"
 
+#include <set>
+
+#include <mutex>
+
 namespace kestrel {
 
 const char* to_string(ParamType t) {
@@ -76,6 +80,25 @@ const ParamSpec* ParamSchema::find(const std::string& name) const {
   return nullptr;
 }
 
+struct Params::ReadRecord {
+  std::mutex mu;  // plugins read their params from their own threads
+  std::set<std::string> keys;
+};
+
+void Params::set(const std::string& key, ParamValue v) {
+  values_[key] = std::move(v);
+  if (!read_) read_ = std::make_shared<ReadRecord>();
+}
+
+std::vector<std::string> Params::unread() const {
+  std::vector<std::string> out;
+  if (!read_) return out;
+  std::lock_guard<std::mutex> lock(read_->mu);
+  for (const auto& kv : values_)
+    if (!read_->keys.count(kv.first)) out.push_back(kv.first);
+  return out;
+}
+
 Params Params::defaults(const ParamSchema& schema) {
   Params p;
   for (const auto& s : schema.specs())
@@ -86,6 +109,10 @@ Params Params::defaults(const ParamSchema& schema) {
 const ParamValue& Params::at(const std::string& key) const {
   auto it = values_.find(key);
   if (it == values_.end()) throw ParamError("parameter '" + key + "' was not declared in the plugin's schema");
+  if (read_) {
+    std::lock_guard<std::mutex> lock(read_->mu);
+    read_->keys.insert(key);
+  }
   return it->second;
 }
 

@@ -8,6 +8,8 @@
 // planner's distance from them, and their cells are cleared once they leave.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -92,6 +94,22 @@ TEST(IndoorGateFlight, MissionSucceedsWithoutCollisionAndWithinTheTrackingTunnel
   EXPECT_EQ(r.flown.summary["collisions"], 0);
   EXPECT_LT(r.flown.summary["max_tracking_error_m"].get<double>(), 1.0);
   EXPECT_TRUE(r.flown.summary["failsafes"].empty()) << r.flown.summary["failsafes"].dump();
+}
+
+// issue 24: every key of the paper pipeline's config, the framework's and
+// each plugin's, is read by some code path of the flight: none is validated
+// and documented but ignored (as supervisor.max_tracking_error and
+// rates.scan were).
+TEST(IndoorGateFlight, EveryConfigKeyIsRead) {
+  const Recording& r = indoor_gate_flight();
+  // The MCAP log is written by the kestrel tool around run_pipeline
+  // (tools/kestrel/run_telemetry.cpp), which this test calls directly; the
+  // report test (check_report.cmake) runs the tool and reads the MCAP.
+  const std::set<std::string> read_by_the_tool = {"recorder.mcap", "recorder.mcap_compression", "recorder.mcap_chunk_kb"};
+  std::string list;
+  for (const std::string& k : r.flown.unread)
+    if (!read_by_the_tool.count(k)) list += k + " ";
+  EXPECT_TRUE(list.empty()) << "never read: " << list;
 }
 
 TEST(IndoorGateFlight, TheMapMarksThePersonAndClearsTheCellsAfterTheyLeave) {

@@ -17,6 +17,10 @@ struct Flown {
   bool success = false;
   std::string failure;
   Json summary;
+  /// Config keys no code path read during the flight ("section.key",
+  /// "slot.params.key", "mission.tasks[i].key"): a validated, documented
+  /// parameter that does nothing (issue 24).
+  std::vector<std::string> unread;
 };
 
 inline Vec3 vec(const Json& j) { return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); }
@@ -38,6 +42,16 @@ inline Flown fly(const std::string& config, const std::function<void(const Json&
   Flown f;
   f.success = result.success;
   f.failure = result.failure;
+  auto note = [&](const std::string& where, const Params& p) {
+    for (const std::string& k : p.unread()) f.unread.push_back(where + "." + k);
+  };
+  note("supervisor", cfg.supervisor);
+  note("recorder", cfg.recorder);
+  note("timing", cfg.timing);
+  note("scan_filter", cfg.scan_filter);
+  for (const auto& [slot, sc] : cfg.slots) note(slot + ".params", sc.params);
+  for (size_t i = 0; i < cfg.mission.tasks.size(); ++i)
+    note("mission.tasks[" + std::to_string(i) + "]", cfg.mission.tasks[i].params);
   std::ifstream in(dir + "/flight.jsonl");
   for (std::string line; std::getline(in, line);) on_record(Json::parse(line));
   std::ifstream s(dir + "/summary.json");

@@ -5,6 +5,7 @@
 // range-checked.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -70,7 +71,7 @@ class Params {
   /// Defaults of every parameter in the schema.
   static Params defaults(const ParamSchema& schema);
 
-  void set(const std::string& key, ParamValue v) { values_[key] = std::move(v); }
+  void set(const std::string& key, ParamValue v);
   bool has(const std::string& key) const { return values_.count(key) != 0; }
 
   bool get_bool(const std::string& key) const;
@@ -80,10 +81,16 @@ class Params {
   const std::vector<double>& get_vector(const std::string& key) const;
 
   const std::map<std::string, ParamValue>& values() const { return values_; }
+  /// Keys no get_* has read, in this object or any copy of it (copies share
+  /// the record): a documented, validated parameter that no code path reads
+  /// is a lie to the user (issue 24), and the tests look for them.
+  std::vector<std::string> unread() const;
 
  private:
   const ParamValue& at(const std::string& key) const;
   std::map<std::string, ParamValue> values_;
+  struct ReadRecord;
+  std::shared_ptr<ReadRecord> read_;  ///< created on first set(); shared by copies
 };
 
 }  // namespace kestrel

@@ -282,8 +282,8 @@ class SimHardware : public Hardware {
     crash_on_collision_ = params.get_bool("crash_on_collision");
     sim_ = std::make_unique<sim::Simulator>(world_, config_);
     initial_ = sim_->truth().pose;
+    const std::string& log = params.get_string("gnss_log");
     if (config_.gnss.enabled) {
-      const std::string& log = params.get_string("gnss_log");
       if (log.empty()) throw std::invalid_argument("sim hardware: gnss_enabled needs gnss_log (a file for the fixes)");
       gnss_out_.open(ctx.resolve_path(log));
       if (!gnss_out_) throw std::invalid_argument("sim hardware: cannot write gnss_log '" + ctx.resolve_path(log) + "'");

@@ -58,7 +58,8 @@ class LatticePlugin final : public kestrel::Planner {
   void configure(const kestrel::Params& p, kestrel::Context&) override {
     LatticeConfig c;
     c.multiresolution = p.get_string("lattice") == "multiresolution";
-    c.search = (c.multiresolution && p.get_string("search") == "level_astar") ? kestrel::lattice::SearchAlgorithm::LevelAStar
+    const bool level = p.get_string("search") == "level_astar";
+    c.search = (c.multiresolution && level) ? kestrel::lattice::SearchAlgorithm::LevelAStar
                                                                               : kestrel::lattice::SearchAlgorithm::AStar;
     c.tau = p.get_double("tau");
     c.u_max = p.get_double("u_max");
