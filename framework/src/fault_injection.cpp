@@ -33,20 +33,26 @@ class Forwarding : public Slot {
   std::shared_ptr<Slot> inner_;
 };
 
-// LiDAR dropout and IMU NaN: a sensor sink between the hardware and the executive.
-class FaultyHardware final : public Forwarding<Hardware>, private SensorSink {
+// A hardware decorator: everything but advance() goes to the wrapped plugin.
+class ForwardingHardware : public Forwarding<Hardware> {
  public:
-  FaultyHardware(std::shared_ptr<Hardware> inner, Window lidar_off, Window imu_nan)
-      : Forwarding(std::move(inner)), lidar_off_(lidar_off), imu_nan_(imu_nan) {}
-  void advance(double t_end, SensorSink& sink) override {
-    out_ = &sink;
-    inner_->advance(t_end, *this);
-  }
+  using Forwarding::Forwarding;
   void command(const AttitudeCommand& cmd) override { inner_->command(cmd); }
   Iso3 lidar_extrinsic() const override { return inner_->lidar_extrinsic(); }
   const GroundTruthSource* ground_truth() const override { return inner_->ground_truth(); }
   Pose initial_pose() const override { return inner_->initial_pose(); }
   bool finished() const override { return inner_->finished(); }
+};
+
+// LiDAR dropout and IMU NaN: a sensor sink between the hardware and the executive.
+class FaultyHardware final : public ForwardingHardware, private SensorSink {
+ public:
+  FaultyHardware(std::shared_ptr<Hardware> inner, Window lidar_off, Window imu_nan)
+      : ForwardingHardware(std::move(inner)), lidar_off_(lidar_off), imu_nan_(imu_nan) {}
+  void advance(double t_end, SensorSink& sink) override {
+    out_ = &sink;
+    inner_->advance(t_end, *this);
+  }
 
  private:
   void on_scan(ScanPtr scan) override {
@@ -201,18 +207,13 @@ class ThrowingController final : public Forwarding<Controller> {
 
 // The hardware's link failing: advance() throws (no sensors, no time passes
 // for the executive's view of it) until the window ends.
-class ThrowingHardware final : public Forwarding<Hardware> {
+class ThrowingHardware final : public ForwardingHardware {
  public:
-  ThrowingHardware(std::shared_ptr<Hardware> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  ThrowingHardware(std::shared_ptr<Hardware> in, Thrower th) : ForwardingHardware(std::move(in)), th_(std::move(th)) {}
   void advance(double t_end, SensorSink& sink) override {
     th_.maybe_throw();
     inner_->advance(t_end, sink);
   }
-  void command(const AttitudeCommand& cmd) override { inner_->command(cmd); }
-  Iso3 lidar_extrinsic() const override { return inner_->lidar_extrinsic(); }
-  const GroundTruthSource* ground_truth() const override { return inner_->ground_truth(); }
-  Pose initial_pose() const override { return inner_->initial_pose(); }
-  bool finished() const override { return inner_->finished(); }
  private:
   Thrower th_;
 };

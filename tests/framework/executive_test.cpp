@@ -38,6 +38,20 @@ RunResult fly(const std::string& yaml, const std::string& out, const std::string
   return run_pipeline(cfg, registry(), o);
 }
 
+/// `kestrel run CONFIG --realtime` in a child process, its output discarded.
+pid_t spawn_realtime_run(const std::string& cfg, const std::string& out) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(KESTREL_CLI, KESTREL_CLI, "run", cfg.c_str(), "--realtime", "--quiet", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
 std::vector<Json> channel(const std::string& dir, const std::string& ch) {
   std::vector<Json> out;
   std::ifstream in(dir + "/flight.jsonl");
@@ -214,15 +228,7 @@ TEST(Executive, MissionTimeoutFailsTheRun) {
 TEST(Executive, KilledRunLeavesReadableLogLackingAtMostOneSecond) {
   TempDir d, out;
   const std::string cfg = d.write("p.yaml", testbed_pipeline("    - {type: takeoff}\n    - {type: hover, duration: 60}\n"));
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    ::execl(KESTREL_CLI, KESTREL_CLI, "run", cfg.c_str(), "--realtime", "--quiet", "--out", out.path().c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = spawn_realtime_run(cfg, out.path());
   // Synchronised on the log, not on a sleep: kill once the recording has
   // reached 4 s of flight (simulated time is wall time here).
   auto recorded_until = [&] {
@@ -285,15 +291,7 @@ TEST(Executive, SensorRatesOffTheConfigAreWarnedAndReported) {
 TEST(Executive, StopSignalInTheAirLandsThenExitsWithTheSummary) {
   TempDir d, out;
   const std::string cfg = d.write("p.yaml", testbed_pipeline("    - {type: takeoff}\n    - {type: hover, duration: 60}\n"));
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    ::execl(KESTREL_CLI, KESTREL_CLI, "run", cfg.c_str(), "--realtime", "--quiet", "--out", out.path().c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = spawn_realtime_run(cfg, out.path());
   // Wait until the recording shows the vehicle up (simulated time is wall time here).
   auto airborne = [&] {
     std::ifstream in(out.path() + "/flight.jsonl");
