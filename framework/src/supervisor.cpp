@@ -141,11 +141,13 @@ std::vector<SafetyEvent> Supervisor::take_new_events() {
 void Supervisor::control(double t, const AttitudeCommand& cmd, const VehicleState& estimate, bool airborne) {
   response_.add(t, cmd, estimate, airborne && armed_);
   if (!(response_.window() > 0)) return;
+  const bool loose = response_.discrepancy() > response_limit_;
+  if (!loose) return set_fault(t, Fault::EstimateUnresponsive, false, {});  // 50 Hz: no text unless it trips
   std::ostringstream os;
   os.precision(3);
   os << "the estimated velocity changed " << response_.discrepancy() << " m/s less or more than the commanded tilt "
      << "asked for over " << response_.window() << " s (limit " << response_limit_ << " m/s)";
-  set_fault(t, Fault::EstimateUnresponsive, response_.discrepancy() > response_limit_, os.str());
+  set_fault(t, Fault::EstimateUnresponsive, true, os.str());
 }
 
 void Supervisor::tracking(double t, double distance) {
@@ -155,11 +157,13 @@ void Supervisor::tracking(double t, double distance) {
   constexpr double kTrackingPersistence = 3.0;
   if (!(distance > max_tracking_error_)) off_path_since_ = -1;
   else if (off_path_since_ < 0) off_path_since_ = t;
+  const bool off = off_path_since_ >= 0 && t - off_path_since_ > kTrackingPersistence;
+  if (!off) return set_fault(t, Fault::TrackingError, false, {});  // every control step: no text unless it trips
   std::ostringstream os;
   os.precision(3);
   os << "the estimate has been more than " << max_tracking_error_ << " m from the planned path for "
      << kTrackingPersistence << " s (now " << distance << " m)";
-  set_fault(t, Fault::TrackingError, off_path_since_ >= 0 && t - off_path_since_ > kTrackingPersistence, os.str());
+  set_fault(t, Fault::TrackingError, true, os.str());
 }
 
 void Supervisor::arm(double t) {

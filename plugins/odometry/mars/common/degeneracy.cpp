@@ -24,9 +24,6 @@ DegeneracyReport check_degeneracy(const Mat6& H, double ratio) {
     const Vec3 ev = es.eigenvalues();  // ascending
     const double q = ev(2) > 0.0 ? std::max(0.0, ev(0)) / ev(2) : 0.0;
     (b == 0 ? r.translation_ratio : r.rotation_ratio) = q;
-    if (b == 0)
-      for (int k = 0; k < 3; ++k)
-        if (std::max(0.0, ev(k)) < ratio * ev(2)) r.weak_translation += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
     if (q < ratio) {
       r.degenerate = true;
       const Vec3 d = es.eigenvectors().col(0);

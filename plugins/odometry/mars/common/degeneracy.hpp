@@ -15,9 +15,6 @@ struct DegeneracyReport {
   std::string note;              ///< which block, which direction, the ratio
   double translation_ratio = 1;  ///< min/max eigenvalue of the marginal translation information
   double rotation_ratio = 1;
-  /// Projector onto the poorly constrained translation directions (sum of
-  /// d d^T over them; zero when translation is well constrained).
-  Mat3 weak_translation = Mat3::Zero();
 };
 
 DegeneracyReport check_degeneracy(const Mat6& information, double ratio);
