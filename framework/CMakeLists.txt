@@ -16,10 +16,13 @@ add_library(kestrel_framework SHARED
   src/command_response.cpp
   src/blind_descent.cpp
   src/mixed_pixels.cpp
+  src/isolated_returns.cpp
   src/stop_signal.cpp
   src/trajectory_guard.cpp
   src/mission_runner.cpp
   src/flight_metrics.cpp
+  src/map_truth.cpp
+  src/landing_spot.cpp
   src/pipeline.cpp
   src/fault_injection.cpp
   src/flight_guard.cpp

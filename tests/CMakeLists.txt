@@ -8,6 +8,8 @@ add_subdirectory(real_data)
 set(_fw_libs Kestrel::framework yaml-cpp)
 kestrel_add_gtest(framework_params_test SOURCES framework/params_test.cpp framework/trajectory_test.cpp framework/mixed_pixels_test.cpp
   framework/trajectory_guard_test.cpp LIBS ${_fw_libs})
+# The map's scan filters against the simulator's LiDAR, smoke and artefacts.
+kestrel_add_gtest(framework_scan_filters_sim_test SOURCES framework/scan_filters_sim_test.cpp LIBS ${_fw_libs} kestrel_sim)
 kestrel_add_gtest(framework_loader_test SOURCES framework/loader_test.cpp LIBS ${_fw_libs})
 kestrel_add_gtest(framework_config_test SOURCES framework/config_test.cpp LIBS ${_fw_libs})
 kestrel_add_gtest(framework_supervisor_test SOURCES framework/supervisor_test.cpp LIBS ${_fw_libs})
@@ -15,7 +17,7 @@ kestrel_add_gtest(framework_recorder_test SOURCES framework/recorder_test.cpp LI
 kestrel_add_gtest(framework_executive_test SOURCES framework/executive_test.cpp LIBS ${_fw_libs})
 # The flight loop's worker threads and land detector (private headers of the framework) and the plugins' pool.
 kestrel_add_gtest(framework_slot_worker_test SOURCES framework/slot_worker_test.cpp framework/worker_pool_test.cpp
-  framework/land_detector_test.cpp LIBS ${_fw_libs})
+  framework/land_detector_test.cpp framework/map_truth_test.cpp framework/landing_spot_test.cpp LIBS ${_fw_libs})
 if(TARGET framework_slot_worker_test)
   target_include_directories(framework_slot_worker_test PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
 endif()

@@ -1,5 +1,6 @@
 #include "flight_loop.hpp"
 
+#include "kestrel/isolated_returns.hpp"
 #include "kestrel/mixed_pixels.hpp"
 #include "kestrel/stop_signal.hpp"
 
@@ -59,7 +60,12 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
   plan_ticks_ = ticks_of(cfg.rates.planner, dt_);
   ctrl_ticks_ = ticks_of(cfg.rates.controller, dt_);
   mixed_pixel_angle_ = cfg.scan_filter.get_double("mixed_pixel_angle") * M_PI / 180.0;
+  isolated_.min_neighbours = int(cfg.scan_filter.get_int("isolated_neighbours"));
+  isolated_.radius_factor = cfg.scan_filter.get_double("isolated_radius_factor");
+  isolated_.min_radius = cfg.scan_filter.get_double("isolated_min_radius");
   brake_acceleration_ = cfg.supervisor.get_double("brake_acceleration");
+  landing_.search_radius = cfg.supervisor.get_double("landing_search_radius");
+  landing_.clearance = cfg.supervisor.get_double("landing_clearance");
   scan_rate_ = SensorRateCheck("scan", cfg.rates.scan);
   imu_rate_ = SensorRateCheck("imu", cfg.rates.imu);
   measured_ = charged_measured(cfg, opts);
@@ -178,7 +184,13 @@ void FlightLoop::deliver_odometry(double t) {
       rec_->write("odometry", e.t, {{"p", vec(e.pose.position)}, {"q", {q.w(), q.x(), q.y(), q.z()}},
                                     {"degenerate", e.degenerate}, {"delivered", t}});
     }
-    if (const GroundTruthSource* gt = p_.hardware->ground_truth()) metrics_.odometry(e.pose, gt->truth_at(e.t));
+    if (const GroundTruthSource* gt = p_.hardware->ground_truth()) {
+      const TruthState then = gt->truth_at(e.t);
+      metrics_.odometry(e.pose, then);
+      // The map is built in the odometry's frame: judged against the world
+      // as the vehicle's current error places it, its drift is no phantom.
+      T_world_map_ = then.pose.iso() * e.pose.iso().inverse();
+    }
     // Mapping, with the registered pose of the sweep, on the mapping worker.
     const Iso3 T_map_lidar = T_map_base * T_base_lidar_;
     pending_maps_.push_back(post<ObstacleMapPtr>(mapping_worker_, t, [this, T_map_lidar, scan = po.scan](ObstacleMapPtr& snap) {
@@ -188,9 +200,10 @@ void FlightLoop::deliver_odometry(double t) {
       const Eigen::Matrix3f R = T_map_lidar.rotation().cast<float>();
       const Eigen::Vector3f tr = T_map_lidar.translation().cast<float>();
       const std::vector<uint8_t> mixed = mixed_pixels(*scan, mixed_pixel_angle_);
+      const std::vector<uint8_t> isolated = isolated_returns(*scan, isolated_);
       rs.points.reserve(scan->points.size());
       for (size_t i = 0; i < scan->points.size(); ++i) {
-        if (mixed[i]) continue;
+        if (mixed[i] || isolated[i]) continue;
         const LidarPoint& lp = scan->points[i];
         rs.points.push_back(R * Vec3f(lp.x, lp.y, lp.z) + tr);
       }
@@ -209,6 +222,8 @@ void FlightLoop::deliver_odometry(double t) {
     p_.contexts.at("mapping")->flush_deferred_logs(mc.t);
     if (!took || !*mc.out) continue;
     map_ = *mc.out;
+    if (const GroundTruthSource* gt = p_.hardware->ground_truth(); gt && map_truth_.due(t))
+      map_truth_.add(check_map_truth(*map_, *gt, T_world_map_, gt->truth().pose.position));
     guard_trajectory(t);
     observe([&](FlightObserver& o) { o.on_map(t, map_); });  // operator console
     // The obstacle map now and then, for the report's top-down view.
@@ -389,7 +404,8 @@ void FlightLoop::step_mission(double t) {
       stop_following(t);
     }
     waypoint_ = {t, hold_p_, hold_yaw_};
-    if (mode_ == SafetyMode::Land) waypoint_.position = Vec3(hold_p_.x(), hold_p_.y(), initial_.position.z());
+    if (mode_ == SafetyMode::Land) waypoint_.position = landing_waypoint(t);
+    else land_spot_.reset(), relocating_ = false;
     return;
   }
   if (before != SafetyMode::Nominal) {
@@ -407,6 +423,7 @@ void FlightLoop::step_mission(double t) {
     hold_p_ = waypoint_.position;
     hold_yaw_ = waypoint_.yaw;
   }
+  if (intent_.kind != MissionIntent::Land) land_spot_.reset(), relocating_ = false;
   // Only a goto follows a plan (and has its tracking error measured).
   if (intent_.kind != MissionIntent::FollowPlan && following_) stop_following(t);
   switch (intent_.kind) {
@@ -444,7 +461,7 @@ void FlightLoop::step_mission(double t) {
       break;
     }
     case MissionIntent::Land:
-      waypoint_ = {t, Vec3(hold_p_.x(), hold_p_.y(), initial_.position.z()), hold_yaw_};
+      waypoint_ = {t, landing_waypoint(t), hold_yaw_};
       break;
     case MissionIntent::Done:
     case MissionIntent::Failed:
@@ -467,6 +484,29 @@ void FlightLoop::stop_following(double t) {
   guarded(t, "tracking", [&] { p_.tracker->clear(); });
 }
 
+Vec3 FlightLoop::landing_waypoint(double t) {
+  const double ground = initial_.position.z();
+  if (!land_spot_) {
+    const Vec3 from(hold_p_.x(), hold_p_.y(), std::max(state_.position.z(), hold_p_.z()));
+    const std::optional<Vec3> spot = find_landing_spot(*map_, from, ground, landing_);
+    land_spot_ = spot ? *spot : from;
+    relocating_ = true;
+    const double moved = (land_spot_->head<2>() - from.head<2>()).norm();
+    if (moved > 0 || !spot) {
+      std::ostringstream msg;
+      msg << std::fixed << std::setprecision(2) << "landing: an obstacle is mapped under (" << from.x() << ", "
+          << from.y() << "); " << (spot ? "coming down at (" : "no clear column within the search radius: down at (")
+          << land_spot_->x() << ", " << land_spot_->y() << ")" << (spot ? ", " + std::to_string(moved) + " m away" : "");
+      if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"}, {"msg", msg.str()}});
+      observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "supervisor", msg.str()); });
+    }
+  }
+  // The move at the landing's altitude until over the spot, then the descent
+  // (a gust that pushes the descending vehicle off the spot does not bring it back up).
+  if (relocating_ && (state_.position.head<2>() - land_spot_->head<2>()).norm() <= 0.3) relocating_ = false;
+  return relocating_ ? *land_spot_ : Vec3(land_spot_->x(), land_spot_->y(), ground);
+}
+
 void FlightLoop::step_control(double t) {
   AttitudeCommand cmd = hover_command(t);
   if (mode_ == SafetyMode::Disarm || (mission_done_ && landed_)) {
@@ -485,8 +525,9 @@ void FlightLoop::step_control(double t) {
   } else if (finite_state(state_)) {
     guarded(t, "control", [&] { cmd = p_.controller->step(state_, waypoint_, t); });
     const bool landing = mode_ == SafetyMode::Land || intent_.kind == MissionIntent::Land;
-    // Landing: hold x/y with the controller, descend at a fixed rate (as the DJI does).
-    if (landing) cmd.climb_rate = -cfg_.supervisor.get_double("land_speed");
+    // Landing: hold x/y with the controller, descend at a fixed rate (as the
+    // DJI does), once over the landing spot.
+    if (landing && !relocating_) cmd.climb_rate = -cfg_.supervisor.get_double("land_speed");
     if (landed_) cmd.armed = false;
   }
   if (!std::isfinite(cmd.roll) || !std::isfinite(cmd.pitch) || !std::isfinite(cmd.climb_rate) ||
@@ -683,6 +724,7 @@ RunResult FlightLoop::run() {
   s["plugin_errors"] = plugin_errors_;
   s["guard_stops"] = guard_stops_;
   s["guard_replans"] = guard_replans_;
+  s["map_phantoms"] = map_truth_.summary();
   s["tasks"] = mission_.results();
   Json ev = Json::array();
   for (const SafetyEvent& e : sup_.events())

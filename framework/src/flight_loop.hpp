@@ -7,6 +7,9 @@
 #include <stdexcept>
 
 #include "flight_metrics.hpp"
+#include "landing_spot.hpp"
+#include "map_truth.hpp"
+#include "kestrel/isolated_returns.hpp"
 #include "kestrel/recorder.hpp"
 #include "kestrel/supervisor.hpp"
 #include "land_detector.hpp"
@@ -62,6 +65,9 @@ class FlightLoop : public SensorSink {
   bool retrying_plan() const;
   void guard_trajectory(double t);  // flight_guard.cpp
   void stop_following(double t);    ///< drops the plan being flown (hold, land, end of the goto)
+  /// The landing's waypoint: the spot over a clear column (chosen once per landing, landing_spot.hpp) at the
+  /// landing's altitude until the vehicle is over it, then the spot on the ground; sets relocating_.
+  Vec3 landing_waypoint(double t);
   void step_control(double t);
   void evaluate(double t);
   void progress(double t, bool final_line);
@@ -128,6 +134,7 @@ class FlightLoop : public SensorSink {
   bool stop_requested_ = false;
   double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)        ///< a SIGINT / SIGTERM has been turned into a landing
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
+  IsolatedReturnFilter isolated_;      ///< scan_filter.isolated_*
   std::optional<BlindDescent> blind_;  ///< set once the estimate came loose (Fault::EstimateUnresponsive)
   bool mission_done_ = false;
   double done_t_ = -1;
@@ -146,6 +153,11 @@ class FlightLoop : public SensorSink {
   double last_odom_t_ = 0;  ///< time stamp of last_odom_p_
   double last_progress_ = -1e9;
   double last_map_record_ = -1e9;
+  MapTruthMetric map_truth_;  // the map's phantom voxels, against the simulator's geometry
+  Iso3 T_world_map_ = Iso3::Identity();
+  LandingSpotConfig landing_;          // supervisor.landing_*
+  std::optional<Vec3> land_spot_;      // where this landing comes down (and its altitude until it is there)
+  bool relocating_ = false;            // on the way to land_spot_, not yet descending  // the odometry's frame in the truth's, at the newest odometry
   bool observed_path_empty_ = true;  ///< operator console: the observers last saw no plan
   std::chrono::steady_clock::time_point wall0_, last_ctrl_wall_;
 };

@@ -55,6 +55,11 @@ const ParamSchema& supervisor_schema() {
                 "land_speed has covered the height the landing started from (never disarm in the air), or "
                 "terminate (cut the motors wherever the vehicle is: only where a fall is safer than a flyaway)")
       .add_double("land_speed", 0.5, "m/s", 0.1, 2, "descent speed when landing")
+      .add_double("landing_search_radius", 5.0, "m", 0, 50,
+                  "a landing whose column holds a mapped obstacle (a roof, rubble) first moves at its altitude "
+                  "to the nearest clear column within this distance (landing_spot.hpp; 0: straight down)")
+      .add_double("landing_clearance", 0.5, "m", 0.1, 5,
+                  "the landing column and the way to it keep this far from every mapped obstacle")
       .add_vector("geofence_min", {-1e4, -1e4, -1}, "m", 3, std::nullopt, std::nullopt, "geofence lower corner (map)")
       .add_vector("geofence_max", {1e4, 1e4, 100}, "m", 3, std::nullopt, std::nullopt, "geofence upper corner (map)")
       .add_double("geofence_margin", 0.5, "m", 0, 10,
@@ -103,7 +108,13 @@ const ParamSchema& scan_filter_schema() {
   static const ParamSchema s = ParamSchema().add_double(
       "mixed_pixel_angle", 0.0, "deg", 0, 45,
       "the map leaves out a sweep's mixed pixels: returns whose segments to both azimuth neighbours run within "
-      "this angle of their beam, as a depth edge's straddled footprint gives (mixed_pixels.hpp; 0: keep all)");
+      "this angle of their beam, as a depth edge's straddled footprint gives (mixed_pixels.hpp; 0: keep all)")
+      .add_int("isolated_neighbours", 0, "", 0, 24,
+               "the map leaves out returns with fewer neighbours than this within the radius below, as smoke, "
+               "dust and snow give (Dynamic Radius Outlier Removal, isolated_returns.hpp; 0: keep all, DROR: 3)")
+      .add_double("isolated_radius_factor", 3.0, "", 0.5, 20,
+                  "the neighbours' radius, in the sweep's azimuth steps at the point's range (DROR's beta)")
+      .add_double("isolated_min_radius", 0.05, "m", 0.0, 1.0, "the neighbours' radius at least (DROR's r_min)");
   return s;
 }
 

@@ -120,6 +120,10 @@ void Simulator::record_truth(const TruthState& s) {
   while (history_.size() > 2 && history_.front().t < s.t - config_.history) history_.pop_front();
 }
 
+double Simulator::distance_to_geometry(const Vec3& p, double within) const {
+  return world_->distance(p, time(), DistanceTo::Everything, within);
+}
+
 void Simulator::check_collision(const TruthState& s) {
   const Vec3& p = s.pose.position;
   clearance_ = world_->distance(p, s.t, DistanceTo::NotGround) - config_.body_radius;

@@ -429,11 +429,11 @@ void World::raycast_fan(const Vec3& origin, const Vec3f* dirs, int n, float min_
   }
 }
 
-double World::distance(const Vec3& p, double t, DistanceTo what) const {
+double World::distance(const Vec3& p, double t, DistanceTo what, double within) const {
   if (!p.allFinite()) throw std::invalid_argument("World::distance: point is not finite");
-  double best = kInf;
-  if (spec_.has_ground && what == DistanceTo::Everything) best = std::max(p.z() - spec_.ground_z, 0.0);
-  if (what == DistanceTo::Terrain) return impl_->terrain_scene ? mesh_distance(p, what, best) : kInf;
+  double best = within;
+  if (spec_.has_ground && what == DistanceTo::Everything) best = std::min(best, std::max(p.z() - spec_.ground_z, 0.0));
+  if (what == DistanceTo::Terrain) return impl_->terrain_scene ? mesh_distance(p, what, best) : within;
   for (const detail::OrientedBox& b : impl_->boxes) {
     // Cheap reject by the bounding sphere before the exact test.
     if ((p - b.center).norm() - b.bound_radius >= best) continue;

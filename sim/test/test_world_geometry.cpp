@@ -198,6 +198,9 @@ void check_cube_mesh(const std::string& ext) {
   EXPECT_NEAR(range_of(w, Vec3(4.5, 0, 3), -Vec3::UnitZ()), 2.5, 1e-5) << ext;
   EXPECT_NEAR(w.distance(Vec3(4.5, 0, 2), 0.0), 1.5, 1e-6) << ext;
   EXPECT_NEAR(w.distance(Vec3(6, 1.5, 0), 0.0), std::sqrt(2.0), 1e-6) << ext;
+  // Searched within a bound: exact below it, the bound beyond it.
+  EXPECT_NEAR(w.distance(Vec3(4.5, 0, 2), 0.0, DistanceTo::Everything, 2.0), 1.5, 1e-6) << ext;
+  EXPECT_DOUBLE_EQ(w.distance(Vec3(4.5, 0, 2), 0.0, DistanceTo::Everything, 1.0), 1.0) << ext;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #pragma once
 // The simulator's truth, for evaluation and for the ground_truth odometry only.
 // No other plugin can reach it: the executive hands it out by descriptor flag.
+#include <limits>
+
 #include "kestrel/types.hpp"
 
 namespace kestrel {
@@ -24,6 +26,15 @@ class GroundTruthSource {
   virtual double clearance() const = 0;
   /// Number of distinct collisions of the vehicle body so far.
   virtual int collisions() const = 0;
+  /// Distance from p (map frame) to the nearest true surface now, ground and
+  /// actors included, searched within `within` (farther: `within`). NaN
+  /// where the source has no geometry (a recording's truth). For judging
+  /// the obstacle map (its phantom voxels), never for flying.
+  virtual double distance_to_geometry(const Vec3& p, double within) const {
+    (void)p;
+    (void)within;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
 };
 
 }  // namespace kestrel

@@ -8,7 +8,7 @@ set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/include)
 
 add_library(kestrel_odom_common STATIC common/scan_checks.cpp common/degeneracy.cpp common/input_filter.cpp)
 target_include_directories(kestrel_odom_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common ${_kestrel_inc})
-target_link_libraries(kestrel_odom_common PUBLIC Eigen3::Eigen)
+target_link_libraries(kestrel_odom_common PUBLIC Eigen3::Eigen Kestrel::framework)  # isolated_returns
 kestrel_warnings(kestrel_odom_common)
 
 add_library(kestrel_odom_synth STATIC synth/synthetic_lidar.cpp synth/flight.cpp)

@@ -26,6 +26,9 @@ kestrel::ParamSchema mars_schema() {
                   "any coordinate exceeds self_filter_max's)")
       .add_vector("self_filter_max", {d.input.self_max.x(), d.input.self_max.y(), d.input.self_max.z()}, "m", 3,
                   std::nullopt, std::nullopt, "airframe box in base_link, upper corner")
+      .add_int("isolated_neighbours", d.input.isolated.min_neighbours, "", 0, 24,
+               "drop returns with fewer neighbours than this within 3 azimuth steps at their range, as smoke and "
+               "dust give (Dynamic Radius Outlier Removal, kestrel/isolated_returns.hpp; 0: keep all, DROR: 3)")
       .add_double("voxel_downsample", d.input.voxel, "m", 0.0, 5.0,
                   "keep one return per voxel of this size before building surfels (0: all)")
       .add_int("window_scans", d.window_scans, "", 1, 20, "scans registered together in the sliding window (the MARS authors' 3)")
@@ -94,6 +97,7 @@ class MarsPlugin : public kestrel::Odometry {
     c.input.self_min = kestrel::Vec3(lo[0], lo[1], lo[2]);
     c.input.self_max = kestrel::Vec3(hi[0], hi[1], hi[2]);
     c.input.voxel = p.get_double("voxel_downsample");
+    c.input.isolated.min_neighbours = static_cast<int>(p.get_int("isolated_neighbours"));
     c.window_scans = static_cast<int>(p.get_int("window_scans"));
     c.knot_spacing = p.get_double("knot_spacing");
     c.segments = static_cast<int>(p.get_int("segments"));
@@ -178,7 +182,7 @@ class MarsPlugin : public kestrel::Odometry {
       j["coarse_corrections"] = core_->coarse_corrections();
       j["coarse_checks"] = core_->coarse_checks();
       const kestrel::odom::FilterCounts& f = core_->filtered();
-      j["dropped_returns"] = {{"invalid", f.invalid}, {"near", f.near}, {"airframe", f.airframe}, {"voxel", f.voxel}};
+      j["dropped_returns"] = {{"invalid", f.invalid}, {"near", f.near}, {"airframe", f.airframe}, {"isolated", f.isolated}, {"voxel", f.voxel}};
     }
     if (!times_ms_.empty()) {
       // The tail matters as much as the median: the loop waits for the slowest

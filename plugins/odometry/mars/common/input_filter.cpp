@@ -14,10 +14,11 @@ void InputFilterConfig::validate() const {
   if (!self_min.allFinite() || !self_max.allFinite())
     throw std::invalid_argument("input filter: the airframe box corners must be finite");
   if (!(std::isfinite(voxel) && voxel >= 0.0)) throw std::invalid_argument("input filter: voxel must be >= 0");
+  if (isolated.min_neighbours < 0) throw std::invalid_argument("input filter: isolated_neighbours must be >= 0");
 }
 
 namespace {
-enum class Verdict { Keep, Invalid, Near, Airframe };
+enum class Verdict { Keep, Invalid, Near, Airframe, Isolated };
 
 struct Tests {
   const InputFilterConfig& cfg;
@@ -59,10 +60,17 @@ bool filter_scan(const Scan& in, const InputFilterConfig& cfg, const Iso3& T_bas
     reach2 = std::max(reach2, (T_base_lidar.inverse() * corner).squaredNorm());
   }
   const Tests test{cfg, T_base_lidar, (cfg.self_min.array() <= cfg.self_max.array()).all(), reach2};
+  // Isolation is a property of a return's neighbours on the range image, so
+  // it is decided for the whole sweep first.
+  const std::vector<uint8_t> isolated = isolated_returns(in, cfg.isolated);
+  auto verdict = [&](size_t k) {
+    const Verdict v = test(in.points[k], k > 0 ? &in.points[k - 1] : nullptr);
+    return v == Verdict::Keep && isolated[k] ? Verdict::Isolated : v;
+  };
   // A first pass only looks: most sweeps of a well-mounted sensor keep every point.
   size_t first_drop = in.points.size();
   for (size_t k = 0; k < in.points.size(); ++k)
-    if (test(in.points[k], k > 0 ? &in.points[k - 1] : nullptr) != Verdict::Keep) {
+    if (verdict(k) != Verdict::Keep) {
       first_drop = k;
       break;
     }
@@ -77,10 +85,11 @@ bool filter_scan(const Scan& in, const InputFilterConfig& cfg, const Iso3& T_bas
   const double inv = cfg.voxel > 0.0 ? 1.0 / cfg.voxel : 0.0;
   for (size_t k = 0; k < in.points.size(); ++k) {
     const LidarPoint& p = in.points[k];
-    const Verdict v = k < first_drop ? Verdict::Keep : test(p, k > 0 ? &in.points[k - 1] : nullptr);
+    const Verdict v = k < first_drop ? Verdict::Keep : verdict(k);
     if (v == Verdict::Invalid) ++counts->invalid;
     if (v == Verdict::Near) ++counts->near;
     if (v == Verdict::Airframe) ++counts->airframe;
+    if (v == Verdict::Isolated) ++counts->isolated;
     if (v != Verdict::Keep) continue;
     if (inv > 0.0 && std::isfinite(p.x) && !seen.insert(VoxelKey{}(p, inv)).second) {
       ++counts->voxel;

@@ -10,11 +10,15 @@
 //     where the window and the mount give phantom points);
 //   - returns inside the airframe's box in base_link (props, legs, arms,
 //     payload: they move with the vehicle and would pin the odometry to it);
+//   - optionally, returns with no surface around them (smoke, dust: the
+//     framework's Dynamic Radius Outlier Removal, kestrel/isolated_returns.hpp),
+//     which a registration would take for a wall moving with the vehicle;
 //   - an optional voxel downsample (one return per voxel, the first fired,
 //     so its time is a real one), for sensors denser than the odometry needs.
 // A non-finite point time stays an error (check_scan): it is the driver's.
 #include <cstddef>
 
+#include "kestrel/isolated_returns.hpp"
 #include "kestrel/types.hpp"
 
 namespace kestrel::odom {
@@ -25,14 +29,15 @@ struct InputFilterConfig {
   /// The airframe in base_link; no box when any min exceeds its max.
   Vec3 self_min = Vec3(-0.25, -0.2, -0.05), self_max = Vec3(0.25, 0.2, 0.12);
   double voxel = 0.0;  ///< m, 0: no downsample
+  IsolatedReturnFilter isolated;  ///< min_neighbours 0: off
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
 
 /// What the filter dropped, summed over sweeps.
 struct FilterCounts {
-  size_t invalid = 0, near = 0, airframe = 0, voxel = 0;
-  size_t total() const { return invalid + near + airframe + voxel; }
+  size_t invalid = 0, near = 0, airframe = 0, isolated = 0, voxel = 0;
+  size_t total() const { return invalid + near + airframe + isolated + voxel; }
 };
 
 /// True if anything was dropped: *out then holds the kept points in their

@@ -104,6 +104,32 @@ TEST(InputFilter, VoxelDownsampleKeepsTheFirstReturnOfEachVoxel) {
   EXPECT_EQ(c.voxel, 1u);
 }
 
+TEST(InputFilter, IsolatedReturnsGoWhenAskedTheWallStays) {
+  // A wall 6 m ahead on 8 rings x 64 columns (1024 a turn), and one return
+  // at 2.5 m in front of it, as smoke gives: the only one with no neighbour.
+  Scan s;
+  for (int ring = 0; ring < 8; ++ring)
+    for (int col = 0; col < 64; ++col) {
+      const double az = (col - 32) * 2 * M_PI / 1024, el = (ring - 4) * 0.0123;
+      const double r = ring == 4 && col == 32 ? 2.5 : 6.0 / (std::cos(az) * std::cos(el));
+      LidarPoint p = at(float(r * std::cos(el) * std::cos(az)), float(r * std::cos(el) * std::sin(az)),
+                        float(r * std::sin(el)), 1e-5f * float(col));
+      p.ring = uint16_t(ring);
+      p.column = uint16_t(col);
+      s.points.push_back(p);
+    }
+  InputFilterConfig cfg;
+  cfg.self_max = Vec3(-1, -1, -1);  // no airframe box
+  Scan out;
+  FilterCounts c;
+  EXPECT_FALSE(filter_scan(s, cfg, Iso3::Identity(), &out, &c)) << "off by default";
+  cfg.isolated.min_neighbours = 3;
+  ASSERT_TRUE(filter_scan(s, cfg, Iso3::Identity(), &out, &c));
+  EXPECT_EQ(c.isolated, 1u);
+  EXPECT_EQ(out.points.size(), s.points.size() - 1);
+  for (const LidarPoint& p : out.points) EXPECT_GT(p.x, 5.0f);
+}
+
 TEST(InputFilter, ValidateNamesTheField) {
   InputFilterConfig cfg;
   cfg.min_range = -1;

@@ -102,6 +102,7 @@ class Simulator : public GroundTruthSource {
   /// Distance from the body sphere's surface to the nearest non-ground geometry.
   double clearance() const override;
   int collisions() const override { return static_cast<int>(collision_events_.size()); }
+  double distance_to_geometry(const Vec3& p, double within) const override;
   /// The smallest clearance() seen so far (a near miss shows here).
   double min_clearance() const { return min_clearance_; }
 

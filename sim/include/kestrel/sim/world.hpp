@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 // A ray-castable world: the static geometry in one Embree scene (boxes, walls,
 // ground and meshes as triangles; cylinders as exact user geometry), actors
 // tested analytically at each ray's own time so that a moving person needs no
@@ -58,8 +59,11 @@ class World {
                    double t, float* ranges, float* cos_incidence) const;
 
   /// Euclidean distance from p to the nearest geometry at time t (negative
-  /// inside a solid is not reported: 0 inside).
-  double distance(const Vec3& p, double t, DistanceTo what = DistanceTo::Everything) const;
+  /// inside a solid is not reported: 0 inside). Searched within `within`
+  /// only: a point farther from everything gets `within` (a bounded query
+  /// is much cheaper among meshes).
+  double distance(const Vec3& p, double t, DistanceTo what = DistanceTo::Everything,
+                  double within = std::numeric_limits<double>::infinity()) const;
 
   /// The height of the ground under (x, y): the terrain meshes' top surface
   /// there, or the ground plane (ground_z() where there is neither).

@@ -1,0 +1,48 @@
+#include "landing_spot.hpp"
+
+#include <cmath>
+
+namespace kestrel {
+namespace {
+
+constexpr double kSample = 0.25;  // m between the points checked along a column or a line
+
+bool line_clear(const ObstacleMap& map, const Vec3& a, const Vec3& b, double clearance) {
+  const double len = (b - a).norm();
+  const int n = std::max(1, int(std::ceil(len / kSample)));
+  for (int k = 0; k <= n; ++k)
+    if (map.distance(a + (b - a) * (double(k) / n)) < clearance) return false;
+  return true;
+}
+
+}  // namespace
+
+bool column_clear(const ObstacleMap& map, const Vec3& p, double ground_z, double clearance) {
+  const double bottom = ground_z + clearance;
+  if (p.z() <= bottom) return map.distance(p) >= clearance;
+  return line_clear(map, p, Vec3(p.x(), p.y(), bottom), clearance);
+}
+
+std::optional<Vec3> find_landing_spot(const ObstacleMap& map, const Vec3& p, double ground_z,
+                                      const LandingSpotConfig& cfg) {
+  if (column_clear(map, p, ground_z, cfg.clearance)) return p;
+  if (!(cfg.search_radius > 0) || !(cfg.step > 0)) return std::nullopt;
+  for (double r = cfg.step; r <= cfg.search_radius + 1e-9; r += cfg.step) {
+    // About one candidate per step of the ring's circumference.
+    const int n = std::max(8, int(std::ceil(2 * M_PI * r / cfg.step)));
+    std::optional<Vec3> best;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * k / n;
+      const Vec3 q = p + r * Vec3(std::cos(a), std::sin(a), 0.0);
+      if (!column_clear(map, q, ground_z, cfg.clearance) || !line_clear(map, p, q, cfg.clearance)) continue;
+      // On a ring every candidate is as near; keep the one with the most room.
+      if (!best || map.distance(Vec3(q.x(), q.y(), ground_z + cfg.clearance)) >
+                       map.distance(Vec3(best->x(), best->y(), ground_z + cfg.clearance)))
+        best = q;
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
+}  // namespace kestrel

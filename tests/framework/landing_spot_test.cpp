@@ -1,0 +1,72 @@
+// Where a landing comes down (landing_spot.hpp): straight down over clear
+// ground, beside a roof it would land on, never through a wall to get there.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "landing_spot.hpp"
+
+using namespace kestrel;
+
+namespace {
+
+constexpr double kGround = 0.0;
+
+/// A floor of 0.25 m voxels at z = -0.125 over [-8, 8]^2, and boxes of voxels on it.
+ObstacleMapPtr floor_with(const std::vector<std::pair<Vec3, Vec3>>& boxes) {
+  std::vector<Vec3f> c;
+  for (float x = -8; x <= 8; x += 0.25f)
+    for (float y = -8; y <= 8; y += 0.25f) c.emplace_back(x, y, -0.125f);
+  for (const auto& [lo, hi] : boxes)
+    for (double x = lo.x(); x <= hi.x(); x += 0.25)
+      for (double y = lo.y(); y <= hi.y(); y += 0.25)
+        for (double z = lo.z(); z <= hi.z(); z += 0.25) c.emplace_back(float(x), float(y), float(z));
+  return make_kdtree_obstacle_map(c, 0.25, 0.0);
+}
+
+}  // namespace
+
+TEST(LandingSpot, OverTheFloorItIsStraightDown) {
+  const ObstacleMapPtr map = floor_with({});
+  const std::optional<Vec3> s = find_landing_spot(*map, Vec3(1, 2, 3), kGround, LandingSpotConfig{});
+  ASSERT_TRUE(s);
+  EXPECT_EQ(*s, Vec3(1, 2, 3));
+}
+
+TEST(LandingSpot, OverAContainerItMovesBesideItAtItsAltitude) {
+  // A container 2.5 m high over x, y in [-1.25, 1.25]; the vehicle 3.5 m up over its middle.
+  const ObstacleMapPtr map = floor_with({{Vec3(-1.25, -1.25, 0.125), Vec3(1.25, 1.25, 2.375)}});
+  LandingSpotConfig cfg;
+  EXPECT_FALSE(column_clear(*map, Vec3(0, 0, 3.5), kGround, cfg.clearance));
+  const std::optional<Vec3> s = find_landing_spot(*map, Vec3(0, 0, 3.5), kGround, cfg);
+  ASSERT_TRUE(s);
+  EXPECT_DOUBLE_EQ(s->z(), 3.5) << "the move is at the landing's altitude";
+  EXPECT_TRUE(column_clear(*map, *s, kGround, cfg.clearance));
+  // The nearest clear ring: the container's half width plus the clearance, up to a ring step.
+  const double d = s->head<2>().norm();
+  EXPECT_GT(d, 1.25 + cfg.clearance - 0.01);
+  EXPECT_LT(d, 1.25 * std::sqrt(2.0) + cfg.clearance + cfg.step);
+}
+
+TEST(LandingSpot, NeverThroughAWallToAClearSpot) {
+  // The vehicle over a table 1 m high inside a closed room 2.5 m high (no
+  // way out at 2 m): the floor around the table is reachable, the outside not.
+  const ObstacleMapPtr map = floor_with({{Vec3(-0.5, -0.5, 0.875), Vec3(0.5, 0.5, 0.875)},    // the table top
+                                         {Vec3(-3, -3, 0.125), Vec3(-3, 3, 2.5)},            // walls
+                                         {Vec3(3, -3, 0.125), Vec3(3, 3, 2.5)},
+                                         {Vec3(-3, -3, 0.125), Vec3(3, -3, 2.5)},
+                                         {Vec3(-3, 3, 0.125), Vec3(3, 3, 2.5)}});
+  const std::optional<Vec3> s = find_landing_spot(*map, Vec3(0, 0, 2), kGround, LandingSpotConfig{});
+  ASSERT_TRUE(s);
+  EXPECT_LT(s->head<2>().cwiseAbs().maxCoeff(), 3.0) << "inside the room";
+  EXPECT_GT(s->head<2>().norm(), 0.5) << "off the table";
+}
+
+TEST(LandingSpot, NoClearColumnWithinTheRadiusIsNone) {
+  // Rubble everywhere within 8 m, 1 m high.
+  const ObstacleMapPtr map = floor_with({{Vec3(-8, -8, 0.875), Vec3(8, 8, 0.875)}});
+  EXPECT_FALSE(find_landing_spot(*map, Vec3(0, 0, 3), kGround, LandingSpotConfig{}));
+  LandingSpotConfig straight_down;
+  straight_down.search_radius = 0;
+  EXPECT_FALSE(find_landing_spot(*map, Vec3(0, 0, 3), kGround, straight_down));
+}
