@@ -2,6 +2,9 @@
 # LiDAR odometry, windowed voxel occupancy mapping, error-state EKF, state-lattice A*,
 # waypoint sampler, time-optimal MPC. Nothing reads ground truth.
 # The mission files include this and add a world and a mission.
+# The simulator is the realistic one (issue 23, item 6): an OS0-128's
+# artefacts, a flight controller's attitude; profiles/ideal.yaml undoes it.
+include: profiles/realistic.yaml
 seed: 7
 rates: {scan: 10, imu: 50, estimator: 50, planner: 1, tracker: 10, controller: 50}
 hardware:

@@ -1,11 +1,11 @@
-# The simulator as hard as a real vehicle (issue 23, item 6; work in
-# progress): an Ouster OS0-128's artefacts under a DJI M210, a flight
-# controller's attitude filter with the frame's vibration, power-on biases,
-# and the map's self filter for the airframe's returns. Include it after a
-# mission: `include: [../indoor_gate.yaml, ../profiles/realistic.yaml]`
-# (configs/variants/indoor_gate_realistic.yaml). Not yet the paper
-# pipeline's default: with it the odometry's ATE grows several-fold
-# (docs/simulator.md says by which artefact).
+# The simulator as hard as a real vehicle (issue 23, item 6), the paper
+# pipeline's default (configs/paper_pipeline.yaml includes it): an Ouster
+# OS0-128's artefacts under a DJI M210, a flight controller's attitude
+# filter with the frame's vibration, power-on biases, and the pipeline's
+# answers to them: the map's self filter for the airframe's returns, the
+# mixed-pixel filter, and the isolated-return filter (DROR) for smoke and
+# dust in the map and in the odometry's input. configs/profiles/ideal.yaml
+# undoes all of it (docs/simulator.md says what each artefact costs).
 hardware:
   params:
     lidar_airframe: m210
@@ -26,8 +26,12 @@ hardware:
     imu_vibration_gyro: 0.02
     imu_accel_bias: 0.1
     imu_gyro_bias: 0.005
+odometry:
+  params:
+    isolated_neighbours: 3         # smoke's and dust's early returns do not reach MARS's surfels (DROR's k_min)
 mapping:
   params:
     self_filter_radius: 0.7        # the M210's props and legs stay out of the map
 scan_filter:
   mixed_pixel_angle: 10            # deg: the OS0's mixed pixels at depth edges stay out of the map
+  isolated_neighbours: 3           # nor do smoke's early returns (DROR's k_min)

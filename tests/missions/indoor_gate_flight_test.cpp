@@ -134,17 +134,19 @@ TEST(IndoorGateFlight, TheReplanGoesAroundThePersonKeepingTheCommittedPart) {
   const double crossing = gate_crossing(r);
   ASSERT_LT(crossing, kLeaves) << "the vehicle passed the gate after the person left";
   // The plan that changed: made while the person stood there and before the
-  // gate, the first to clear them by d_min where the plan before went through.
+  // gate, the first to move the path away from them where the plan before
+  // went through them. With the realistic sensor the person fills in over a
+  // few sweeps, so the path may clear d_min only a plan or two later.
   std::optional<Plan> changed;
+  bool cleared = false;
   for (size_t i = 1; i < r.plans.size(); ++i) {
     const Plan& p = r.plans[i];
     if (p.t < kArrives || p.t > crossing) continue;
-    if (p.min_person_distance >= kDMin - 0.05 && r.plans[i - 1].min_person_distance < kRadius) {
-      changed = p;
-      break;
-    }
+    if (!changed && r.plans[i - 1].min_person_distance < kRadius && p.min_person_distance > kRadius + 0.3) changed = p;
+    if (changed && p.min_person_distance >= kDMin - 0.05) cleared = true;
   }
   ASSERT_TRUE(changed) << "no replan moved the path away from the person in the doorway";
+  EXPECT_TRUE(cleared) << "no plan before the gate cleared the person by d_min";
   EXPECT_TRUE(changed->splice) << "the plan around the person started from rest, not from the committed trajectory";
   EXPECT_GT(changed->start_time, changed->t + 0.5) << "the committed part ahead of the waypoint was not kept";
   // And the vehicle flew it: through the gate, clear of the person by d_min
