@@ -80,6 +80,23 @@ TEST(Recorder, TruncatedLastRecordIsDroppedNotFatal) {
   EXPECT_EQ(read_scans(f).size(), 1u);
 }
 
+// A record's count is held against the file's size before its points are
+// allocated: 0xffffffff points would be 48 GB for a 36-byte record.
+TEST(Recorder, RecordClaimingMorePointsThanTheFileHoldsEndsItWithoutAllocating) {
+  TempDir d;
+  {
+    Recorder r(d.path(), 0.5, 1);
+    r.write_scan(make_scan(0, 10));
+  }
+  const std::string f = d.path() + "/scans.bin";
+  std::string huge("KSCN\1\0\0\0", 8);
+  huge += std::string(24, '\0') + std::string("\xff\xff\xff\xff", 4) + std::string(100, '\0');
+  std::ofstream(f, std::ios::app | std::ios::binary) << huge;
+  const auto scans = read_scans(f);
+  ASSERT_EQ(scans.size(), 1u);
+  EXPECT_EQ(scans[0].points.size(), 10u);
+}
+
 TEST(Recorder, CorruptRecordNamesFileAndOffset) {
   TempDir d;
   const std::string f = d.write("scans.bin", "XXXXgarbagegarbagegarbagegarbagegarbage");

@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -93,9 +94,24 @@ class Recorder {
   std::thread thread_;
 };
 
-/// Reads scans.bin back (for the replay hardware and tools).
-/// Throws std::runtime_error naming the file and byte offset for a corrupt record;
-/// a truncated last record (a crash mid-write) ends the sequence silently.
+/// Reads scans.bin one sweep at a time: a 2-minute recording of full
+/// 128 x 1024 sweeps is gigabytes in memory, which read_scans() holds at once.
+class ScanRecordReader {
+ public:
+  /// Throws std::runtime_error if the file cannot be opened.
+  explicit ScanRecordReader(const std::string& path);
+  /// The next sweep; false at the end. A truncated last record (a crash
+  /// mid-write) also ends it, without allocating for the points it claims.
+  /// Throws std::runtime_error naming the file and byte offset for a corrupt record.
+  bool next(Scan* scan);
+
+ private:
+  std::string path_;
+  std::unique_ptr<FILE, int (*)(FILE*)> f_;
+  uint64_t size_ = 0;  ///< the file's bytes when opened
+};
+
+/// Reads scans.bin back (for the replay hardware and tools), as ScanRecordReader.
 std::vector<Scan> read_scans(const std::string& path);
 
 }  // namespace kestrel
