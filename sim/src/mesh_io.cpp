@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "kestrel/declared_size.hpp"
 #include "kestrel/sim/world_io.hpp"
 
 #ifdef KESTREL_SIM_WITH_VTK
@@ -26,6 +27,12 @@ MeshSpec load_mesh(const std::string& path) {
   if (ext != ".ply" && ext != ".obj" && ext != ".stl")
     throw std::invalid_argument("mesh file '" + path + "': unsupported format '" + ext + "' (use .ply, .obj or .stl)");
 #ifdef KESTREL_SIM_WITH_VTK
+  try {  // VTK allocates what a header claims: refused first if the file cannot hold it
+    if (ext == ".ply") check_ply_size(path, "mesh file", true);
+    if (ext == ".stl") check_stl_size(path, "mesh file");
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
   vtkSmartPointer<vtkPolyDataAlgorithm> reader;
   if (ext == ".ply") {
     auto r = vtkSmartPointer<vtkPLYReader>::New();

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "kestrel/declared_size.hpp"
 #include "scan_file.hpp"
 
 namespace kestrel::scanio {
@@ -30,6 +31,9 @@ double load_as(const uint8_t* p) {
   return static_cast<double>(v);
 }
 
+// PCL >= 1.12 adds 64-bit integers; the numbers are fixed by the PCD format.
+constexpr uint8_t kInt64 = 9, kUint64 = 10;
+
 double value(const uint8_t* p, uint8_t datatype) {
   switch (datatype) {
     case Field::INT8: return load_as<int8_t>(p);
@@ -40,8 +44,35 @@ double value(const uint8_t* p, uint8_t datatype) {
     case Field::UINT32: return load_as<uint32_t>(p);
     case Field::FLOAT32: return load_as<float>(p);
     case Field::FLOAT64: return load_as<double>(p);
-    default: return load_as<uint64_t>(p);  // PCL >= 1.12 adds 64-bit integers (9, 10)
+    case kInt64: return load_as<int64_t>(p);
+    default: return load_as<uint64_t>(p);  // kUint64: fields() admits no other
   }
+}
+
+size_t value_bytes(uint8_t datatype) {
+  switch (datatype) {
+    case Field::INT8: case Field::UINT8: return 1;
+    case Field::INT16: case Field::UINT16: return 2;
+    case Field::INT32: case Field::UINT32: case Field::FLOAT32: return 4;
+    case Field::FLOAT64: case kInt64: case kUint64: return 8;
+    default: return 0;
+  }
+}
+
+// A field read must lie inside its point. PCL passes on what a header
+// says: an unknown TYPE (datatype 0) or an offset past point_step read
+// beyond the data (found by fuzzing).
+const Field* readable(const Field* f, const pcl::PCLPointCloud2& c, const std::string& path) {
+  if (!f) return f;
+  const size_t bytes = value_bytes(f->datatype);
+  if (bytes == 0)
+    throw std::runtime_error("scan file '" + path + "': field '" + f->name + "' has an unknown type (datatype " +
+                             std::to_string(f->datatype) + ")");
+  if (size_t(f->offset) + bytes > c.point_step)
+    throw std::runtime_error("scan file '" + path + "': field '" + f->name + "' (" + std::to_string(bytes) +
+                             " bytes at byte " + std::to_string(f->offset) + ") lies outside its point's " +
+                             std::to_string(c.point_step) + " bytes");
+  return f;
 }
 
 // Binary PCD or PLY (not ASCII: a map of a million voxels stays small and quick).
@@ -67,6 +98,8 @@ Field make_field(const char* name, uint32_t offset, uint8_t type) {
 
 CloudFile read_pcl_cloud(const std::string& path, ScanFormat format) {
   if (!std::ifstream(path)) throw std::runtime_error("scan file '" + path + "' cannot be opened");
+  if (format == ScanFormat::Pcd) check_pcd_size(path, "scan file");
+  else check_ply_size(path, "scan file");
   pcl::PCLPointCloud2 c;
   if (format == ScanFormat::Pcd) {
     // PCL 1.13 crashes reading the data of a file whose header it could not
@@ -85,16 +118,16 @@ CloudFile read_pcl_cloud(const std::string& path, ScanFormat format) {
     throw std::runtime_error("scan file '" + path + "': PCL could not read it as " + to_string(format) +
                              " (malformed header or truncated data)");
   if (c.is_bigendian) throw std::runtime_error("scan file '" + path + "': big-endian data is not supported");
-  const Field* fx = find_field(c, "x");
-  const Field* fy = find_field(c, "y");
-  const Field* fz = find_field(c, "z");
+  const Field* fx = readable(find_field(c, "x"), c, path);
+  const Field* fy = readable(find_field(c, "y"), c, path);
+  const Field* fz = readable(find_field(c, "z"), c, path);
   if (!fx || !fy || !fz) throw std::runtime_error("scan file '" + path + "': no x, y, z fields");
-  const Field* fi = find_field(c, "intensity");
-  const Field* fr = find_field(c, "ring");
+  const Field* fi = readable(find_field(c, "intensity"), c, path);
+  const Field* fr = readable(find_field(c, "ring"), c, path);
   CloudFile out;
   const Field* ft = nullptr;
   for (const char* name : {"t", "time", "timestamp"})
-    if ((ft = find_field(c, name))) {
+    if ((ft = readable(find_field(c, name), c, path))) {
       out.time_field = name;
       break;
     }

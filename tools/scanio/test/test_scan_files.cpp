@@ -137,6 +137,36 @@ TEST(ScanFiles, BadFilesNameTheFileAndTheProblem) {
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/a.xyz", ReadOptions{}); }, "unknown extension"));
 }
 
+// Issue 24: PCL allocates what a header declares (a PCD header of 10^9
+// points is 12 GB inside readHeader()), so the claim is held against the
+// file's size first and refused with the numbers.
+TEST(ScanFiles, HeaderClaimingABillionPointsIsRefusedBeforeAllocating) {
+  const std::string dir = temp_dir("huge");
+  const std::string head = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000000\n"
+                           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000000000\n";
+  write_text(dir + "/binary.pcd", head + "DATA binary\n0123456789ab");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/binary.pcd", ReadOptions{}); },
+                          "binary.pcd': PCD header declares 1000000000 points of 12 bytes (12000000000 bytes), but "
+                          "only 12 bytes follow it"));
+  write_text(dir + "/ascii.pcd", head + "DATA ascii\n1 2 3\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/ascii.pcd", ReadOptions{}); },
+                          "ascii.pcd': PCD header declares 1000000000 points of 3 values, but only 6 bytes follow it"));
+  write_text(dir + "/vertices.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+                                    "property float x\nproperty float y\nproperty float z\nend_header\n0123456789ab");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/vertices.ply", ReadOptions{}); },
+                          "vertices.ply': PLY header declares 1000000000 'vertex' entries of at least 12 bytes, but "
+                          "only 12 bytes follow it"));
+}
+
+// Found by fuzzing (tests/fuzz/pcd): a field of unknown TYPE was read as 8
+// bytes, past the end of the point data.
+TEST(ScanFiles, FieldOfUnknownTypeIsAnErrorNotAnOverread) {
+  const std::string dir = temp_dir("unknown_type");
+  write_text(dir + "/g.pcd", "VERSION .7\nFIELDS x y z time\nSIZE 4 4 4 4\nTYPE F F F G\nCOUNT 1 1 1 1\nWIDTH 1\n"
+                             "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 0\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/g.pcd", ReadOptions{}); }, "g.pcd': field 'time' has an unknown type"));
+}
+
 TEST(ScanSequence, WriterAndReaderAgreeOnStampsExtrinsicAndPoints) {
   const std::string dir = temp_dir("sequence");
   SequenceMeta meta;
