@@ -363,7 +363,8 @@ PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& defa
     if (!n->yaml.IsScalar()) issues.push_back({n->loc(), "'world': expected a file name"});
     else {
       cfg.world = resolve(*n);
-      if (!fs::exists(cfg.world)) issues.push_back({n->loc(), "world file '" + cfg.world + "' does not exist"});
+      std::error_code ec;  // a name the system refuses (too long) is a missing file too, not an exception
+      if (!fs::exists(cfg.world, ec)) issues.push_back({n->loc(), "world file '" + cfg.world + "' does not exist"});
     }
   }
   if (const TreeNode* n = root.child("plugin_paths")) {

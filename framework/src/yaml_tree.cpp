@@ -82,17 +82,36 @@ void merge_into(TreeNode& base, const TreeNode& over, bool top) {
 
 TreeNode load_rec(const std::string& path, std::vector<ConfigIssue>& issues, std::set<std::string>& stack,
                   const SourceLoc& from) {
-  const std::string canon = fs::weakly_canonical(fs::absolute(path)).string();
+  // Without the error_code an include name the system refuses (longer than
+  // NAME_MAX: found by fuzzing) threw filesystem_error out of the loader.
+  std::error_code bad_name;
+  const fs::path absolute = fs::absolute(path, bad_name);
+  const std::string canon = bad_name ? path : fs::weakly_canonical(absolute, bad_name).string();
   TreeNode empty;
   empty.is_map = true;
   empty.file = canon;
+  if (bad_name) {
+    issues.push_back({from.file.empty() ? SourceLoc{path, 0, 0} : from,
+                      "cannot read config file '" + path + "': " + bad_name.message()});
+    return empty;
+  }
   if (stack.count(canon)) {
     issues.push_back({from, "include cycle: '" + canon + "' includes itself"});
     return empty;
   }
+  const SourceLoc at = from.file.empty() ? SourceLoc{canon, 0, 0} : from;
   std::ifstream in(canon);
   if (!in) {
-    issues.push_back({from.file.empty() ? SourceLoc{canon, 0, 0} : from, "cannot read config file '" + canon + "'"});
+    issues.push_back({at, "cannot read config file '" + canon + "'"});
+    return empty;
+  }
+  // A directory opens as a stream and then throws std::ios_base::failure
+  // out of the YAML reader (found by fuzzing: `include: ""` names the
+  // including file's folder); /dev/zero or a FIFO would never end.
+  std::error_code ec;
+  if (!fs::is_regular_file(canon, ec)) {
+    issues.push_back({at, "config file '" + canon + "' is not a regular file" +
+                              (fs::is_directory(canon, ec) ? " (a directory: an empty include?)" : "")});
     return empty;
   }
   YAML::Node root;

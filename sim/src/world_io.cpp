@@ -30,12 +30,20 @@ class Reader {
     throw WorldFileError(os.str());
   }
 
+  /// A scalar as text. yaml-cpp's as<std::string>() throws its own "bad
+  /// conversion" for a map or list, which named neither the file nor the key
+  /// (found by fuzzing: `name: {kind: rooms}`).
+  std::string text(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, what + " must be a name, not a " + (n.IsMap() ? "map" : n.IsSequence() ? "list" : "null"));
+    return n.Scalar();
+  }
+
   void only_keys(const YAML::Node& n, const std::string& ctx, std::initializer_list<const char*> keys) const {
     if (!n.IsMap()) fail(n, ctx + " must be a map");
     const std::set<std::string> ok(keys.begin(), keys.end());
     std::set<std::string> seen;
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = text(kv.first, "a key in " + ctx);
       if (!seen.insert(k).second) fail(kv.first, "duplicate key '" + k + "' in " + ctx);
       if (!ok.count(k)) {
         std::string list;
@@ -170,7 +178,7 @@ class Reader {
   MeshSpec mesh(const YAML::Node& n) const {
     only_keys(n, "mesh", {"file", "position", "yaw", "scale"});
     if (!n["file"]) fail(n, "mesh needs 'file'");
-    std::filesystem::path file = n["file"].as<std::string>();
+    std::filesystem::path file = text(n["file"], "mesh.file");
     if (file.is_relative()) file = std::filesystem::path(base_dir_) / file;
     MeshSpec m;
     try {
@@ -188,7 +196,7 @@ class Reader {
   ActorSpec actor(const YAML::Node& n) const {
     only_keys(n, "actor", {"name", "radius", "height", "waypoints"});
     ActorSpec a;
-    a.name = n["name"] ? n["name"].as<std::string>() : "actor";
+    a.name = n["name"] ? text(n["name"], "actor.name") : "actor";
     a.radius = positive(n, "radius", "actor", 0.3);
     a.height = positive(n, "height", "actor", 1.8);
     const YAML::Node wps = n["waypoints"];
@@ -212,7 +220,7 @@ class Reader {
     only_keys(g, "generate", {"kind", "seed", "size", "density"});
     GeneratorRef ref;
     if (!g["kind"]) fail(g, "generate needs 'kind'");
-    ref.kind = g["kind"].as<std::string>();
+    ref.kind = text(g["kind"], "generate.kind");
     const double seed = number(g, "seed", "generate", 0.0);
     if (!(seed >= 0 && seed == std::floor(seed) && seed < 9.007e15)) fail(g["seed"], "generate.seed must be a whole number >= 0");
     ref.seed = uint64_t(seed);
@@ -224,7 +232,7 @@ class Reader {
     } catch (const std::invalid_argument& e) {
       fail(g, std::string("generate: ") + e.what());
     }
-    if (root["name"]) w.name = root["name"].as<std::string>();
+    if (root["name"]) w.name = text(root["name"], "name");
     w.source = source_;
     return w;
   }
@@ -236,9 +244,9 @@ class Reader {
     WorldSpec w;
     w.source = source_;
     if (!root["name"]) fail(root, "world needs 'name'");
-    w.name = root["name"].as<std::string>();
+    w.name = text(root["name"], "name");
     if (const YAML::Node g = root["ground"]) {
-      if (g.IsScalar() && g.as<std::string>() == "none") {
+      if (g.IsScalar() && g.Scalar() == "none") {
         w.has_ground = false;
       } else {
         only_keys(g, "ground", {"z"});
@@ -254,13 +262,16 @@ class Reader {
     if (const YAML::Node s = root["start"]) w.start = pose(s, "start");
     if (const YAML::Node ps = root["poses"]) {
       if (!ps.IsMap()) fail(ps, "poses must be a map of name: {position, yaw}");
-      for (const auto& kv : ps) w.poses[kv.first.as<std::string>()] = pose(kv.second, "poses." + kv.first.as<std::string>());
+      for (const auto& kv : ps) {
+        const std::string name = text(kv.first, "a pose's name");
+        w.poses[name] = pose(kv.second, "poses." + name);
+      }
     }
     if (const YAML::Node objs = root["objects"]) {
       if (!objs.IsSequence()) fail(objs, "objects must be a list");
       for (const YAML::Node& o : objs) {
         if (!o.IsMap() || o.size() != 1) fail(o, "each object is a map with one key: box, cylinder, wall, mesh, smoke or glass");
-        const std::string kind = o.begin()->first.as<std::string>();
+        const std::string kind = text(o.begin()->first, "an object's kind");
         const YAML::Node body = o.begin()->second;
         if (kind == "box") w.boxes.push_back(box(body));
         else if (kind == "cylinder") w.cylinders.push_back(cylinder(body));
@@ -292,7 +303,11 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
   } catch (const YAML::ParserException& e) {
     throw WorldFileError(source_name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
-  return Reader(source_name, base_dir).world(root);
+  try {
+    return Reader(source_name, base_dir).world(root);
+  } catch (const YAML::Exception& e) {  // a conversion the reader does not check itself: still this file's error
+    throw WorldFileError(source_name + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
 }
 
 WorldSpec load_world_spec(const std::string& path) {

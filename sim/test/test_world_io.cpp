@@ -83,6 +83,53 @@ TEST(WorldYaml, MissingMeshNamesYamlLine) {
   EXPECT_NE(e.find("nothere.stl"), std::string::npos) << e;
 }
 
+// Found by fuzzing (tests/fuzz/world): a map or list where a name belongs
+// threw yaml-cpp's "bad conversion", naming neither file nor key.
+TEST(WorldYaml, AMapWhereANameBelongsNamesFileAndLine) {
+  EXPECT_EQ(error_of("name:  {kind: rooms, seed: 0.3}\n"), "bad.yaml:1: name must be a name, not a map");
+  EXPECT_EQ(error_of("name: x\nobjects:\n  - [box]: {}\n"), "bad.yaml:3: an object's kind must be a name, not a list");
+  EXPECT_EQ(error_of("name: x\ngenerate: {kind: [rooms]}\n"), "bad.yaml:2: generate.kind must be a name, not a list");
+}
+
+// Found by fuzzing (tests/fuzz/mesh): VTK allocated what a binary STL's
+// triangle count claims (6.5 GB for 0x81818181) before reading any.
+TEST(WorldYaml, BinarySTLClaimingMoreTrianglesThanItHoldsIsRefused) {
+  const std::string path = (std::filesystem::temp_directory_path() / "kestrel_huge_count.stl").string();
+  std::string stl(80, '\x81');
+  stl += std::string("\x81\x81\x81\x81", 4) + std::string(50, '\x81');
+  std::ofstream(path, std::ios::binary) << stl;
+  try {
+    load_mesh(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "mesh file '" + path + "': binary STL declares 2172748161 triangles "
+                                     "(108637408134 bytes), but the file has 134");
+  }
+  std::filesystem::remove(path);
+}
+
+// Found by fuzzing (tests/fuzz/mesh): VTK's PLY reader crashed on a header
+// line it did not know (a null file) and on an ASCII entry shorter than its
+// properties (strtoul on a null word); both are refused before it reads.
+TEST(WorldYaml, MalformedPLYMeshesAreRefusedBeforeVTKReadsThem) {
+  const std::string path = (std::filesystem::temp_directory_path() / "kestrel_bad_mesh.ply").string();
+  auto error_for = [&](const std::string& ply) {
+    std::ofstream(path) << ply;
+    try {
+      load_mesh(path);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  EXPECT_EQ(error_for(head + "proent vertex 4\nend_header\n0 0 0\n1 0 0\n0 1 0\n"),
+            "mesh file '" + path + "': PLY header line 'proent vertex': unknown keyword");
+  EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n"),
+            "mesh file '" + path + "': PLY data line 4 ('face' entry 0) has 3 values, too few for its properties");
+  std::filesystem::remove(path);
+}
+
 TEST(WorldYaml, RoundTripKeepsGeometry) {
   const WorldSpec a = load_world_spec(kWorlds + "indoor_gate.yaml");
   const WorldSpec b = parse_world_spec(to_yaml(a), "roundtrip", ".");

@@ -190,6 +190,18 @@ TEST(Config, MissingIncludeIsAnError) {
   EXPECT_EQ(e[0].loc.line, 1);
 }
 
+// Found by fuzzing (tests/fuzz/config): an empty include names the
+// including file's folder, which opened as a stream and then threw
+// std::ios_base::failure out of the loader instead of a config error.
+TEST(Config, IncludeOfAFolderIsAnError) {
+  TempDir d;
+  const auto f = d.write("a.yaml", "include: ['']\n");
+  const auto e = errors_of(f);
+  ASSERT_FALSE(e.empty());
+  EXPECT_NE(all(e).find("is not a regular file (a directory: an empty include?)"), std::string::npos) << all(e);
+  EXPECT_EQ(e[0].loc.line, 1);
+}
+
 TEST(Config, NonexistentWorldIsAnError) {
   TempDir d;
   const auto e = errors_of(d.write("p.yaml", "world: worlds/nope.yaml\n" + testbed_pipeline(kMission)));
