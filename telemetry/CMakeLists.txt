@@ -8,6 +8,13 @@ find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)
 find_package(ZLIB REQUIRED)  # its CRC-32 for MCAP records
 
+# What clients send, parsed without a socket: its own library so that the
+# fuzz build (tests/fuzz) needs neither websocketpp nor MCAP.
+add_library(kestrel_client_protocol STATIC src/client_messages.cpp src/operator_input.cpp)
+target_include_directories(kestrel_client_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kestrel_client_protocol PUBLIC Kestrel::framework nlohmann_json::nlohmann_json)
+kestrel_warnings(kestrel_client_protocol)
+
 add_library(kestrel_telemetry STATIC
   src/channels.cpp
   src/flight_encoder.cpp
@@ -15,17 +22,16 @@ add_library(kestrel_telemetry STATIC
   src/mcap_writer.cpp
   src/mcap_recorder.cpp
   src/foxglove_server.cpp
-  src/operator_input.cpp
   src/live_console.cpp
 )
 target_include_directories(kestrel_telemetry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(kestrel_telemetry SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${Boost_INCLUDE_DIRS}
   ${ZSTD_INCLUDE_DIR} ${LZ4_INCLUDE_DIR})
-target_link_libraries(kestrel_telemetry PUBLIC Kestrel::framework PRIVATE ${ZSTD_LIBRARY} ${LZ4_LIBRARY} ZLIB::ZLIB Threads::Threads)
+target_link_libraries(kestrel_telemetry PUBLIC Kestrel::framework kestrel_client_protocol PRIVATE ${ZSTD_LIBRARY} ${LZ4_LIBRARY} ZLIB::ZLIB Threads::Threads)
 kestrel_warnings(kestrel_telemetry)
 
 if(KESTREL_BUILD_TESTS)
-  kestrel_add_gtest(telemetry_test SOURCES test/operator_input_test.cpp test/base64_crc_test.cpp test/encoder_test.cpp
+  kestrel_add_gtest(telemetry_test SOURCES test/operator_input_test.cpp test/client_messages_test.cpp test/base64_crc_test.cpp test/encoder_test.cpp
     LIBS kestrel_telemetry)
 endif()
 

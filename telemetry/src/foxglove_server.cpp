@@ -1,5 +1,7 @@
 #include "kestrel/telemetry/foxglove_server.hpp"
 
+#include "kestrel/telemetry/client_messages.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <deque>
@@ -22,12 +24,6 @@ template <class T>
 void le(std::string& b, T v) {
   for (size_t i = 0; i < sizeof(T); ++i) b.push_back(static_cast<char>((static_cast<uint64_t>(v) >> (8 * i)) & 0xff));
 }
-template <class T>
-T read_le(const std::string& b, size_t at) {
-  uint64_t v = 0;
-  for (size_t i = 0; i < sizeof(T); ++i) v |= static_cast<uint64_t>(static_cast<uint8_t>(b[at + i])) << (8 * i);
-  return static_cast<T>(v);
-}
 }  // namespace
 
 struct FoxgloveServer::Impl {
@@ -36,13 +32,8 @@ struct FoxgloveServer::Impl {
     uint64_t ns;
     std::shared_ptr<const std::string> payload;
   };
-  struct ClientChannel {
-    std::string topic, encoding, schema_name;
-  };
   struct Client {
-    std::map<uint32_t, uint32_t> sub_to_channel;
-    std::map<uint32_t, uint32_t> channel_to_sub;
-    std::map<uint32_t, ClientChannel> published;
+    ClientState state;
     std::deque<Pending> queue;
     size_t queued_bytes = 0;
     uint64_t sent_time = 0;
@@ -84,59 +75,18 @@ struct FoxgloveServer::Impl {
     send_text(h, {{"op", "advertise"}, {"channels", adv}});
   }
 
-  void on_text(Hdl h, Client& c, const std::string& text) {
-    J m;
-    try {
-      m = J::parse(text);
-    } catch (const std::exception& e) {
-      return status(h, 2, std::string("not JSON: ") + e.what());
+  // The parsing is client_messages.cpp's; here its reply goes out.
+  void on_message(Hdl h, Client& c, const std::string& payload, bool text) {
+    const ClientReply r = text ? handle_client_text(c.state, payload, channels.size())
+                               : handle_client_binary(c.state, payload);
+    for (const auto& [level, message] : r.status) status(h, level, message);
+    for (const auto& [id, ch] : r.subscribed) {
+      // A late subscriber sees the channel's last message at once (the map, the plan, the geofence).
+      auto it = latched.find(ch);
+      if (it != latched.end()) enqueue(c, {id, it->second.first, it->second.second});
     }
-    const std::string op = m.value("op", "");
-    try {
-      if (op == "subscribe") {
-        for (const J& s : m.at("subscriptions")) {
-          const uint32_t id = s.at("id"), ch = s.at("channelId");
-          if (ch >= channels.size()) {
-            status(h, 1, "subscribe: no channel " + std::to_string(ch));
-            continue;
-          }
-          if (c.sub_to_channel.count(id) || c.channel_to_sub.count(ch)) {
-            status(h, 1, "subscribe: subscription " + std::to_string(id) + " or channel " + std::to_string(ch) + " in use");
-            continue;
-          }
-          c.sub_to_channel[id] = ch;
-          c.channel_to_sub[ch] = id;
-          // A late subscriber sees the channel's last message at once (the map, the plan, the geofence).
-          auto it = latched.find(ch);
-          if (it != latched.end()) enqueue(c, {id, it->second.first, it->second.second});
-        }
-        pump(h, c);
-      } else if (op == "unsubscribe") {
-        for (const J& s : m.at("subscriptionIds")) {
-          auto it = c.sub_to_channel.find(s.get<uint32_t>());
-          if (it == c.sub_to_channel.end()) continue;
-          c.channel_to_sub.erase(it->second);
-          c.sub_to_channel.erase(it);
-        }
-      } else if (op == "advertise") {
-        for (const J& ch : m.at("channels"))
-          c.published[ch.at("id").get<uint32_t>()] = {ch.at("topic"), ch.value("encoding", ""), ch.value("schemaName", "")};
-      } else if (op == "unadvertise") {
-        for (const J& id : m.at("channelIds")) c.published.erase(id.get<uint32_t>());
-      } else {
-        status(h, 1, "unsupported operation '" + op + "'");
-      }
-    } catch (const std::exception& e) {
-      status(h, 2, "malformed '" + op + "': " + e.what());
-    }
-  }
-
-  void on_binary(Hdl h, Client& c, const std::string& b) {
-    if (b.size() < 5 || static_cast<uint8_t>(b[0]) != 0x01) return status(h, 1, "unsupported binary message");
-    auto it = c.published.find(read_le<uint32_t>(b, 1));
-    if (it == c.published.end()) return status(h, 2, "message on a channel the client did not advertise");
-    if (it->second.encoding != "json") return status(h, 2, "client messages must be JSON, got '" + it->second.encoding + "'");
-    on_client(it->second.topic, it->second.schema_name, b.substr(5));
+    if (!r.subscribed.empty()) pump(h, c);
+    if (r.publish) on_client(r.publish->topic, r.publish->schema_name, r.publish->payload);
   }
 
   void enqueue(Client& c, Pending p) {
@@ -179,8 +129,8 @@ struct FoxgloveServer::Impl {
     latched[ch] = {ns, payload};
     latest_ns = std::max(latest_ns, ns);
     for (auto& [h, c] : clients) {
-      auto it = c.channel_to_sub.find(ch);
-      if (it == c.channel_to_sub.end()) continue;
+      auto it = c.state.channel_to_sub.find(ch);
+      if (it == c.state.channel_to_sub.end()) continue;
       enqueue(c, {it->second, ns, payload});
       pump(h, c);
     }
@@ -222,8 +172,7 @@ FoxgloveServer::FoxgloveServer(std::vector<ChannelSpec> channels, ServerOptions 
   s.ws.set_message_handler([&s](Hdl h, WsServer::message_ptr msg) {
     auto it = s.clients.find(h);
     if (it == s.clients.end()) return;
-    if (msg->get_opcode() == websocketpp::frame::opcode::text) s.on_text(h, it->second, msg->get_payload());
-    else s.on_binary(h, it->second, msg->get_payload());
+    s.on_message(h, it->second, msg->get_payload(), msg->get_opcode() == websocketpp::frame::opcode::text);
   });
   boost::system::error_code bad;
   boost::asio::ip::tcp::endpoint ep(boost::asio::ip::make_address(opts.host, bad), opts.port);

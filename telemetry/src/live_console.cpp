@@ -15,16 +15,7 @@ EncoderOptions LiveConsole::live_encoder_options() {
 LiveConsole::LiveConsole(const ServerOptions& server, OperatorCommands& commands, EncoderOptions enc) {
   // Runs on the server's thread: parse, queue for the mission, done.
   auto on_client = [&commands](const std::string& topic, const std::string& /*schema*/, const std::string& payload) {
-    OperatorCommand c = topic == topic::kGoal      ? parse_goal(payload)
-                        : topic == topic::kCommand ? parse_command(payload)
-                                                   : OperatorCommand{};
-    if (topic != topic::kGoal && topic != topic::kCommand) {
-      c.kind = OperatorCommand::Invalid;
-      c.problem = "operator message on '" + topic + "' ignored: publish goals on " + topic::kGoal + ", commands on " +
-                  topic::kCommand;
-    }
-    c.origin = "live console " + topic;
-    commands.push(std::move(c));
+    commands.push(read_operator_message(topic, payload));
   };
   server_ = std::make_unique<FoxgloveServer>(kestrel_channels(), server, on_client);
   encoder_ = std::make_unique<FlightEncoder>(*server_, enc);

@@ -4,6 +4,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "kestrel/telemetry/channels.hpp"
+
 namespace kestrel::telemetry {
 namespace {
 using J = nlohmann::json;
@@ -72,6 +74,15 @@ OperatorCommand parse_command(const std::string& json) {
   if (*v == "hold") c.kind = OperatorCommand::Hold;
   else if (*v == "land") c.kind = OperatorCommand::Land;
   else return invalid("command rejected: unknown command '" + v->get<std::string>() + "' (hold, land)");
+  return c;
+}
+
+OperatorCommand read_operator_message(const std::string& topic, const std::string& payload) {
+  OperatorCommand c = topic == topic::kGoal      ? parse_goal(payload)
+                      : topic == topic::kCommand ? parse_command(payload)
+                                                 : invalid("operator message on '" + topic + "' ignored: publish goals on " +
+                                                           topic::kGoal + ", commands on " + topic::kCommand);
+  c.origin = "live console " + topic;
   return c;
 }
 

@@ -16,5 +16,9 @@ namespace kestrel::telemetry {
 OperatorCommand parse_goal(const std::string& json);
 /// {"command": "hold" | "land"} or a std_msgs/String {"data": "hold" | "land"}.
 OperatorCommand parse_command(const std::string& json);
+/// What a client published on `topic`: a goal on topic::kGoal, a command on
+/// topic::kCommand, Invalid (saying where to publish) on any other topic.
+/// Its origin names the console and the topic.
+OperatorCommand read_operator_message(const std::string& topic, const std::string& payload);
 
 }  // namespace kestrel::telemetry
