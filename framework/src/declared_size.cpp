@@ -151,8 +151,11 @@ void check_pcd(const File& path, std::ifstream& in, uint64_t file_bytes) {
     if (Count(sizes_of_data[1]) > Count(sizes_of_data[0]) * kMaxLzfRatio)
       refuse(path, "binary_compressed PCD data cannot unpack " + std::to_string(sizes_of_data[0]) + " bytes to " +
                        std::to_string(sizes_of_data[1]));
+  } else {
+    // PCL allocates from the header before it looks at DATA (found by fuzzing:
+    // 'DATA bin]ry' with a COUNT of 10^18 took 2 GB), so an unknown one is refused here.
+    refuse(path, "PCD header's DATA is '" + data + "' (ascii, binary or binary_compressed)");
   }
-  // Another DATA is PCL's to refuse.
 }
 
 // Bytes of a PLY scalar type; 0 for an unknown one (PCL refuses it).
@@ -202,6 +205,7 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
     uint64_t count = 0;
     Count min_bytes = 0, values = 0;  ///< per entry: at least these bytes (binary), these values (ascii)
     std::vector<bool> lists;          ///< per property: a list (its length, then that many values)
+    std::vector<std::string> names;   ///< per property
   };
   std::vector<Element> elements;
   // The header's grammar is checked too: VTK's PLY reader dereferences a
@@ -220,7 +224,7 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
     } else if (t[0] == "element") {
       const std::optional<uint64_t> n = t.size() == 3 ? count_of(t[2]) : std::nullopt;
       if (!n) refuse(path, line + ": expected 'element <name> <count>'");
-      elements.push_back({t[1], *n, 0, 0, {}});
+      elements.push_back({t[1], *n, 0, 0, {}, {}});
     } else if (t[0] == "property") {
       const bool list = t.size() == 5 && t[1] == "list";
       const bool typed = list ? ply_type_bytes(t[2]) > 0 && ply_type_bytes(t[3]) > 0 : t.size() == 3 && ply_type_bytes(t[1]) > 0;
@@ -230,6 +234,7 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
       elements.back().min_bytes += ply_type_bytes(list ? t[2] : t[1]);
       elements.back().values += 1;
       elements.back().lists.push_back(list);
+      elements.back().names.push_back(t.back());
     } else if (t[0] != "comment" && t[0] != "obj_info" && t[0] != "end_header") {
       refuse(path, line + ": unknown keyword");
     }
@@ -247,7 +252,14 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
                        " '" + e.name + "' entries of at least " + text(per_entry) + (binary ? " bytes" : " values") +
                        ", but only " + std::to_string(left) + " bytes follow it");
   }
-  if (!binary && ascii_lines) check_ascii_ply_lines(path, in, elements);
+  if (!ascii_lines) return;
+  // VTK reads a face element only through its vertex list and crashes on
+  // one without (found by fuzzing: a misspelt vertex_indices).
+  for (const Element& e : elements)
+    if (e.name == "face" && std::find(e.names.begin(), e.names.end(), "vertex_indices") == e.names.end() &&
+        std::find(e.names.begin(), e.names.end(), "vertex_index") == e.names.end())
+      refuse(path, "PLY element 'face' has no 'vertex_indices' list");
+  if (!binary) check_ascii_ply_lines(path, in, elements);
 }
 
 std::ifstream open(const File& f, uint64_t* bytes) {
@@ -279,13 +291,13 @@ void check_stl_size(const std::string& path, const std::string& kind) {
   uint64_t bytes = 0;
   std::ifstream in = open(f, &bytes);
   // VTK's test (vtksys DetectFileType): binary when 5 % or more of the first
-  // 256 bytes are not text, where text is 0x20..0x7f, \n, \r and \t.
+  // 256 bytes are not text, where text is 0x20..0x7f (a signed char >= 0x20), \n, \r and \t.
   char head[256];
   in.read(head, sizeof(head));
   const auto n = static_cast<size_t>(in.gcount());
   size_t text = 0;
   for (size_t i = 0; i < n; ++i)
-    if ((head[i] >= 0x20 && head[i] <= 0x7f) || head[i] == '\n' || head[i] == '\r' || head[i] == '\t') ++text;
+    if (head[i] >= 0x20 || head[i] == '\n' || head[i] == '\r' || head[i] == '\t') ++text;
   if (n == 0 || double(n - text) / double(n) < 0.05) return;  // ASCII: VTK reads what is there
   if (bytes < 84) refuse(f, "a binary STL of " + std::to_string(bytes) + " bytes has no triangle count (84 bytes of header)");
   uint32_t triangles = 0;

@@ -127,7 +127,7 @@ TEST(ScanFiles, BadFilesNameTheFileAndTheProblem) {
   const std::string dir = temp_dir("bad");
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/missing.pcd", ReadOptions{}); }, "missing.pcd' cannot be opened"));
   write_text(dir + "/garbage.pcd", "this is not a point cloud\n");
-  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/garbage.pcd", ReadOptions{}); }, "garbage.pcd': PCL could not read"));
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/garbage.pcd", ReadOptions{}); }, "garbage.pcd': header has no 'DATA' line"));
   write_text(dir + "/odd.bin", "0123456789");
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/odd.bin", ReadOptions{}); }, "not a multiple of 16"));
   write_text(dir + "/slow.pcd",
@@ -156,6 +156,12 @@ TEST(ScanFiles, HeaderClaimingABillionPointsIsRefusedBeforeAllocating) {
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/vertices.ply", ReadOptions{}); },
                           "vertices.ply': PLY header declares 1000000000 'vertex' entries of at least 12 bytes, but "
                           "only 12 bytes follow it"));
+  // Found by fuzzing (tests/fuzz/pcd): PCL sized a point by a COUNT of 10^18
+  // before it looked at an unknown DATA.
+  write_text(dir + "/data.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1000000000000000000\n"
+                                "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA bin]ry\n0123456789ab");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/data.pcd", ReadOptions{}); },
+                          "data.pcd': PCD header's DATA is 'bin]ry' (ascii, binary or binary_compressed)"));
 }
 
 // Found by fuzzing (tests/fuzz/pcd): a field of unknown TYPE was read as 8
