@@ -191,6 +191,12 @@ const std::string& name_of(WorldKind kind) { return world_kind_names().at(size_t
 
 WorldSpec generate_world(WorldKind kind, uint64_t seed, const GeneratorParams& p) {
   if (!(p.length > 0 && p.width > 0 && p.height > 0)) throw std::invalid_argument("generate_world: sizes must be > 0");
+  // The worlds are built in memory, their terrain and clutter by the square
+  // metre: a size of 1e45 (found by fuzzing world files) overflowed the
+  // terrain's grid size (undefined behaviour) long before memory ran out.
+  constexpr double kMaxSide = 500, kMaxHeight = 100;
+  if (!(p.length <= kMaxSide && p.width <= kMaxSide && p.height <= kMaxHeight))
+    throw std::invalid_argument("generate_world: sizes must be at most 500 m long and wide, 100 m high");
   if (!(p.density >= 0 && p.density <= 1)) throw std::invalid_argument("generate_world: density must be in [0, 1]");
   if (!(p.door_width > 0 && p.gate_width > 0 && p.keep_free >= 0))
     throw std::invalid_argument("generate_world: door_width, gate_width must be > 0 and keep_free >= 0");

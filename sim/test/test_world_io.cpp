@@ -127,7 +127,16 @@ TEST(WorldYaml, MalformedPLYMeshesAreRefusedBeforeVTKReadsThem) {
             "mesh file '" + path + "': PLY header line 'proent vertex': unknown keyword");
   EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n"),
             "mesh file '" + path + "': PLY data line 4 ('face' entry 0) has 3 values, too few for its properties");
+  EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar int vertex_indvertex_indexices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+            "mesh file '" + path + "': PLY element 'face' has no 'vertex_indices' list");
   std::filesystem::remove(path);
+}
+
+// Found by fuzzing (tests/fuzz/world): a generated world's size of 2e46
+// overflowed the terrain's grid size (undefined behaviour).
+TEST(WorldYaml, AGeneratedWorldBeyondItsSizeLimitIsAnError) {
+  const std::string e = error_of("name: r\ngenerate: {kind: rubble, seed: 3, size: [30, 2e46, 8], density: 0.5}\n");
+  EXPECT_EQ(e, "bad.yaml:2: generate: generate_world: sizes must be at most 500 m long and wide, 100 m high");
 }
 
 TEST(WorldYaml, RoundTripKeepsGeometry) {
