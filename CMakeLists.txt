@@ -28,6 +28,9 @@ option(KESTREL_WITH_OCTOMAP "Build the OctoMap mapping baseline" ON)
 option(KESTREL_WITH_SIM "Build the simulator library (sim/)" ON)
 # Developer convenience: build only these plugin folders (e.g. "planning/lattice;control/time_optimal").
 set(KESTREL_ONLY_PLUGINS "" CACHE STRING "If set, only these plugins/<slot>/<name> folders are built")
+# The libFuzzer targets of tests/fuzz (docs/fuzzing.md): clang, sanitizers, and
+# only the parser libraries they need (the CMakePresets.json preset `fuzz`).
+option(KESTREL_FUZZ "Build the libFuzzer targets (clang only) instead of the project" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -47,6 +50,9 @@ find_package(Threads REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(KestrelWarnings)
+if(KESTREL_FUZZ)
+  include(KestrelFuzz)
+endif()
 include(KestrelPluginFunctions)
 
 if(KESTREL_BUILD_TESTS)
@@ -77,6 +83,9 @@ endforeach()
 add_subdirectory(tools)
 if(KESTREL_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(KESTREL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(KestrelInstall)

@@ -1,0 +1,3 @@
+# includes itself: an include cycle
+include: [main.yaml]
+seed: 1

@@ -1,0 +1,3 @@
+name: seed_open
+ground: none
+objects: []
