@@ -74,7 +74,7 @@ struct Header {
 };
 
 // Lines up to the one whose first token is `last` (the data follows it).
-Header read_header(const File& path, std::ifstream& in, const std::string& last, bool comments) {
+Header read_header(const File& path, std::ifstream& in, const std::string& last, bool prefix_keys) {
   Header h;
   uint64_t at = 0;  // counted, not tellg(): that is -1 once a last line without its newline is read
   for (std::string line; std::getline(in, line);) {
@@ -82,7 +82,12 @@ Header read_header(const File& path, std::ifstream& in, const std::string& last,
     if (at > kMaxHeaderBytes)
       refuse(path, "no '" + last + "' line in the first " + std::to_string(kMaxHeaderBytes) + " bytes (not a header)");
     std::vector<std::string> t = tokens(line);
-    if (t.empty() || (comments && t[0][0] == '#')) continue;
+    if (t.empty() || (prefix_keys && t[0][0] == '#')) continue;
+    if (prefix_keys) {
+      // PCL takes a header line by its first letters ("DATA.7" is DATA, "WIDTHS" WIDTH), so do we.
+      for (const char* k : {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
+        if (t[0].rfind(k, 0) == 0) t[0] = k;
+    }
     h.lines.push_back(t);
     if (t[0] == last) {
       h.data_at = at;
@@ -253,6 +258,11 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
                        ", but only " + std::to_string(left) + " bytes follow it");
   }
   if (!ascii_lines) return;
+  // VTK's reader also crashes on a file without vertices (found by fuzzing: 'element vertRex').
+  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+  for (const char* axis : {"x", "y", "z"})
+    if (vertex == elements.end() || std::find(vertex->names.begin(), vertex->names.end(), axis) == vertex->names.end())
+      refuse(path, "PLY file has no 'vertex' element with x, y and z");
   // VTK reads a face element only through its vertex list and crashes on
   // one without (found by fuzzing: a misspelt vertex_indices).
   for (const Element& e : elements)

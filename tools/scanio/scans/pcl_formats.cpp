@@ -94,6 +94,18 @@ Field make_field(const char* name, uint32_t offset, uint8_t type) {
   f.count = 1;
   return f;
 }
+// PCL's readers throw standard exceptions of their own on some malformed
+// headers (std::out_of_range for a DATA line without its value: found by
+// fuzzing); they become this reader's error naming the file.
+template <class F>
+int pcl_call(const std::string& path, ScanFormat format, F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    throw std::runtime_error("scan file '" + path + "': PCL could not read it as " + to_string(format) + " (" +
+                             e.what() + ")");
+  }
+}
 }  // namespace
 
 CloudFile read_pcl_cloud(const std::string& path, ScanFormat format) {
@@ -109,11 +121,14 @@ CloudFile read_pcl_cloud(const std::string& path, ScanFormat format) {
     Eigen::Quaternionf orientation;
     int version = 0, data_type = 0;
     unsigned int data_idx = 0;
-    if (reader.readHeader(path, c, origin, orientation, version, data_type, data_idx) < 0 || c.fields.empty())
+    if (pcl_call(path, format, [&] { return reader.readHeader(path, c, origin, orientation, version, data_type, data_idx); }) < 0 ||
+        c.fields.empty())
       throw std::runtime_error("scan file '" + path + "': PCL could not read it as pcd (malformed header)");
     if (static_cast<size_t>(c.width) * c.height == 0) throw std::runtime_error("scan file '" + path + "': no points");
   }
-  const int rc = format == ScanFormat::Pcd ? pcl::io::loadPCDFile(path, c) : pcl::io::loadPLYFile(path, c);
+  const int rc = pcl_call(path, format, [&] {
+    return format == ScanFormat::Pcd ? pcl::io::loadPCDFile(path, c) : pcl::io::loadPLYFile(path, c);
+  });
   if (rc < 0)
     throw std::runtime_error("scan file '" + path + "': PCL could not read it as " + to_string(format) +
                              " (malformed header or truncated data)");

@@ -162,6 +162,11 @@ TEST(ScanFiles, HeaderClaimingABillionPointsIsRefusedBeforeAllocating) {
                                 "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA bin]ry\n0123456789ab");
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/data.pcd", ReadOptions{}); },
                           "data.pcd': PCD header's DATA is 'bin]ry' (ascii, binary or binary_compressed)"));
+  // Found by fuzzing: PCL read "DATA.7" as a DATA line without its value and
+  // threw std::out_of_range; the header is read by PCL's prefixes now.
+  write_text(dir + "/prefix.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA.7\n1 2 3\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/prefix.pcd", ReadOptions{}); },
+                          "prefix.pcd': PCD header's DATA is '' (ascii, binary or binary_compressed)"));
 }
 
 // Found by fuzzing (tests/fuzz/pcd): a field of unknown TYPE was read as 8
