@@ -318,4 +318,35 @@ void check_stl_size(const std::string& path, const std::string& kind) {
                   " bytes), but the file has " + std::to_string(bytes));
 }
 
+void check_obj_indices(const std::string& path, const std::string& kind) {
+  const File f{kind, path};
+  uint64_t bytes = 0;
+  std::ifstream in = open(f, &bytes);
+  // VTK's OBJ reader keeps a face's vertex numbers as they are, and its
+  // triangle filter then reads points that do not exist (found by fuzzing).
+  // Numbers count from 1; negative ones from the end (relative, as OBJ allows).
+  std::vector<std::vector<std::string>> faces;
+  uint64_t vertices = 0, line_no = 0;
+  std::vector<uint64_t> face_lines;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const std::vector<std::string> t = tokens(line);
+    if (t.empty()) continue;
+    if (t[0] == "v") ++vertices;
+    if (t[0] == "f" || t[0] == "l" || t[0] == "p") {
+      faces.push_back(t);
+      face_lines.push_back(line_no);
+    }
+  }
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (size_t k = 1; k < faces[i].size(); ++k) {
+      const std::string& w = faces[i][k];
+      const std::optional<uint64_t> n = count_of(w);
+      if (!n || *n == 0 || (*n == kNegative && w[0] != '-') || (w[0] != '-' && *n > vertices) ||
+          (w[0] == '-' && count_of(w.substr(1)).value_or(kNegative) > vertices))
+        refuse(f, "OBJ line " + std::to_string(face_lines[i]) + " names vertex '" + w + "' of " +
+                      std::to_string(vertices));
+    }
+}
+
 }  // namespace kestrel

@@ -30,6 +30,7 @@ MeshSpec load_mesh(const std::string& path) {
   try {  // VTK allocates what a header claims: refused first if the file cannot hold it
     if (ext == ".ply") check_ply_size(path, "mesh file", true);
     if (ext == ".stl") check_stl_size(path, "mesh file");
+    if (ext == ".obj") check_obj_indices(path, "mesh file");
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument(e.what());
   }

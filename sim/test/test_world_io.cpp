@@ -141,6 +141,20 @@ TEST(WorldYaml, AGeneratedWorldBeyondItsSizeLimitIsAnError) {
   EXPECT_EQ(e, "bad.yaml:2: generate: generate_world: sizes must be at most 500 m long and wide, 100 m high");
 }
 
+// Found by fuzzing (tests/fuzz/mesh): VTK kept an OBJ face's vertex
+// numbers unchecked and its triangle filter read points that do not exist.
+TEST(WorldYaml, OBJFaceNamingAMissingVertexIsRefused) {
+  const std::string path = (std::filesystem::temp_directory_path() / "kestrel_bad_face.obj").string();
+  std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 2 3 7\n";
+  try {
+    load_mesh(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "mesh file '" + path + "': OBJ line 5 names vertex '7' of 3");
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(WorldYaml, RoundTripKeepsGeometry) {
   const WorldSpec a = load_world_spec(kWorlds + "indoor_gate.yaml");
   const WorldSpec b = parse_world_spec(to_yaml(a), "roundtrip", ".");

@@ -18,4 +18,7 @@ void check_ply_size(const std::string& path, const std::string& kind, bool line_
 /// Binary STL only (by VTK's own test of the first 256 bytes); ASCII passes.
 void check_stl_size(const std::string& path, const std::string& kind);
 
+/// An OBJ file's faces, lines and points must name vertices it has.
+void check_obj_indices(const std::string& path, const std::string& kind);
+
 }  // namespace kestrel

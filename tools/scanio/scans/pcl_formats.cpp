@@ -159,7 +159,14 @@ CloudFile read_pcl_cloud(const std::string& path, ScanFormat format) {
     lp.y = static_cast<float>(value(p + fy->offset, fy->datatype));
     lp.z = static_cast<float>(value(p + fz->offset, fz->datatype));
     if (fi) lp.intensity = static_cast<float>(value(p + fi->offset, fi->datatype));
-    if (fr) lp.ring = static_cast<uint16_t>(value(p + fr->offset, fr->datatype));
+    if (fr) {
+      // Converting a value outside uint16 is undefined behaviour (found by fuzzing: ring -2).
+      const double ring = value(p + fr->offset, fr->datatype);
+      if (!(ring >= 0 && ring <= 65535))
+        throw std::runtime_error("scan file '" + path + "': point " + std::to_string(i) + " has ring " +
+                                 std::to_string(ring) + " (0 to 65535)");
+      lp.ring = static_cast<uint16_t>(ring);
+    }
     if (ft) out.time[i] = value(p + ft->offset, ft->datatype) * time_scale;
   }
   return out;

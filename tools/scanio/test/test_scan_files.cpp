@@ -169,6 +169,15 @@ TEST(ScanFiles, HeaderClaimingABillionPointsIsRefusedBeforeAllocating) {
                           "prefix.pcd': PCD header's DATA is '' (ascii, binary or binary_compressed)"));
 }
 
+// Found by fuzzing (tests/fuzz/pcd): a ring of -2 was converted to uint16
+// (undefined behaviour).
+TEST(ScanFiles, RingOutsideUint16IsAnError) {
+  const std::string dir = temp_dir("ring");
+  write_text(dir + "/r.pcd", "VERSION .7\nFIELDS x y z ring\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 1\n"
+                             "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 -2\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/r.pcd", ReadOptions{}); }, "r.pcd': point 0 has ring -2.000000 (0 to 65535)"));
+}
+
 // Found by fuzzing (tests/fuzz/pcd): a field of unknown TYPE was read as 8
 // bytes, past the end of the point data.
 TEST(ScanFiles, FieldOfUnknownTypeIsAnErrorNotAnOverread) {
