@@ -111,11 +111,20 @@ void check_pcd(const File& path, std::ifstream& in, uint64_t file_bytes) {
   if (!counts.empty() && counts.size() != fields.size())
     refuse(path, "PCD header has " + std::to_string(counts.size()) + " COUNT values for " +
                      std::to_string(fields.size()) + " FIELDS");
+  // PCL reads the data by a field's TYPE and crashes on one it does not know
+  // (found by fuzzing: TYPE G).
+  const std::vector<std::string>& types = key["TYPE"];
+  if (types.size() != fields.size())
+    refuse(path, "PCD header has " + std::to_string(types.size()) + " TYPE values for " + std::to_string(fields.size()) +
+                     " FIELDS");
   Count point_bytes = 0, values = 0;
   for (size_t i = 0; i < fields.size(); ++i) {
     const std::optional<uint64_t> size = count_of(sizes[i]);
     if (!size || (*size != 1 && *size != 2 && *size != 4 && *size != 8))
       refuse(path, "PCD field '" + fields[i] + "' has SIZE " + sizes[i] + " (1, 2, 4 or 8)");
+    if (!(types[i] == "I" || types[i] == "U" || (types[i] == "F" && (*size == 4 || *size == 8))))
+      refuse(path, "PCD field '" + fields[i] + "' has TYPE " + types[i] + " of SIZE " + sizes[i] +
+                       " (I or U of 1, 2, 4, 8 bytes, F of 4 or 8)");
     const std::optional<uint64_t> count = counts.empty() ? 1 : count_of(counts[i]);
     if (!count || *count == kNegative) refuse(path, "PCD field '" + fields[i] + "' has COUNT " + counts[i]);
     point_bytes += Count(*size) * *count;
@@ -177,8 +186,59 @@ uint64_t ply_type_bytes(const std::string& t) {
 // short line has (strtoul on a null word: found by fuzzing meshes), so
 // each entry's line must hold its values: scalars one word each, a list its
 // length and that many. The entry count is bounded by the file size already.
+// A face's vertex list: VTK's PLY reader builds its cells from the numbers
+// as they are and reads points that do not exist (found by fuzzing), so
+// each must be below the vertex count.
 template <class Element>
-void check_ascii_ply_lines(const File& path, std::ifstream& in, const std::vector<Element>& elements) {
+bool is_vertex_list(const Element& e, size_t k) {
+  return e.name == "face" && e.lists[k] && (e.names[k] == "vertex_indices" || e.names[k] == "vertex_index");
+}
+
+// A binary PLY integer of `type`, sign-extended where the type is signed.
+int64_t read_int(std::ifstream& in, const std::string& type, bool big_endian) {
+  const uint64_t n = ply_type_bytes(type);
+  unsigned char b[8] = {};
+  in.read(reinterpret_cast<char*>(b), std::streamsize(n));
+  uint64_t v = 0;
+  for (uint64_t i = 0; i < n; ++i) v |= uint64_t(b[big_endian ? n - 1 - i : i]) << (8 * i);
+  const bool is_signed = type == "char" || type == "short" || type == "int" || type == "int8" || type == "int16" ||
+                         type == "int32";
+  if (is_signed && n < 8 && (v >> (8 * n - 1)) & 1) v |= ~uint64_t(0) << (8 * n);
+  return int64_t(v);
+}
+
+template <class Element>
+void check_binary_ply_faces(const File& path, std::ifstream& in, const std::vector<Element>& elements, uint64_t vertices,
+                            bool big_endian) {
+  for (const Element& e : elements) {
+    for (uint64_t i = 0; i < e.count; ++i)
+      for (size_t k = 0; k < e.lists.size(); ++k) {
+        if (!e.lists[k]) {
+          in.ignore(std::streamsize(ply_type_bytes(e.types[k])));
+          continue;
+        }
+        const int64_t n = read_int(in, e.types[k], big_endian);
+        if (!in || n < 0) refuse(path, "PLY data ends or has a negative list length in '" + e.name + "' entry " + std::to_string(i));
+        if (!is_vertex_list(e, k)) {
+          in.ignore(std::streamsize(uint64_t(n) * ply_type_bytes(e.items[k])));
+          continue;
+        }
+        if (e.items[k] == "float" || e.items[k] == "float32" || e.items[k] == "double" || e.items[k] == "float64")
+          refuse(path, "PLY faces' vertex numbers must be integers, not " + e.items[k]);
+        for (int64_t j = 0; j < n; ++j) {
+          const int64_t v = read_int(in, e.items[k], big_endian);
+          if (!in) refuse(path, "PLY data ends in 'face' entry " + std::to_string(i));
+          if (v < 0 || uint64_t(v) >= vertices)
+            refuse(path, "PLY face " + std::to_string(i) + " names vertex " + std::to_string(v) + " of " +
+                             std::to_string(vertices));
+        }
+      }
+    if (e.name == "face") return;  // what follows the faces VTK does not build cells from
+  }
+}
+
+template <class Element>
+void check_ascii_ply_lines(const File& path, std::ifstream& in, const std::vector<Element>& elements, uint64_t vertices) {
   std::string line;
   uint64_t at = 0;
   for (const Element& e : elements)
@@ -187,14 +247,22 @@ void check_ascii_ply_lines(const File& path, std::ifstream& in, const std::vecto
       if (!std::getline(in, line)) refuse(path, "PLY data ends before '" + e.name + "' entry " + std::to_string(i));
       const std::vector<std::string> w = tokens(line);
       size_t need = 0;  // the words its properties take
-      for (const bool list : e.lists) {
+      for (size_t p = 0; p < e.lists.size(); ++p) {
+        const bool list = e.lists[p];
         if (!list) {
           ++need;
           continue;
         }
         const std::optional<uint64_t> n = need < w.size() ? count_of(w[need]) : std::nullopt;
+        const size_t first = need + 1;
         need = !n || *n >= w.size() ? w.size() + 1 : need + 1 + size_t(*n);
         if (need > w.size()) break;
+        if (is_vertex_list(e, p))
+          for (size_t k = first; k < need; ++k) {
+            const std::optional<uint64_t> v = w[k][0] == '-' ? std::nullopt : count_of(w[k]);
+            if (!v || *v >= vertices) refuse(path, "PLY data line " + std::to_string(at) + ": a face names vertex '" + w[k] +
+                                                       "' of " + std::to_string(vertices));
+          }
       }
       if (need > w.size())
         refuse(path, "PLY data line " + std::to_string(at) + " ('" + e.name + "' entry " + std::to_string(i) +
@@ -204,13 +272,15 @@ void check_ascii_ply_lines(const File& path, std::ifstream& in, const std::vecto
 
 void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool ascii_lines) {
   const Header h = read_header(path, in, "end_header", false);
-  bool binary = false;
+  bool binary = false, big_endian = false;
   struct Element {
     std::string name;
     uint64_t count = 0;
     Count min_bytes = 0, values = 0;  ///< per entry: at least these bytes (binary), these values (ascii)
     std::vector<bool> lists;          ///< per property: a list (its length, then that many values)
     std::vector<std::string> names;   ///< per property
+    std::vector<std::string> types;   ///< per property: its type, a list's length type
+    std::vector<std::string> items;   ///< per property: a list's value type, "" for a scalar
   };
   std::vector<Element> elements;
   // The header's grammar is checked too: VTK's PLY reader dereferences a
@@ -226,10 +296,11 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
         refuse(path, line + ": expected one 'format ascii|binary_little_endian|binary_big_endian 1.0'");
       format = true;
       binary = t[1] != "ascii";
+      big_endian = t[1] == "binary_big_endian";
     } else if (t[0] == "element") {
       const std::optional<uint64_t> n = t.size() == 3 ? count_of(t[2]) : std::nullopt;
       if (!n) refuse(path, line + ": expected 'element <name> <count>'");
-      elements.push_back({t[1], *n, 0, 0, {}, {}});
+      elements.push_back({t[1], *n, 0, 0, {}, {}, {}, {}});
     } else if (t[0] == "property") {
       const bool list = t.size() == 5 && t[1] == "list";
       const bool typed = list ? ply_type_bytes(t[2]) > 0 && ply_type_bytes(t[3]) > 0 : t.size() == 3 && ply_type_bytes(t[1]) > 0;
@@ -240,6 +311,8 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
       elements.back().values += 1;
       elements.back().lists.push_back(list);
       elements.back().names.push_back(t.back());
+      elements.back().types.push_back(list ? t[2] : t[1]);
+      elements.back().items.push_back(list ? t[3] : "");
     } else if (t[0] != "comment" && t[0] != "obj_info" && t[0] != "end_header") {
       refuse(path, line + ": unknown keyword");
     }
@@ -269,7 +342,8 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
     if (e.name == "face" && std::find(e.names.begin(), e.names.end(), "vertex_indices") == e.names.end() &&
         std::find(e.names.begin(), e.names.end(), "vertex_index") == e.names.end())
       refuse(path, "PLY element 'face' has no 'vertex_indices' list");
-  if (!binary) check_ascii_ply_lines(path, in, elements);
+  if (!binary) check_ascii_ply_lines(path, in, elements, vertex->count);
+  else check_binary_ply_faces(path, in, elements, vertex->count, big_endian);
 }
 
 std::ifstream open(const File& f, uint64_t* bytes) {

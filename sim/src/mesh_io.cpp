@@ -48,6 +48,25 @@ MeshSpec load_mesh(const std::string& path) {
     r->SetFileName(path.c_str());
     reader = r;
   }
+  // VTK's readers keep the vertex numbers a file gives its faces, and the
+  // triangle filter then reads points that do not exist (found by fuzzing
+  // PLY and OBJ): every cell is checked before it runs.
+  reader->Update();
+  vtkPolyData* raw = reader->GetOutput();
+  const vtkIdType points = raw->GetNumberOfPoints();
+  for (vtkCellArray* cells : {raw->GetVerts(), raw->GetLines(), raw->GetPolys(), raw->GetStrips()}) {
+    if (!cells) continue;
+    auto cell = vtk::TakeSmartPointer(cells->NewIterator());
+    for (cell->GoToFirstCell(); !cell->IsDoneWithTraversal(); cell->GoToNextCell()) {
+      vtkIdType n;
+      const vtkIdType* ids;
+      cell->GetCurrentCell(n, ids);
+      for (vtkIdType k = 0; k < n; ++k)
+        if (ids[k] < 0 || ids[k] >= points)
+          throw std::invalid_argument("mesh file '" + path + "': a face names vertex " + std::to_string(ids[k]) +
+                                      " of " + std::to_string(points));
+    }
+  }
   auto tri = vtkSmartPointer<vtkTriangleFilter>::New();
   tri->SetInputConnection(reader->GetOutputPort());
   tri->Update();

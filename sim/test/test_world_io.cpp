@@ -129,6 +129,12 @@ TEST(WorldYaml, MalformedPLYMeshesAreRefusedBeforeVTKReadsThem) {
             "mesh file '" + path + "': PLY data line 4 ('face' entry 0) has 3 values, too few for its properties");
   EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar int vertex_indvertex_indexices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
             "mesh file '" + path + "': PLY element 'face' has no 'vertex_indices' list");
+  EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"),
+            "mesh file '" + path + "': PLY data line 4: a face names vertex '7' of 3");
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  binary += std::string(36, '\0') + "\x03" + std::string("\0\0\0\0\1\0\0\0\7\0\0\0", 12);
+  EXPECT_EQ(error_for(binary), "mesh file '" + path + "': PLY face 0 names vertex 7 of 3");
   EXPECT_EQ(error_for("ply\nformat ascii 1.0\nelement vertRex 3\nproperty float x\nend_header\n0\n1\n2\n"),
             "mesh file '" + path + "': PLY file has no 'vertex' element with x, y and z");
   std::filesystem::remove(path);

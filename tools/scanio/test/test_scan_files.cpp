@@ -179,12 +179,15 @@ TEST(ScanFiles, RingOutsideUint16IsAnError) {
 }
 
 // Found by fuzzing (tests/fuzz/pcd): a field of unknown TYPE was read as 8
-// bytes, past the end of the point data.
+// bytes, past the end of the point data, and crashed PCL's binary reader;
+// it is refused with the header now (and pcl_formats.cpp checks each field
+// it reads lies inside its point).
 TEST(ScanFiles, FieldOfUnknownTypeIsAnErrorNotAnOverread) {
   const std::string dir = temp_dir("unknown_type");
   write_text(dir + "/g.pcd", "VERSION .7\nFIELDS x y z time\nSIZE 4 4 4 4\nTYPE F F F G\nCOUNT 1 1 1 1\nWIDTH 1\n"
                              "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 0\n");
-  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/g.pcd", ReadOptions{}); }, "g.pcd': field 'time' has an unknown type"));
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/g.pcd", ReadOptions{}); },
+                          "g.pcd': PCD field 'time' has TYPE G of SIZE 4 (I or U of 1, 2, 4, 8 bytes, F of 4 or 8)"));
 }
 
 TEST(ScanSequence, WriterAndReaderAgreeOnStampsExtrinsicAndPoints) {
