@@ -245,6 +245,8 @@ void check_ascii_ply_lines(const File& path, std::ifstream& in, const std::vecto
     for (uint64_t i = 0; i < e.count; ++i) {
       ++at;
       if (!std::getline(in, line)) refuse(path, "PLY data ends before '" + e.name + "' entry " + std::to_string(i));
+      // VTK splits a line as a C string: a NUL ends it early (found by fuzzing).
+      if (line.find('\0') != std::string::npos) refuse(path, "PLY data line " + std::to_string(at) + " has a NUL byte");
       const std::vector<std::string> w = tokens(line);
       size_t need = 0;  // the words its properties take
       for (size_t p = 0; p < e.lists.size(); ++p) {

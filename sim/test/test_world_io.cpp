@@ -135,6 +135,8 @@ TEST(WorldYaml, MalformedPLYMeshesAreRefusedBeforeVTKReadsThem) {
                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
   binary += std::string(36, '\0') + "\x03" + std::string("\0\0\0\0\1\0\0\0\7\0\0\0", 12);
   EXPECT_EQ(error_for(binary), "mesh file '" + path + "': PLY face 0 names vertex 7 of 3");
+  EXPECT_EQ(error_for(head + "end_header\n0 0 0\n1 0 0\n0 1 " + std::string(3, '\0') + "0\n"),
+            "mesh file '" + path + "': PLY data line 3 has a NUL byte");
   EXPECT_EQ(error_for("ply\nformat ascii 1.0\nelement vertRex 3\nproperty float x\nend_header\n0\n1\n2\n"),
             "mesh file '" + path + "': PLY file has no 'vertex' element with x, y and z");
   std::filesystem::remove(path);
