@@ -12,6 +12,7 @@ add_library(kestrel_framework SHARED
   src/framework_schemas.cpp
   src/compare_config.cpp
   src/recorder.cpp
+  src/scan_record_reader.cpp
   src/supervisor.cpp
   src/command_response.cpp
   src/blind_descent.cpp
@@ -45,3 +46,10 @@ kestrel_warnings(kestrel_framework)
 # The compiled-in install folder of plugins (searched last).
 target_compile_definitions(kestrel_framework PRIVATE
   KESTREL_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${KESTREL_PLUGIN_INSTALL_DIR}")
+
+# Header sizes against file sizes for the PCL and VTK readers (scan files in
+# tools/scanio, meshes in sim): a library of its own so that libkestrel_sim
+# needs nothing of the framework's but headers.
+add_library(kestrel_declared_size STATIC src/declared_size.cpp)
+target_include_directories(kestrel_declared_size PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+kestrel_warnings(kestrel_declared_size)

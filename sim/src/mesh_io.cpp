@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "kestrel/declared_size.hpp"
 #include "kestrel/sim/world_io.hpp"
 
 #ifdef KESTREL_SIM_WITH_VTK
@@ -26,6 +27,13 @@ MeshSpec load_mesh(const std::string& path) {
   if (ext != ".ply" && ext != ".obj" && ext != ".stl")
     throw std::invalid_argument("mesh file '" + path + "': unsupported format '" + ext + "' (use .ply, .obj or .stl)");
 #ifdef KESTREL_SIM_WITH_VTK
+  try {  // VTK allocates what a header claims: refused first if the file cannot hold it
+    if (ext == ".ply") check_ply_size(path, "mesh file", true);
+    if (ext == ".stl") check_stl_size(path, "mesh file");
+    if (ext == ".obj") check_obj_indices(path, "mesh file");
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
   vtkSmartPointer<vtkPolyDataAlgorithm> reader;
   if (ext == ".ply") {
     auto r = vtkSmartPointer<vtkPLYReader>::New();
@@ -39,6 +47,25 @@ MeshSpec load_mesh(const std::string& path) {
     auto r = vtkSmartPointer<vtkSTLReader>::New();
     r->SetFileName(path.c_str());
     reader = r;
+  }
+  // VTK's readers keep the vertex numbers a file gives its faces, and the
+  // triangle filter then reads points that do not exist (found by fuzzing
+  // PLY and OBJ): every cell is checked before it runs.
+  reader->Update();
+  vtkPolyData* raw = reader->GetOutput();
+  const vtkIdType points = raw->GetNumberOfPoints();
+  for (vtkCellArray* cells : {raw->GetVerts(), raw->GetLines(), raw->GetPolys(), raw->GetStrips()}) {
+    if (!cells) continue;
+    auto cell = vtk::TakeSmartPointer(cells->NewIterator());
+    for (cell->GoToFirstCell(); !cell->IsDoneWithTraversal(); cell->GoToNextCell()) {
+      vtkIdType n;
+      const vtkIdType* ids;
+      cell->GetCurrentCell(n, ids);
+      for (vtkIdType k = 0; k < n; ++k)
+        if (ids[k] < 0 || ids[k] >= points)
+          throw std::invalid_argument("mesh file '" + path + "': a face names vertex " + std::to_string(ids[k]) +
+                                      " of " + std::to_string(points));
+    }
   }
   auto tri = vtkSmartPointer<vtkTriangleFilter>::New();
   tri->SetInputConnection(reader->GetOutputPort());

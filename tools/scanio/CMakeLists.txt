@@ -13,7 +13,7 @@ target_include_directories(kestrel_odom_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(kestrel_odom_eval PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_odom_eval)
 
-set(_scanio_sources scans/scan_file.cpp scans/bin_format.cpp scans/sequence.cpp scans/recording_stream.cpp
+set(_scanio_sources scans/scan_file.cpp scans/bin_format.cpp scans/sequence.cpp
   scans/imu_file.cpp)
 set(_scanio_pcl OFF)
 if(KESTREL_WITH_PCL)
@@ -29,11 +29,11 @@ if(NOT _scanio_pcl)
 endif()
 add_library(kestrel_scanio STATIC ${_scanio_sources})
 target_include_directories(kestrel_scanio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/scans)
-target_link_libraries(kestrel_scanio PUBLIC kestrel_odom_eval nlohmann_json::nlohmann_json)
+target_link_libraries(kestrel_scanio PUBLIC kestrel_odom_eval Kestrel::framework nlohmann_json::nlohmann_json)
 if(_scanio_pcl)
   target_include_directories(kestrel_scanio SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(kestrel_scanio PRIVATE ${PCL_DEFINITIONS})
-  target_link_libraries(kestrel_scanio PRIVATE ${PCL_LIBRARIES})
+  target_link_libraries(kestrel_scanio PRIVATE ${PCL_LIBRARIES} kestrel_declared_size)
 endif()
 kestrel_warnings(kestrel_scanio)
 

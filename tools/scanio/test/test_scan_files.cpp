@@ -127,7 +127,7 @@ TEST(ScanFiles, BadFilesNameTheFileAndTheProblem) {
   const std::string dir = temp_dir("bad");
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/missing.pcd", ReadOptions{}); }, "missing.pcd' cannot be opened"));
   write_text(dir + "/garbage.pcd", "this is not a point cloud\n");
-  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/garbage.pcd", ReadOptions{}); }, "garbage.pcd': PCL could not read"));
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/garbage.pcd", ReadOptions{}); }, "garbage.pcd': header has no 'DATA' line"));
   write_text(dir + "/odd.bin", "0123456789");
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/odd.bin", ReadOptions{}); }, "not a multiple of 16"));
   write_text(dir + "/slow.pcd",
@@ -135,6 +135,59 @@ TEST(ScanFiles, BadFilesNameTheFileAndTheProblem) {
              "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 0.5\n");
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/slow.pcd", ReadOptions{}); }, "slow.pcd': point 0 has time = 0.5"));
   EXPECT_TRUE(throws_with([&] { read_scan(dir + "/a.xyz", ReadOptions{}); }, "unknown extension"));
+}
+
+// Issue 24: PCL allocates what a header declares (a PCD header of 10^9
+// points is 12 GB inside readHeader()), so the claim is held against the
+// file's size first and refused with the numbers.
+TEST(ScanFiles, HeaderClaimingABillionPointsIsRefusedBeforeAllocating) {
+  const std::string dir = temp_dir("huge");
+  const std::string head = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000000\n"
+                           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000000000\n";
+  write_text(dir + "/binary.pcd", head + "DATA binary\n0123456789ab");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/binary.pcd", ReadOptions{}); },
+                          "binary.pcd': PCD header declares 1000000000 points of 12 bytes (12000000000 bytes), but "
+                          "only 12 bytes follow it"));
+  write_text(dir + "/ascii.pcd", head + "DATA ascii\n1 2 3\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/ascii.pcd", ReadOptions{}); },
+                          "ascii.pcd': PCD header declares 1000000000 points of 3 values, but only 6 bytes follow it"));
+  write_text(dir + "/vertices.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+                                    "property float x\nproperty float y\nproperty float z\nend_header\n0123456789ab");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/vertices.ply", ReadOptions{}); },
+                          "vertices.ply': PLY header declares 1000000000 'vertex' entries of at least 12 bytes, but "
+                          "only 12 bytes follow it"));
+  // Found by fuzzing (tests/fuzz/pcd): PCL sized a point by a COUNT of 10^18
+  // before it looked at an unknown DATA.
+  write_text(dir + "/data.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1000000000000000000\n"
+                                "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA bin]ry\n0123456789ab");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/data.pcd", ReadOptions{}); },
+                          "data.pcd': PCD header's DATA is 'bin]ry' (ascii, binary or binary_compressed)"));
+  // Found by fuzzing: PCL read "DATA.7" as a DATA line without its value and
+  // threw std::out_of_range; the header is read by PCL's prefixes now.
+  write_text(dir + "/prefix.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA.7\n1 2 3\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/prefix.pcd", ReadOptions{}); },
+                          "prefix.pcd': PCD header's DATA is '' (ascii, binary or binary_compressed)"));
+}
+
+// Found by fuzzing (tests/fuzz/pcd): a ring of -2 was converted to uint16
+// (undefined behaviour).
+TEST(ScanFiles, RingOutsideUint16IsAnError) {
+  const std::string dir = temp_dir("ring");
+  write_text(dir + "/r.pcd", "VERSION .7\nFIELDS x y z ring\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 1\n"
+                             "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 -2\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/r.pcd", ReadOptions{}); }, "r.pcd': point 0 has ring -2.000000 (0 to 65535)"));
+}
+
+// Found by fuzzing (tests/fuzz/pcd): a field of unknown TYPE was read as 8
+// bytes, past the end of the point data, and crashed PCL's binary reader;
+// it is refused with the header now (and pcl_formats.cpp checks each field
+// it reads lies inside its point).
+TEST(ScanFiles, FieldOfUnknownTypeIsAnErrorNotAnOverread) {
+  const std::string dir = temp_dir("unknown_type");
+  write_text(dir + "/g.pcd", "VERSION .7\nFIELDS x y z time\nSIZE 4 4 4 4\nTYPE F F F G\nCOUNT 1 1 1 1\nWIDTH 1\n"
+                             "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 0\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/g.pcd", ReadOptions{}); },
+                          "g.pcd': PCD field 'time' has TYPE G of SIZE 4 (I or U of 1, 2, 4, 8 bytes, F of 4 or 8)"));
 }
 
 TEST(ScanSequence, WriterAndReaderAgreeOnStampsExtrinsicAndPoints) {
