@@ -24,6 +24,7 @@ add_library(kestrel_framework SHARED
   src/flight_metrics.cpp
   src/map_truth.cpp
   src/landing_spot.cpp
+  src/loop_watchdog.cpp
   src/pipeline.cpp
   src/fault_injection.cpp
   src/flight_guard.cpp

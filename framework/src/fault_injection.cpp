@@ -1,8 +1,11 @@
 #include "fault_injection.hpp"
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 namespace kestrel {
 namespace {
@@ -42,6 +45,7 @@ class ForwardingHardware : public Forwarding<Hardware> {
   const GroundTruthSource* ground_truth() const override { return inner_->ground_truth(); }
   Pose initial_pose() const override { return inner_->initial_pose(); }
   bool finished() const override { return inner_->finished(); }
+  bool failsafe(const std::string& why) override { return inner_->failsafe(why); }
 };
 
 // LiDAR dropout and IMU NaN: a sensor sink between the hardware and the executive.
@@ -132,12 +136,19 @@ class StaleEstimation final : public Forwarding<Estimation> {
 };
 
 // A plugin that throws from its step calls for a while (not from its lifecycle).
+// A step call that throws in its window (plugin_throw) or, with `hang` > 0,
+// the first call in it that does not return for `hang` seconds of wall time
+// (plugin_hang): the loop stalls, which only the watchdog can see.
 struct Thrower {
   Clock clock;
   Window w;
   std::string slot;
+  double hang = 0.0;
+  std::shared_ptr<std::atomic<bool>> hung = std::make_shared<std::atomic<bool>>(false);
   void maybe_throw() const {
-    if (w.contains(clock())) throw std::runtime_error("injected fault: " + slot + " step threw");
+    if (!w.contains(clock())) return;
+    if (hang <= 0) throw std::runtime_error("injected fault: " + slot + " step threw");
+    if (!hung->exchange(true)) std::this_thread::sleep_for(std::chrono::duration<double>(hang));
   }
 };
 
@@ -244,6 +255,8 @@ void inject_faults(const PipelineConfig& cfg, const Clock& clock, Pipeline& p) {
     } else if (f.type == "planner_fail") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::NoSolution);
     else if (f.type == "planner_overrun") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::Timeout);
     else if (f.type == "plugin_throw") wrap_thrower(p, Thrower{clock, w, f.params.get_string("slot")});
+    else if (f.type == "plugin_hang")
+      wrap_thrower(p, Thrower{clock, Window{w.at, 1e9}, f.params.get_string("slot"), f.params.get_double("hang")});
     else if (f.type == "estimator_stale") p.estimation = std::make_shared<StaleEstimation>(p.estimation, w);
     else throw std::invalid_argument("unknown fault type '" + f.type + "'");  // the config's schema prevents this
   }

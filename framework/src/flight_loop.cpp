@@ -366,7 +366,33 @@ void FlightLoop::deliver_plan(double t) {
   guard_trajectory(t);  // planned on an older map than the newest
 }
 
+void FlightLoop::start_watchdog() {
+  watchdog_ = std::make_unique<LoopWatchdog>(cfg_.supervisor.get_double("watchdog_timeout"), [this](const char* where, double stalled) {
+    std::ostringstream msg;
+    msg << std::fixed << std::setprecision(1) << "the loop has not stepped for " << stalled << " s (in its " << where
+        << " call): ";
+    // On the watchdog's thread: the loop (and the supervisor on it) may never come back.
+    const bool flown = p_.hardware->failsafe(msg.str() + "the hardware's own failsafe flies the vehicle");
+    msg << (flown ? "the hardware's own failsafe flies the vehicle" : "the hardware has no failsafe of its own");
+    {
+      std::lock_guard<std::mutex> l(stall_mutex_);
+      stall_message_ = msg.str();
+    }
+    std::cerr << "\n[watchdog] " << msg.str() << "\n" << std::flush;
+  });
+}
+
+void FlightLoop::beat(const char* where) {
+  if (watchdog_) watchdog_->beat(where);
+}
+
 void FlightLoop::step_mission(double t) {
+  if (watchdog_ && watchdog_->tripped() && !sup_.active(Fault::LoopStalled)) {
+    // The loop is back after the watchdog handed the vehicle over: follow it down.
+    std::lock_guard<std::mutex> l(stall_mutex_);
+    sup_.raise(t, Fault::LoopStalled, stall_message_);
+    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "watchdog"}, {"msg", stall_message_}});
+  }
   // On the ground, by the estimate (never the truth): land_detector.hpp.
   const bool landing = intent_.kind == MissionIntent::Land || mode_ == SafetyMode::Land;
   landed_ = land_detector_.update(t, landing, state_.position.z(), initial_.position.z(), state_.velocity.z());
@@ -608,15 +634,18 @@ RunResult FlightLoop::run() {
   constexpr double kWindDown = 60.0;
   bool timed_out = false;
   observe_start();  // operator console
+  start_watchdog();
   long k = 0;
   double t = 0;
   for (;; ++k) {
     t = k * dt_;
     *clock_ = t;
+    beat("loop");
     if (opts_.realtime) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
     // Operator console: a simulated flight paced for a watching operator (the sleep changes nothing simulated).
     else if (opts_.pace > 0) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t / opts_.pace)));
     try {
+      beat("hardware");
       p_.hardware->advance(t, *this);
       hardware_failing_since_ = -1;
     } catch (const std::exception& e) {
@@ -684,6 +713,7 @@ RunResult FlightLoop::run() {
     if (timed_out && t > max_time + kWindDown) break;
     if (mission_done_ && t - done_t_ > kWindDown) break;
   }
+  watchdog_.reset();  // the workers' drain below may take long: not a stall
   if (async_running_) async_plan_.wait();
   odometry_worker_.drain();
   mapping_worker_.drain();

@@ -7,7 +7,9 @@
 #include <stdexcept>
 
 #include "flight_metrics.hpp"
+#include "kestrel/loader.hpp"
 #include "landing_spot.hpp"
+#include "loop_watchdog.hpp"
 #include "map_truth.hpp"
 #include "kestrel/isolated_returns.hpp"
 #include "kestrel/recorder.hpp"
@@ -68,6 +70,9 @@ class FlightLoop : public SensorSink {
   /// The landing's waypoint: the spot over a clear column (chosen once per landing, landing_spot.hpp) at the
   /// landing's altitude until the vehicle is over it, then the spot on the ground; sets relocating_.
   Vec3 landing_waypoint(double t);
+  void start_watchdog();
+  /// Tells the watchdog the loop is alive and about to call `where` (a string with static storage).
+  void beat(const char* where);
   void step_control(double t);
   void evaluate(double t);
   void progress(double t, bool final_line);
@@ -155,6 +160,9 @@ class FlightLoop : public SensorSink {
   double last_map_record_ = -1e9;
   MapTruthMetric map_truth_;  // the map's phantom voxels, against the simulator's geometry
   Iso3 T_world_map_ = Iso3::Identity();
+  std::unique_ptr<LoopWatchdog> watchdog_;  // while run() steps
+  std::mutex stall_mutex_;
+  std::string stall_message_;  // the watchdog's, for the supervisor once the loop is back
   LandingSpotConfig landing_;          // supervisor.landing_*
   std::optional<Vec3> land_spot_;      // where this landing comes down (and its altitude until it is there)
   bool relocating_ = false;            // on the way to land_spot_, not yet descending  // the odometry's frame in the truth's, at the newest odometry
@@ -190,14 +198,24 @@ bool FlightLoop::arrived(Call<R>& c, const std::string& slot, double t) {
   return !measured_ || c.t + *c.took <= t + 1e-9;
 }
 
+/// The slot's name with static storage (slot_names()), for the watchdog to read while the call runs.
+inline const char* slot_literal(const std::string& slot) {
+  for (const std::string& s : slot_names())
+    if (s == slot) return s.c_str();
+  return "plugin";
+}
+
 // A plugin call that may throw: the error is counted, logged and (unless it
 // rejected bad input) raised as a fault; the flight goes on.
 template <class F>
 bool FlightLoop::guarded(double t, const std::string& slot, F&& f) {
   try {
+    beat(slot_literal(slot));
     f();
+    beat("loop");
     return true;
   } catch (const std::exception& e) {
+    beat("loop");
     ++plugin_errors_;
     const std::string msg = slot + " plugin '" + cfg_.slots.at(slot).plugin + "' threw: " + e.what();
     if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", slot}, {"msg", msg}});

@@ -55,6 +55,10 @@ const ParamSchema& supervisor_schema() {
                 "land_speed has covered the height the landing started from (never disarm in the air), or "
                 "terminate (cut the motors wherever the vehicle is: only where a fall is safer than a flyaway)")
       .add_double("land_speed", 0.5, "m/s", 0.1, 2, "descent speed when landing")
+      .add_double("watchdog_timeout", 5.0, "s", 0, 600,
+                  "wall time without a step of the flight loop (a slot call that hangs) after which its watchdog "
+                  "thread hands the vehicle to the hardware's own failsafe (hover, then land); on a vehicle "
+                  "(--realtime) a few control periods, e.g. 0.5 (0: no watchdog)")
       .add_double("landing_search_radius", 5.0, "m", 0, 50,
                   "a landing whose column holds a mapped obstacle (a roof, rubble) first moves at its altitude "
                   "to the nearest clear column within this distance (landing_spot.hpp; 0: straight down)")
@@ -160,7 +164,7 @@ const ParamSchema* task_schema(const std::string& type) {
 
 const std::vector<std::string>& fault_types() {
   static const std::vector<std::string> t = {"lidar_dropout", "imu_nan", "odometry_jump", "planner_fail",
-                                             "planner_overrun", "plugin_throw", "estimator_stale"};
+                                             "planner_overrun", "plugin_throw", "plugin_hang", "estimator_stale"};
   return t;
 }
 
@@ -190,7 +194,13 @@ const ParamSchema* fault_schema(const std::string& type) {
   if (type == "imu_nan") return &imu;
   if (type == "odometry_jump") return &jump;
   if (type == "planner_fail" || type == "planner_overrun") return &planner;
+  static const ParamSchema hanger = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time of the call that hangs").required()
+      .add_double("hang", 8.0, "s", 0.01, 3600, "wall-clock time the call does not return")
+      .add_enum("slot", "control", {"hardware", "odometry", "mapping", "estimation", "planning", "tracking", "control"},
+                "the slot whose plugin hangs");
   if (type == "plugin_throw") return &thrower;
+  if (type == "plugin_hang") return &hanger;
   if (type == "estimator_stale") return &stale;
   return nullptr;
 }

@@ -31,6 +31,7 @@ const char* to_string(Fault f) {
     case Fault::EstimateUnresponsive: return "estimate_unresponsive";
     case Fault::TrackingError: return "tracking_error";
     case Fault::HardwareError: return "hardware_error";
+    case Fault::LoopStalled: return "loop_stalled";
   }
   return "?";
 }
@@ -41,6 +42,7 @@ SafetyMode required_mode(Fault f) {
   switch (f) {
     case Fault::ImuStale:
     case Fault::HardwareError:
+    case Fault::LoopStalled:  // the hardware flies its own landing: the executive follows it down
     case Fault::EstimateUnresponsive:  // holding on an estimate that has come loose holds nothing
     case Fault::EstimatorStale: return SafetyMode::Land;
     default: return SafetyMode::Hold;

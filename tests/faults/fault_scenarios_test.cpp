@@ -97,8 +97,25 @@ INSTANTIATE_TEST_SUITE_P(
                       // goal_in_obstacle and wall_appears have tests of their own, below.
                       Scenario{"plugin_throw_control", {"hold", "nominal"}, "control", true},
                       Scenario{"hardware_throw", {"land", "disarm"}, "hardware_error", false},
-                      Scenario{"estimator_stale", {"land", "disarm"}, "estimator_stale", false}),
+                      Scenario{"estimator_stale", {"land", "disarm"}, "estimator_stale", false},
+                      Scenario{"hung_control", {"land", "disarm"}, "loop_stalled", false},
+                      Scenario{"hung_estimation", {"land", "disarm"}, "loop_stalled", false}),
     [](const auto& info) { return info.param.name; });
+
+// A slot call that hangs: the watchdog says where, on the watchdog's own
+// source, and the loop, once back, lands after the hardware's failsafe.
+TEST(FaultScenarioHang, TheWatchdogNamesTheHungCallAndTheHardwareTakesOver) {
+  const Flight f = fly("hung_control");
+  bool named = false;
+  for (const Json& r : f.records)
+    if (r["ch"] == "log" && r.value("source", "") == "watchdog") {
+      const std::string msg = r["msg"];
+      named = msg.find("in its control call") != std::string::npos &&
+              msg.find("the hardware's own failsafe flies the vehicle") != std::string::npos;
+    }
+  EXPECT_TRUE(named) << "no watchdog record naming the control call";
+  EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
+}
 
 // The goal inside a container: the vehicle must stop short and the goto time
 // out (the planner may call the goal invalid once the walls are seen: a hold

@@ -15,7 +15,7 @@ namespace kestrel {
 #define KESTREL_API __attribute__((visibility("default")))
 
 /// Bumped whenever a slot interface, a message type or this descriptor changes layout.
-constexpr uint32_t kAbiVersion = 5;  // 2: Mapping::write_native, PlanRequest::deterministic; 3: Odometry::register_scans, ImuSample::has_orientation/orientation_std; 4: Odometry::on_state; 5: GroundTruthSource::distance_to_geometry
+constexpr uint32_t kAbiVersion = 5;  // 2: Mapping::write_native, PlanRequest::deterministic; 3: Odometry::register_scans, ImuSample::has_orientation/orientation_std; 4: Odometry::on_state; 5: GroundTruthSource::distance_to_geometry, Hardware::failsafe
 
 /// Base of every slot interface. Lifecycle: configure -> activate -> (work) ...
 /// -> deactivate. A configure that throws aborts bring-up: nothing flies half-configured.

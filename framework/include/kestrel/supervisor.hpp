@@ -35,6 +35,7 @@ enum class Fault {
   EstimateUnresponsive,  ///< the estimate does not follow the commanded tilt (command_response.hpp): it has come loose -> land
   TrackingError,    ///< the estimate is farther than max_tracking_error from the planned path -> hold (then replan)
   HardwareError,    ///< the hardware plugin threw (its link failed) -> land
+  LoopStalled,      ///< the watchdog saw the loop stop stepping and handed the vehicle to the hardware's failsafe -> land
 };
 const char* to_string(Fault f);
 

@@ -1,11 +1,13 @@
 // The `sim` hardware plugin: libkestrel_sim behind the Hardware slot. Reads
 // the world from the config's `world:` entry and the seed from the run.
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <memory>
 #include <random>
 #include <stdexcept>
 
+#include "fc_failsafe.hpp"
 #include "kestrel/plugin.hpp"
 #include "kestrel/sim/simulator.hpp"
 #include "kestrel/sim/world_io.hpp"
@@ -296,6 +298,7 @@ class SimHardware : public Hardware {
 
   void advance(double t_end, SensorSink& sink) override {
     if (!sim_) throw std::logic_error("sim hardware: advance() before configure()");
+    if (failsafe_requested_.load(std::memory_order_acquire)) fly_failsafe();
     sim_->advance(
         t_end,
         [&](ScanPtr s) {
@@ -321,7 +324,16 @@ class SimHardware : public Hardware {
 
   void command(const AttitudeCommand& cmd) override {
     if (!sim_) throw std::logic_error("sim hardware: command() before configure()");
+    if (failsafe_requested_.load(std::memory_order_acquire)) return;  // the flight controller has taken over
     sim_->command(cmd);
+  }
+
+  // From the executive's watchdog thread: only the flag crosses threads; the
+  // flight controller takes over at the next advance(), on the loop's thread
+  // (while the loop is stuck no simulated time passes).
+  bool failsafe(const std::string& /*why*/) override {
+    failsafe_requested_.store(true, std::memory_order_release);
+    return true;
   }
 
   // What the plugins are told: the true mount only with lidar_extrinsic_error_* at 0.
@@ -359,6 +371,16 @@ class SimHardware : public Hardware {
   std::ofstream gnss_out_;
   uint64_t scans_ = 0, imu_ = 0, points_ = 0, gnss_ = 0;
   bool crash_on_collision_ = true;
+  std::atomic<bool> failsafe_requested_{false};
+  double failsafe_since_ = -1;  // simulated time the flight controller took over
+  simhw::FcFailsafe fc_failsafe_;
+
+  void fly_failsafe() {
+    if (failsafe_since_ < 0) failsafe_since_ = sim_->time();
+    const Vec3 p = sim_->truth().pose.position;
+    sim_->command(fc_failsafe_.command(sim_->time() - failsafe_since_, p.z() - world_->ground_height(p.x(), p.y()),
+                                       config_.mav.gear_height));
+  }
 };
 
 }  // namespace

@@ -38,6 +38,16 @@ class KESTREL_API Hardware : public Plugin {
   virtual Pose initial_pose() const { return Pose(); }
   /// True once the hardware has no more data to give (a replay that ended).
   virtual bool finished() const { return false; }
+  /// The executive's loop has stalled (its watchdog saw no step for
+  /// supervisor.watchdog_timeout, issue 24): fly the vehicle's own failsafe
+  /// (level, hover, then land) without the executive and ignore its commands
+  /// from now on. Called from the watchdog's thread, once, possibly while
+  /// advance() or command() runs on the loop's. Returns false when the
+  /// hardware has no failsafe of its own (a replay): the executive logs it.
+  virtual bool failsafe(const std::string& why) {
+    (void)why;
+    return false;
+  }
 };
 
 }  // namespace kestrel

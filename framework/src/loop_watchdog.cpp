@@ -1,0 +1,37 @@
+#include "loop_watchdog.hpp"
+
+#include <algorithm>
+
+namespace kestrel {
+
+LoopWatchdog::LoopWatchdog(double timeout_s, OnStall on_stall)
+    : timeout_s_(timeout_s), on_stall_(std::move(on_stall)), last_(now_ns()) {
+  if (timeout_s_ > 0) thread_ = std::thread([this] { watch(); });
+}
+
+LoopWatchdog::~LoopWatchdog() {
+  {
+    std::lock_guard<std::mutex> l(m_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void LoopWatchdog::watch() {
+  // Looks ten times per timeout (at most every 50 ms): a stall is seen within 10 % of it.
+  const auto period = std::chrono::duration<double>(std::min(0.05, timeout_s_ / 10));
+  std::unique_lock<std::mutex> l(m_);
+  while (!stop_) {
+    cv_.wait_for(l, period, [this] { return stop_; });
+    if (stop_ || tripped_.load()) continue;
+    const double stalled = double(now_ns() - last_.load(std::memory_order_acquire)) * 1e-9;
+    if (stalled < timeout_s_) continue;
+    tripped_.store(true, std::memory_order_release);
+    l.unlock();  // the callback may take its time (a link to an autopilot); stop() must not wait on the lock meanwhile
+    on_stall_(where_.load(std::memory_order_relaxed), stalled);
+    l.lock();
+  }
+}
+
+}  // namespace kestrel

@@ -1,0 +1,54 @@
+// The flight loop's watchdog (loop_watchdog.hpp): quiet while the loop
+// beats, calls back once naming the call the loop hung in, never without a
+// thread when disabled.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "loop_watchdog.hpp"
+
+using namespace kestrel;
+using namespace std::chrono_literals;
+
+TEST(LoopWatchdog, QuietWhileTheLoopBeats) {
+  std::atomic<int> calls{0};
+  LoopWatchdog w(0.2, [&](const char*, double) { ++calls; });
+  for (int k = 0; k < 30; ++k) {  // 0.6 s of a loop stepping every 20 ms
+    w.beat("loop");
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(calls.load(), 0);
+  EXPECT_FALSE(w.tripped());
+}
+
+TEST(LoopWatchdog, AHungCallIsNamedOnceAndOnlyOnce) {
+  std::atomic<int> calls{0};
+  std::string where;
+  double stalled = 0;
+  LoopWatchdog w(0.1, [&](const char* at, double s) {
+    where = at;
+    stalled = s;
+    ++calls;
+  });
+  w.beat("control");
+  // Waits for the trip itself rather than a fixed time: the machine may be slow.
+  for (int k = 0; k < 500 && !w.tripped(); ++k) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(w.tripped());
+  std::this_thread::sleep_for(300ms);  // longer than two more timeouts
+  EXPECT_EQ(calls.load(), 1);
+  EXPECT_EQ(where, "control");
+  EXPECT_GE(stalled, 0.1);
+}
+
+TEST(LoopWatchdog, ZeroTimeoutIsNoWatchdog) {
+  std::atomic<int> calls{0};
+  {
+    LoopWatchdog w(0.0, [&](const char*, double) { ++calls; });
+    std::this_thread::sleep_for(50ms);
+    EXPECT_FALSE(w.tripped());
+  }
+  EXPECT_EQ(calls.load(), 0);
+}
