@@ -7,6 +7,11 @@ add_library(kestrel_sim STATIC
   src/world.cpp
   src/world_io.cpp
   src/mesh_io.cpp
+  src/mesh_text.cpp
+  src/mesh_ply_header.cpp
+  src/mesh_ply.cpp
+  src/mesh_obj.cpp
+  src/mesh_stl.cpp
   src/world_generator.cpp
   src/worlds/mesh_builder.cpp
   src/worlds/terrain.cpp
@@ -28,19 +33,8 @@ add_library(Kestrel::sim ALIAS kestrel_sim)
 target_include_directories(kestrel_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Header-only parts of the framework (types, ground_truth): no link to the framework library.
 target_include_directories(kestrel_sim PUBLIC ${CMAKE_SOURCE_DIR}/framework/include)
-target_link_libraries(kestrel_sim PUBLIC Eigen3::Eigen PRIVATE embree yaml-cpp kestrel_declared_size)
+target_link_libraries(kestrel_sim PUBLIC Eigen3::Eigen PRIVATE embree yaml-cpp)
 kestrel_warnings(kestrel_sim)
-
-# Meshes (PLY/OBJ/STL) are read with VTK's readers (only its IO modules are
-# linked, not PCL's whole VTK stack); without VTK a world with a mesh fails
-# to load with a clear message.
-find_package(VTK 9 QUIET COMPONENTS IOPLY IOGeometry FiltersCore CommonDataModel CommonCore)
-if(VTK_FOUND)
-  target_compile_definitions(kestrel_sim PRIVATE KESTREL_SIM_WITH_VTK)
-  target_link_libraries(kestrel_sim PRIVATE VTK::IOPLY VTK::IOGeometry VTK::FiltersCore VTK::CommonDataModel VTK::CommonCore)
-else()
-  message(STATUS "libkestrel_sim: VTK not found, world meshes (PLY/OBJ/STL) disabled")
-endif()
 
 if(KESTREL_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)
   add_subdirectory(test)

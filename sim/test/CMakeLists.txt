@@ -10,4 +10,6 @@ kestrel_add_gtest(sim_test
     test_rigid_body.cpp
     test_simulator.cpp
     test_mesh_worlds.cpp
+    test_mesh_readers.cpp
+    test_mesh_errors.cpp
   LIBS kestrel_sim)

@@ -92,7 +92,8 @@ TEST(WorldYaml, AMapWhereANameBelongsNamesFileAndLine) {
 }
 
 // Found by fuzzing (tests/fuzz/mesh): VTK allocated what a binary STL's
-// triangle count claims (6.5 GB for 0x81818181) before reading any.
+// triangle count claims (6.5 GB for 0x81818181) before reading any; the
+// count is held against the file's size first.
 TEST(WorldYaml, BinarySTLClaimingMoreTrianglesThanItHoldsIsRefused) {
   const std::string path = (std::filesystem::temp_directory_path() / "kestrel_huge_count.stl").string();
   std::string stl(80, '\x81');
@@ -108,10 +109,12 @@ TEST(WorldYaml, BinarySTLClaimingMoreTrianglesThanItHoldsIsRefused) {
   std::filesystem::remove(path);
 }
 
-// Found by fuzzing (tests/fuzz/mesh): VTK's PLY reader crashed on a header
-// line it did not know (a null file) and on an ASCII entry shorter than its
-// properties (strtoul on a null word); both are refused before it reads.
-TEST(WorldYaml, MalformedPLYMeshesAreRefusedBeforeVTKReadsThem) {
+// Found by fuzzing (tests/fuzz/mesh) when VTK read meshes: its PLY reader
+// crashed on a header line it did not know (a null file), on an ASCII entry
+// shorter than its properties (strtoul on a null word), on a misnamed face
+// list and on faces naming vertices that do not exist. Kestrel's reader
+// refuses each, naming the line.
+TEST(WorldYaml, MalformedPLYMeshesAreRefusedNamingTheLine) {
   const std::string path = (std::filesystem::temp_directory_path() / "kestrel_bad_mesh.ply").string();
   auto error_for = [&](const std::string& ply) {
     std::ofstream(path) << ply;
@@ -122,23 +125,25 @@ TEST(WorldYaml, MalformedPLYMeshesAreRefusedBeforeVTKReadsThem) {
     }
     return std::string();
   };
+  const std::string file = "mesh file '" + path + "': ";
   const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string face = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   EXPECT_EQ(error_for(head + "proent vertex 4\nend_header\n0 0 0\n1 0 0\n0 1 0\n"),
-            "mesh file '" + path + "': PLY header line 'proent vertex': unknown keyword");
+            file + "line 7: unknown header line 'proent' (ply, format, element, property, comment, obj_info, end_header)");
   EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n"),
-            "mesh file '" + path + "': PLY data line 4 ('face' entry 0) has 3 values, too few for its properties");
+            file + "line 13: 'face' entry 0: the file ends before this entry's values");
   EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar int vertex_indvertex_indexices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
-            "mesh file '" + path + "': PLY element 'face' has no 'vertex_indices' list");
-  EXPECT_EQ(error_for(head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"),
-            "mesh file '" + path + "': PLY data line 4: a face names vertex '7' of 3");
+            file + "line 7: the 'face' element has no 'vertex_indices' list");
+  EXPECT_EQ(error_for(head + face + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"),
+            file + "line 13: 'face' entry 0: a face names vertex 7 of 3");
   std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
   binary += std::string(36, '\0') + "\x03" + std::string("\0\0\0\0\1\0\0\0\7\0\0\0", 12);
-  EXPECT_EQ(error_for(binary), "mesh file '" + path + "': PLY face 0 names vertex 7 of 3");
-  EXPECT_EQ(error_for(head + "end_header\n0 0 0\n1 0 0\n0 1 " + std::string(3, '\0') + "0\n"),
-            "mesh file '" + path + "': PLY data line 3 has a NUL byte");
+  EXPECT_EQ(error_for(binary), file + "'face' entry 0 (byte 218): a face names vertex 7 of 3");
+  EXPECT_EQ(error_for(head + face + "0 0 0\n1 0 0\n0 1 " + std::string(3, '\0') + "0\n3 0 1 2\n"),
+            file + "line 12: 'vertex' entry 2: expected a number, found '???0'");
   EXPECT_EQ(error_for("ply\nformat ascii 1.0\nelement vertRex 3\nproperty float x\nend_header\n0\n1\n2\n"),
-            "mesh file '" + path + "': PLY file has no 'vertex' element with x, y and z");
+            file + "the PLY header has no 'vertex' element");
   std::filesystem::remove(path);
 }
 
@@ -150,7 +155,8 @@ TEST(WorldYaml, AGeneratedWorldBeyondItsSizeLimitIsAnError) {
 }
 
 // Found by fuzzing (tests/fuzz/mesh): VTK kept an OBJ face's vertex
-// numbers unchecked and its triangle filter read points that do not exist.
+// numbers unchecked and its triangle filter read points that do not exist;
+// Kestrel's reader refuses them.
 TEST(WorldYaml, OBJFaceNamingAMissingVertexIsRefused) {
   const std::string path = (std::filesystem::temp_directory_path() / "kestrel_bad_face.obj").string();
   std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 2 3 7\n";
@@ -158,7 +164,7 @@ TEST(WorldYaml, OBJFaceNamingAMissingVertexIsRefused) {
     load_mesh(path);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "mesh file '" + path + "': OBJ line 5 names vertex '7' of 3");
+    EXPECT_EQ(std::string(e.what()), "mesh file '" + path + "': line 5: a face names vertex 7 of 3");
   }
   std::filesystem::remove(path);
 }
