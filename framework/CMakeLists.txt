@@ -44,9 +44,9 @@ kestrel_warnings(kestrel_framework)
 target_compile_definitions(kestrel_framework PRIVATE
   KESTREL_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${KESTREL_PLUGIN_INSTALL_DIR}")
 
-# Header sizes against file sizes for the PCL and VTK readers (scan files in
-# tools/scanio, meshes in sim): a library of its own so that libkestrel_sim
-# needs nothing of the framework's but headers.
+# Header sizes against file sizes for PCL's readers (scan files in
+# tools/scanio): a library of its own so that scanio needs nothing of the
+# framework's but headers.
 add_library(kestrel_declared_size STATIC src/declared_size.cpp)
 target_include_directories(kestrel_declared_size PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 kestrel_warnings(kestrel_declared_size)

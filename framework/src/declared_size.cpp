@@ -1,15 +1,14 @@
-// What a PCD, PLY or binary STL header declares, held against the file's
-// size before PCL or VTK reads it. They size their buffers from the header
-// alone: a PCD header claiming 10^9 points is a 12 GB allocation inside
-// PCL's readHeader() already, a PLY "element vertex 1000000000" the same in
-// loadPLYFile(), a binary STL's triangle count 6.5 GB in VTK (found by
-// fuzzing). A header whose entries cannot fit in the bytes after it is
-// refused here, with the numbers.
+// What a PCD or PLY scan's header declares, held against the file's size
+// before PCL reads it. PCL sizes its buffers from the header alone: a PCD
+// header claiming 10^9 points is a 12 GB allocation inside PCL's
+// readHeader() already, a PLY "element vertex 1000000000" the same in
+// loadPLYFile(). A header whose entries cannot fit in the bytes after it is
+// refused here, with the numbers. (Meshes no longer come here: the
+// simulator reads them itself, sim/src/mesh_*.cpp.)
 #include "kestrel/declared_size.hpp"
 
 #include <algorithm>
 #include <cctype>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -182,111 +181,18 @@ uint64_t ply_type_bytes(const std::string& t) {
   return it == bytes.end() ? 0 : it->second;
 }
 
-// VTK's ASCII PLY reader takes one line an entry and reads past the words a
-// short line has (strtoul on a null word: found by fuzzing meshes), so
-// each entry's line must hold its values: scalars one word each, a list its
-// length and that many. The entry count is bounded by the file size already.
-// A face's vertex list: VTK's PLY reader builds its cells from the numbers
-// as they are and reads points that do not exist (found by fuzzing), so
-// each must be below the vertex count.
-template <class Element>
-bool is_vertex_list(const Element& e, size_t k) {
-  return e.name == "face" && e.lists[k] && (e.names[k] == "vertex_indices" || e.names[k] == "vertex_index");
-}
-
-// A binary PLY integer of `type`, sign-extended where the type is signed.
-int64_t read_int(std::ifstream& in, const std::string& type, bool big_endian) {
-  const uint64_t n = ply_type_bytes(type);
-  unsigned char b[8] = {};
-  in.read(reinterpret_cast<char*>(b), std::streamsize(n));
-  uint64_t v = 0;
-  for (uint64_t i = 0; i < n; ++i) v |= uint64_t(b[big_endian ? n - 1 - i : i]) << (8 * i);
-  const bool is_signed = type == "char" || type == "short" || type == "int" || type == "int8" || type == "int16" ||
-                         type == "int32";
-  if (is_signed && n < 8 && (v >> (8 * n - 1)) & 1) v |= ~uint64_t(0) << (8 * n);
-  return int64_t(v);
-}
-
-template <class Element>
-void check_binary_ply_faces(const File& path, std::ifstream& in, const std::vector<Element>& elements, uint64_t vertices,
-                            bool big_endian) {
-  for (const Element& e : elements) {
-    for (uint64_t i = 0; i < e.count; ++i)
-      for (size_t k = 0; k < e.lists.size(); ++k) {
-        if (!e.lists[k]) {
-          in.ignore(std::streamsize(ply_type_bytes(e.types[k])));
-          continue;
-        }
-        const int64_t n = read_int(in, e.types[k], big_endian);
-        if (!in || n < 0) refuse(path, "PLY data ends or has a negative list length in '" + e.name + "' entry " + std::to_string(i));
-        if (!is_vertex_list(e, k)) {
-          in.ignore(std::streamsize(uint64_t(n) * ply_type_bytes(e.items[k])));
-          continue;
-        }
-        if (e.items[k] == "float" || e.items[k] == "float32" || e.items[k] == "double" || e.items[k] == "float64")
-          refuse(path, "PLY faces' vertex numbers must be integers, not " + e.items[k]);
-        for (int64_t j = 0; j < n; ++j) {
-          const int64_t v = read_int(in, e.items[k], big_endian);
-          if (!in) refuse(path, "PLY data ends in 'face' entry " + std::to_string(i));
-          if (v < 0 || uint64_t(v) >= vertices)
-            refuse(path, "PLY face " + std::to_string(i) + " names vertex " + std::to_string(v) + " of " +
-                             std::to_string(vertices));
-        }
-      }
-    if (e.name == "face") return;  // what follows the faces VTK does not build cells from
-  }
-}
-
-template <class Element>
-void check_ascii_ply_lines(const File& path, std::ifstream& in, const std::vector<Element>& elements, uint64_t vertices) {
-  std::string line;
-  uint64_t at = 0;
-  for (const Element& e : elements)
-    for (uint64_t i = 0; i < e.count; ++i) {
-      ++at;
-      if (!std::getline(in, line)) refuse(path, "PLY data ends before '" + e.name + "' entry " + std::to_string(i));
-      // VTK splits a line as a C string: a NUL ends it early (found by fuzzing).
-      if (line.find('\0') != std::string::npos) refuse(path, "PLY data line " + std::to_string(at) + " has a NUL byte");
-      const std::vector<std::string> w = tokens(line);
-      size_t need = 0;  // the words its properties take
-      for (size_t p = 0; p < e.lists.size(); ++p) {
-        const bool list = e.lists[p];
-        if (!list) {
-          ++need;
-          continue;
-        }
-        const std::optional<uint64_t> n = need < w.size() ? count_of(w[need]) : std::nullopt;
-        const size_t first = need + 1;
-        need = !n || *n >= w.size() ? w.size() + 1 : need + 1 + size_t(*n);
-        if (need > w.size()) break;
-        if (is_vertex_list(e, p))
-          for (size_t k = first; k < need; ++k) {
-            const std::optional<uint64_t> v = w[k][0] == '-' ? std::nullopt : count_of(w[k]);
-            if (!v || *v >= vertices) refuse(path, "PLY data line " + std::to_string(at) + ": a face names vertex '" + w[k] +
-                                                       "' of " + std::to_string(vertices));
-          }
-      }
-      if (need > w.size())
-        refuse(path, "PLY data line " + std::to_string(at) + " ('" + e.name + "' entry " + std::to_string(i) +
-                         ") has " + std::to_string(w.size()) + " values, too few for its properties");
-    }
-}
-
-void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool ascii_lines) {
+void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes) {
   const Header h = read_header(path, in, "end_header", false);
-  bool binary = false, big_endian = false;
+  bool binary = false;
   struct Element {
     std::string name;
     uint64_t count = 0;
     Count min_bytes = 0, values = 0;  ///< per entry: at least these bytes (binary), these values (ascii)
-    std::vector<bool> lists;          ///< per property: a list (its length, then that many values)
-    std::vector<std::string> names;   ///< per property
-    std::vector<std::string> types;   ///< per property: its type, a list's length type
-    std::vector<std::string> items;   ///< per property: a list's value type, "" for a scalar
   };
   std::vector<Element> elements;
-  // The header's grammar is checked too: VTK's PLY reader dereferences a
-  // null file on a line it does not know (found by fuzzing meshes).
+  // The header's grammar is checked too. It was added for VTK's PLY reader
+  // (a null dereference on a line it did not know, found by fuzzing
+  // meshes); PCL's parser has been fuzzed only behind it, so it stays.
   bool format = false;
   for (size_t i = 0; i < h.lines.size(); ++i) {
     const std::vector<std::string>& t = h.lines[i];
@@ -298,11 +204,10 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
         refuse(path, line + ": expected one 'format ascii|binary_little_endian|binary_big_endian 1.0'");
       format = true;
       binary = t[1] != "ascii";
-      big_endian = t[1] == "binary_big_endian";
     } else if (t[0] == "element") {
       const std::optional<uint64_t> n = t.size() == 3 ? count_of(t[2]) : std::nullopt;
       if (!n) refuse(path, line + ": expected 'element <name> <count>'");
-      elements.push_back({t[1], *n, 0, 0, {}, {}, {}, {}});
+      elements.push_back({t[1], *n, 0, 0});
     } else if (t[0] == "property") {
       const bool list = t.size() == 5 && t[1] == "list";
       const bool typed = list ? ply_type_bytes(t[2]) > 0 && ply_type_bytes(t[3]) > 0 : t.size() == 3 && ply_type_bytes(t[1]) > 0;
@@ -311,10 +216,6 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
       // A list costs at least its length's bytes (an empty list).
       elements.back().min_bytes += ply_type_bytes(list ? t[2] : t[1]);
       elements.back().values += 1;
-      elements.back().lists.push_back(list);
-      elements.back().names.push_back(t.back());
-      elements.back().types.push_back(list ? t[2] : t[1]);
-      elements.back().items.push_back(list ? t[3] : "");
     } else if (t[0] != "comment" && t[0] != "obj_info" && t[0] != "end_header") {
       refuse(path, line + ": unknown keyword");
     }
@@ -332,20 +233,6 @@ void check_ply(const File& path, std::ifstream& in, uint64_t file_bytes, bool as
                        " '" + e.name + "' entries of at least " + text(per_entry) + (binary ? " bytes" : " values") +
                        ", but only " + std::to_string(left) + " bytes follow it");
   }
-  if (!ascii_lines) return;
-  // VTK's reader also crashes on a file without vertices (found by fuzzing: 'element vertRex').
-  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
-  for (const char* axis : {"x", "y", "z"})
-    if (vertex == elements.end() || std::find(vertex->names.begin(), vertex->names.end(), axis) == vertex->names.end())
-      refuse(path, "PLY file has no 'vertex' element with x, y and z");
-  // VTK reads a face element only through its vertex list and crashes on
-  // one without (found by fuzzing: a misspelt vertex_indices).
-  for (const Element& e : elements)
-    if (e.name == "face" && std::find(e.names.begin(), e.names.end(), "vertex_indices") == e.names.end() &&
-        std::find(e.names.begin(), e.names.end(), "vertex_index") == e.names.end())
-      refuse(path, "PLY element 'face' has no 'vertex_indices' list");
-  if (!binary) check_ascii_ply_lines(path, in, elements, vertex->count);
-  else check_binary_ply_faces(path, in, elements, vertex->count, big_endian);
 }
 
 std::ifstream open(const File& f, uint64_t* bytes) {
@@ -365,64 +252,11 @@ void check_pcd_size(const std::string& path, const std::string& kind) {
   check_pcd(f, in, bytes);
 }
 
-void check_ply_size(const std::string& path, const std::string& kind, bool line_per_entry) {
+void check_ply_size(const std::string& path, const std::string& kind) {
   const File f{kind, path};
   uint64_t bytes = 0;
   std::ifstream in = open(f, &bytes);
-  check_ply(f, in, bytes, line_per_entry);
-}
-
-void check_stl_size(const std::string& path, const std::string& kind) {
-  const File f{kind, path};
-  uint64_t bytes = 0;
-  std::ifstream in = open(f, &bytes);
-  // VTK's test (vtksys DetectFileType): binary when 5 % or more of the first
-  // 256 bytes are not text, where text is 0x20..0x7f (a signed char >= 0x20), \n, \r and \t.
-  char head[256];
-  in.read(head, sizeof(head));
-  const auto n = static_cast<size_t>(in.gcount());
-  size_t text = 0;
-  for (size_t i = 0; i < n; ++i)
-    if (head[i] >= 0x20 || head[i] == '\n' || head[i] == '\r' || head[i] == '\t') ++text;
-  if (n == 0 || double(n - text) / double(n) < 0.05) return;  // ASCII: VTK reads what is there
-  if (bytes < 84) refuse(f, "a binary STL of " + std::to_string(bytes) + " bytes has no triangle count (84 bytes of header)");
-  uint32_t triangles = 0;
-  std::memcpy(&triangles, head + 80, 4);
-  const uint64_t need = 84 + 50 * uint64_t(triangles);
-  if (need > bytes)
-    refuse(f, "binary STL declares " + std::to_string(triangles) + " triangles (" + std::to_string(need) +
-                  " bytes), but the file has " + std::to_string(bytes));
-}
-
-void check_obj_indices(const std::string& path, const std::string& kind) {
-  const File f{kind, path};
-  uint64_t bytes = 0;
-  std::ifstream in = open(f, &bytes);
-  // VTK's OBJ reader keeps a face's vertex numbers as they are, and its
-  // triangle filter then reads points that do not exist (found by fuzzing).
-  // Numbers count from 1; negative ones from the end (relative, as OBJ allows).
-  std::vector<std::vector<std::string>> faces;
-  uint64_t vertices = 0, line_no = 0;
-  std::vector<uint64_t> face_lines;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    const std::vector<std::string> t = tokens(line);
-    if (t.empty()) continue;
-    if (t[0] == "v") ++vertices;
-    if (t[0] == "f" || t[0] == "l" || t[0] == "p") {
-      faces.push_back(t);
-      face_lines.push_back(line_no);
-    }
-  }
-  for (size_t i = 0; i < faces.size(); ++i)
-    for (size_t k = 1; k < faces[i].size(); ++k) {
-      const std::string& w = faces[i][k];
-      const std::optional<uint64_t> n = count_of(w);
-      if (!n || *n == 0 || (*n == kNegative && w[0] != '-') || (w[0] != '-' && *n > vertices) ||
-          (w[0] == '-' && count_of(w.substr(1)).value_or(kNegative) > vertices))
-        refuse(f, "OBJ line " + std::to_string(face_lines[i]) + " names vertex '" + w + "' of " +
-                      std::to_string(vertices));
-    }
+  check_ply(f, in, bytes);
 }
 
 }  // namespace kestrel
