@@ -21,13 +21,14 @@ endfunction()
 
 kestrel_add_fuzzer(config LIBS Kestrel::framework)
 kestrel_add_fuzzer(world LIBS kestrel_sim)
+kestrel_add_fuzzer(mesh LIBS kestrel_sim)
 kestrel_add_fuzzer(recording LIBS kestrel_replay_core)
 kestrel_add_fuzzer(foxglove LIBS kestrel_client_protocol)
 kestrel_add_fuzzer(kitti_bin LIBS kestrel_scanio)
 
-# The readers of PCL and VTK are not instrumented (Debian's builds); the
-# targets still catch their crashes, hangs and allocations, and silence
-# their per-input messages, which need the libraries' headers.
+# PCL's readers are not instrumented (Debian's build); the targets still
+# catch their crashes, hangs and allocations, and silence its per-input
+# messages, which needs its headers.
 find_package(PCL 1.10 QUIET COMPONENTS common io)
 if(PCL_FOUND)
   foreach(_f pcd ply)
@@ -37,10 +38,4 @@ if(PCL_FOUND)
   endforeach()
 else()
   message(STATUS "tests/fuzz: PCL not found: no pcd and ply fuzz targets")
-endif()
-find_package(VTK 9 QUIET COMPONENTS CommonCore)
-if(VTK_FOUND)
-  kestrel_add_fuzzer(mesh LIBS kestrel_sim VTK::CommonCore)
-else()
-  message(STATUS "tests/fuzz: VTK not found: no mesh fuzz target")
 endif()

@@ -1,8 +1,7 @@
-// Mesh files through VTK's readers (sim/src/mesh_io.cpp). The format comes
-// from the content, as the extension would for a real file: "ply" first is
-// PLY, "solid" or bytes that are no text is STL (ASCII or binary), else OBJ.
-#include <vtkObject.h>
-
+// Mesh files through Kestrel's readers (load_mesh, sim/src/mesh_*.cpp). The
+// format comes from the content, as the extension would for a real file:
+// "ply" first is PLY, "solid" or bytes that are no text is STL (ASCII or
+// binary), else OBJ.
 #include <algorithm>
 
 #include "fuzz_input.hpp"
@@ -19,11 +18,6 @@ const char* extension_for(std::string_view b) {
   return text ? ".obj" : ".stl";
 }
 }  // namespace
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  vtkObject::GlobalWarningDisplayOff();  // VTK's complaints about each bad input cost more than the parse
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
