@@ -46,7 +46,10 @@ class HeaderReader {
         continue;
       }
       if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
-      if (w[0] == "end_header" && w.size() == 1) break;
+      if (w[0] == "end_header") {
+        if (w.size() != 1) bad("'end_header' with more on its line");
+        break;
+      }
       if (w[0] == "format") {
         if (format) bad("a second 'format' line");
         read_format(w);

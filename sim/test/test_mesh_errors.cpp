@@ -42,6 +42,7 @@ TEST(MeshErrors, AHeaderClaimingABillionVerticesIsRefusedBeforeAllocating) {
 TEST(MeshErrors, PlyHeaderProblemsNameTheirLine) {
   EXPECT_EQ(ply_error("plx\n"), "<file>: line 1: not a PLY file (its first line is not 'ply')");
   EXPECT_EQ(ply_error("ply\nformat ascii 1.0\nelement vertex 3\n"), "<file>: the PLY header has no 'end_header' line");
+  EXPECT_EQ(ply_error("ply\nformat ascii 1.0\nend_header 7\n"), "<file>: line 3: 'end_header' with more on its line");
   EXPECT_EQ(ply_error("ply\nformat ascii 2.0\n"),
             "<file>: line 2: expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
   EXPECT_EQ(ply_error("ply\nformat ascii 1.0\nelement vertex -3\n"),
