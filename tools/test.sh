@@ -7,10 +7,9 @@ tools/build.sh
 (cd "${KESTREL_BUILD:-build}" && ctest -j2 --output-on-failure --timeout 900)
 # Then a bounded fuzz run (docs/fuzzing.md): each target for
 # KESTREL_FUZZ_SECONDS (30 s by default, two at a time, about 10 minutes with
-# the clang build); 0 skips it. Not `mesh`: VTK's ASCII PLY reader still
-# crashes on inputs it finds within a minute (docs/fuzzing.md), which would
-# fail every run until Kestrel reads PLY meshes itself.
+# the clang build); 0 skips it. Every target, `mesh` too now that Kestrel
+# reads meshes itself instead of through VTK's crashing readers.
 if [ "${KESTREL_FUZZ_SECONDS:-30}" -gt 0 ]; then
   KESTREL_FUZZ_JOBS=${KESTREL_FUZZ_JOBS:-2} tools/fuzz.sh "${KESTREL_FUZZ_SECONDS:-30}" \
-    config world pcd ply kitti_bin recording foxglove
+    config world mesh pcd ply kitti_bin recording foxglove
 fi
