@@ -1,5 +1,6 @@
 #pragma once
 // The Context each plugin gets from the executive.
+#include <atomic>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -49,12 +50,12 @@ class ExecContext final : public Context {
   uint64_t seed() const override { return seed_; }
   bool simulated() const override { return simulated_; }
   const GroundTruthSource* ground_truth() const override {
-    truth_read_ = true;
+    truth_read_.store(true);
     return truth_;
   }
   /// The plugin asked for the simulator's ground truth: its calls stay on the
   /// loop's thread, where the truth is consistent.
-  bool reads_ground_truth() const { return truth_read_; }
+  bool reads_ground_truth() const { return truth_read_.load(); }
   std::string resolve_path(const std::string& p) const override {
     const std::filesystem::path fp(p);
     return fp.is_absolute() ? p : (std::filesystem::path(dir_) / fp).lexically_normal().string();
@@ -77,11 +78,16 @@ class ExecContext final : public Context {
     // seconds (a 10 Hz warning would drown the progress line); the recorder gets all.
     constexpr double kQuiet = 5.0;
     const std::string key = msg.substr(0, 24);
-    auto it = last_print_.find(key);
-    const bool print = it == last_print_.end() || t - it->second >= kQuiet;
-    if (print) last_print_[key] = t;
-    if (level >= LogLevel::Info && print)
-      std::cerr << "[" << to_string(level) << "] " << who_ << ": " << msg << "\n";
+    bool print = false;
+    {
+      // The loop flushes deferred lines while a plugin's own thread may log.
+      std::lock_guard<std::mutex> lock(print_mu_);
+      auto it = last_print_.find(key);
+      print = it == last_print_.end() || t - it->second >= kQuiet;
+      if (print) last_print_[key] = t;
+      if (level >= LogLevel::Info && print)
+        std::cerr << "[" << to_string(level) << "] " << who_ << ": " << msg << "\n";
+    }
     if (rec_ && level >= LogLevel::Warn) rec_->write("log", t, {{"level", to_string(level)}, {"source", who_}, {"msg", msg}});
   }
 
@@ -92,7 +98,8 @@ class ExecContext final : public Context {
   std::string dir_, world_;
   Recorder* rec_;
   const GroundTruthSource* truth_ = nullptr;
-  mutable bool truth_read_ = false;
+  mutable std::atomic<bool> truth_read_{false};
+  std::mutex print_mu_;
   std::map<std::string, double> last_print_;
   std::mutex deferred_mu_;
   std::deque<Deferred> deferred_;

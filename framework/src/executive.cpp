@@ -1,3 +1,4 @@
+#include <atomic>
 #include "kestrel/executive.hpp"
 
 #include "kestrel/stop_signal.hpp"
@@ -48,10 +49,11 @@ RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry
                                      background_nice(cfg, opts));
   // The one clock every module reads: simulated seconds, advanced by the loop
   // (a call running on a slot's worker thread reads the time it was made at).
-  auto clock_value = std::make_shared<double>(0.0);
+  // Atomic: plugins' own threads read it while the loop writes it.
+  auto clock_value = std::make_shared<std::atomic<double>>(0.0);
   std::function<double()> clock = [clock_value] {
     const double* pinned = pinned_clock();
-    return pinned ? *pinned : *clock_value;
+    return pinned ? *pinned : clock_value->load(std::memory_order_relaxed);
   };
 
   // A config's own plugin_paths are searched first (as when it was validated).

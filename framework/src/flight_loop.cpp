@@ -47,7 +47,8 @@ AttitudeCommand hover_command(double t) {
 
 }  // namespace
 
-FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeline& p, Recorder* rec, double* clock)
+FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeline& p, Recorder* rec,
+                       std::atomic<double>* clock)
     : cfg_(cfg), opts_(opts), p_(p), rec_(rec), clock_(clock), sup_(cfg.supervisor),
       mission_(cfg.mission, p.hardware->initial_pose()),
       odometry_worker_(!p.contexts.at("odometry")->reads_ground_truth()),
@@ -133,7 +134,7 @@ void FlightLoop::handle_sensors(double t) {
 }
 
 void FlightLoop::on_scan_progress(const ScanProgress& p) {
-  guarded(*clock_, "odometry", [&] { p_.odometry->on_scan_progress(p); });
+  guarded(clock_->load(std::memory_order_relaxed), "odometry", [&] { p_.odometry->on_scan_progress(p); });
 }
 
 // The IMU samples odometry has taken: a throw there is reported like any other.
@@ -639,7 +640,7 @@ RunResult FlightLoop::run() {
   double t = 0;
   for (;; ++k) {
     t = k * dt_;
-    *clock_ = t;
+    clock_->store(t, std::memory_order_relaxed);
     beat("loop");
     if (opts_.realtime) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
     // Operator console: a simulated flight paced for a watching operator (the sleep changes nothing simulated).

@@ -2,6 +2,7 @@
 // One flight: the executive's tick loop over a built pipeline.
 #include "blind_descent.hpp"
 #include "sensor_rates.hpp"
+#include <atomic>
 #include <deque>
 #include <future>
 #include <stdexcept>
@@ -23,7 +24,7 @@ namespace kestrel {
 
 class FlightLoop : public SensorSink {
  public:
-  FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeline& p, Recorder* rec, double* clock);
+  FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeline& p, Recorder* rec, std::atomic<double>* clock);
   RunResult run();
 
   void on_scan(ScanPtr scan) override { scans_.push_back(std::move(scan)); }
@@ -97,7 +98,7 @@ class FlightLoop : public SensorSink {
   const RunOptions& opts_;
   Pipeline& p_;
   Recorder* rec_;
-  double* clock_;
+  std::atomic<double>* clock_;  // read by the plugins' own threads
   Supervisor sup_;
   MissionRunner mission_;
   FlightMetrics metrics_;

@@ -16,6 +16,16 @@ using Json = nlohmann::json;
 enum class LogLevel { Debug, Info, Warn, Error };
 const char* to_string(LogLevel l);
 
+/// The thread contract (issue 24; tests/framework/context_threads_test.cpp
+/// runs it under ThreadSanitizer's eyes): now(), log(), seed(), simulated(),
+/// ground_truth(), resolve_path(), world_file() and lidar_extrinsic() may be
+/// called from any thread, the plugin's own included, at any time between
+/// configure() and deactivate(). now() on a slot's worker reads the time the
+/// call was made at; from a plugin's own thread, the loop's latest tick. A
+/// log line from a worker is written when the loop takes the call's result
+/// (the recording's order does not depend on the threads); from a plugin's
+/// own thread, at once. The GroundTruthSource a plugin gets is only safe on
+/// the loop's thread (asking for it keeps the plugin's calls there).
 class Context {
  public:
   virtual ~Context() = default;
