@@ -206,11 +206,12 @@ TEST(MapCli, EveryBadInputStopsBeforeAnyScanIsMapped) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("nothing' does not exist"), std::string::npos) << r.output;
 
-  // A scan file PCL cannot read, after readable ones: found before the first is mapped.
+  // A scan file that is no PCD, after readable ones: found before the first is mapped
+  // (its header is checked before PCL reads it).
   std::ofstream(seq.dir + "/000004.pcd") << "not a point cloud\n";
   r = run_cli(base + "--poses " + seq.poses);
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("000004.pcd': PCL could not read it"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("000004.pcd': header has no 'DATA' line"), std::string::npos) << r.output;
   expect_nothing_written(out);
 
   // times.txt with a stamp fewer than there are scans.

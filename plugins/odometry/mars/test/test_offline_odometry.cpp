@@ -117,7 +117,7 @@ TEST(OfflineOdometry, UnreadableScanFileStopsTheRunNamingIt) {
   std::ofstream(dir + "/scans/000003.pcd") << "not a point cloud\n";
   const auto r = run_cli("odometry --plugin mars --scans " + dir + "/scans --out " + dir + "/poses.tum --quiet");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("000003.pcd': PCL could not read it"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("000003.pcd': header has no 'DATA' line"), std::string::npos) << r.output;
   EXPECT_EQ(fs::file_size(dir + "/poses.tum"), 0u) << "no half-written poses";
 }
 
