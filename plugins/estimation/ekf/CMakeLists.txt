@@ -36,9 +36,9 @@ if(TARGET kestrel_sim AND KESTREL_BUILD_TESTS)
   kestrel_add_gtest(ekf_sim_test SOURCES test/ekf_sim_imu_test.cpp LIBS kestrel_estimation_simdata kestrel_ekf_core)
 endif()
 
-# Both estimation plugins (ekf, eskf) as the executive sees them: loaded with dlopen, configured with
-# their schema's defaults.
-kestrel_add_gtest(estimation_plugin_test SOURCES test/estimation_plugin_test.cpp LIBS Kestrel::framework ${CMAKE_DL_LIBS})
+# Both estimation plugins (ekf, eskf) as the executive sees them: loaded through the framework's loader,
+# configured with their schema's defaults.
+kestrel_add_gtest(estimation_plugin_test SOURCES test/estimation_plugin_test.cpp LIBS Kestrel::framework)
 if(TARGET estimation_plugin_test)
   add_dependencies(estimation_plugin_test kestrel_estimation_ekf kestrel_estimation_eskf)
 endif()

@@ -6,7 +6,7 @@ if(NOT TARGET kestrel_sim)
 endif()
 kestrel_add_plugin(sim hardware SOURCES sim_plugin.cpp LIBS kestrel_sim)
 
-kestrel_add_gtest(sim_hardware_test SOURCES test/sim_hardware_test.cpp LIBS Kestrel::framework ${CMAKE_DL_LIBS})
+kestrel_add_gtest(sim_hardware_test SOURCES test/sim_hardware_test.cpp LIBS Kestrel::framework)
 if(TARGET sim_hardware_test)
   add_dependencies(sim_hardware_test kestrel_hardware_sim)
 endif()

@@ -14,7 +14,7 @@ kestrel_add_gtest(ground_truth_core_test SOURCES test/truth_corruptor_test.cpp L
 # The plugin against the real simulator's truth, when the simulator is built.
 if(TARGET kestrel_sim)
   kestrel_add_gtest(ground_truth_test SOURCES test/ground_truth_plugin_test.cpp
-    LIBS kestrel_sim Kestrel::framework ${CMAKE_DL_LIBS})
+    LIBS kestrel_sim Kestrel::framework)
   if(TARGET ground_truth_test)
     add_dependencies(ground_truth_test kestrel_odometry_ground_truth)
   endif()

@@ -42,7 +42,7 @@ kestrel_add_plugin(mars odometry SOURCES mars_plugin.cpp LIBS kestrel_mars_core)
 
 # Both odometry plugins through the plugin ABI (gicp is skipped when not built).
 kestrel_add_gtest(odometry_plugins_test SOURCES test/test_odometry_plugins.cpp
-  LIBS Kestrel::framework kestrel_odom_synth ${CMAKE_DL_LIBS})
+  LIBS Kestrel::framework kestrel_odom_synth)
 if(TARGET odometry_plugins_test)
   add_dependencies(odometry_plugins_test kestrel_odometry_mars)
   if(TARGET kestrel_odometry_gicp)

@@ -31,7 +31,7 @@ endif()
 
 # One suite over every planning plugin (both lattice variants and OMPL), loaded as plugins.
 if(TARGET kestrel_planning_lattice)
-  kestrel_add_gtest(planning_suite_test SOURCES test/planning_suite_test.cpp LIBS Kestrel::framework ${CMAKE_DL_LIBS})
+  kestrel_add_gtest(planning_suite_test SOURCES test/planning_suite_test.cpp LIBS Kestrel::framework)
   if(TARGET planning_suite_test)
     target_include_directories(planning_suite_test PRIVATE ${_planning_test_support})
     add_dependencies(planning_suite_test kestrel_planning_lattice kestrel_planning_ompl)

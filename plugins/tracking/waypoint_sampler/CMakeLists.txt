@@ -9,9 +9,10 @@ kestrel_warnings(kestrel_waypoint_sampler_core)
 kestrel_add_plugin(waypoint_sampler tracking SOURCES waypoint_sampler_plugin.cpp LIBS kestrel_waypoint_sampler_core)
 
 kestrel_add_gtest(waypoint_sampler_test SOURCES test/waypoint_sampler_test.cpp LIBS kestrel_waypoint_sampler_core)
-# The plugin as the executive sees it: loaded with dlopen, configured with its schema's defaults.
+# The plugin as the executive sees it: loaded through the framework's loader, configured with its
+# schema's defaults.
 kestrel_add_gtest(waypoint_sampler_plugin_test SOURCES test/waypoint_sampler_plugin_test.cpp
-  LIBS Kestrel::framework ${CMAKE_DL_LIBS})
+  LIBS Kestrel::framework)
 if(TARGET waypoint_sampler_plugin_test)
   add_dependencies(waypoint_sampler_plugin_test kestrel_tracking_waypoint_sampler)
 endif()

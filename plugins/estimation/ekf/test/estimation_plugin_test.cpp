@@ -1,7 +1,6 @@
 // The estimation plugins (the paper's ekf and the error-state eskf) as the
 // executive sees them: a shared library with one descriptor each, configured
 // from its schema's defaults through the slot interface. Every test runs on both.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "kestrel/testing/load_plugin.hpp"
 #include "kestrel/testing/recording_context.hpp"
 #include "kestrel/loader.hpp"
 #include "kestrel/plugin.hpp"
@@ -21,25 +21,14 @@ namespace {
 // The shared test context (kestrel/testing/recording_context.hpp).
 using FakeContext = kestrel::testing::RecordingContext;
 
-struct Library {
-  void* handle = nullptr;
-  const KestrelPluginDescriptor* descriptor = nullptr;
-  explicit Library(const std::string& name) {
-    const std::string path = std::string(KESTREL_PLUGIN_DIR) + "/libkestrel_estimation_" + name + ".so";
-    handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (handle) descriptor = static_cast<const KestrelPluginDescriptor*>(dlsym(handle, "kestrel_plugin_descriptor"));
-  }
-  ~Library() {
-    if (handle) dlclose(handle);
-  }
-  std::unique_ptr<Estimation> create() const {
-    return std::unique_ptr<Estimation>(dynamic_cast<Estimation*>(descriptor->create()));
-  }
-};
+// Through the loader, as the executive gets it; a failure to load throws with the loader's reason.
+testing::LoadedPlugin<Estimation> load(const std::string& name) {
+  return testing::load_plugin<Estimation>("estimation", name);
+}
 
 class EstimationPlugin : public ::testing::TestWithParam<std::string> {
  protected:
-  Library lib{GetParam()};
+  testing::LoadedPlugin<Estimation> plugin = load(GetParam());
 };
 
 ImuSample hover(double t) {
@@ -50,15 +39,14 @@ ImuSample hover(double t) {
 }
 
 TEST_P(EstimationPlugin, LoadsWithTheRightDescriptor) {
-  ASSERT_NE(lib.handle, nullptr) << dlerror();
-  ASSERT_NE(lib.descriptor, nullptr);
-  EXPECT_EQ(lib.descriptor->abi_version, kAbiVersion);
-  EXPECT_STREQ(lib.descriptor->slot, "estimation");
-  EXPECT_EQ(std::string(lib.descriptor->name), GetParam());
+  ASSERT_NE(plugin.info.descriptor, nullptr);
+  EXPECT_EQ(plugin.info.descriptor->abi_version, kAbiVersion);
+  EXPECT_STREQ(plugin.info.descriptor->slot, "estimation");
+  EXPECT_EQ(std::string(plugin.info.descriptor->name), GetParam());
 }
 
 TEST_P(EstimationPlugin, TheFrameworkLoaderFindsAndBuildsIt) {
-  const PluginRegistry registry({KESTREL_PLUGIN_DIR}, false);
+  const PluginRegistry& registry = testing::build_plugins();
   const auto ekf = registry.create<Estimation>("estimation", GetParam());
   ASSERT_NE(ekf, nullptr);
   FakeContext ctx;
@@ -67,8 +55,8 @@ TEST_P(EstimationPlugin, TheFrameworkLoaderFindsAndBuildsIt) {
 }
 
 TEST_P(EstimationPlugin, EveryParameterIsDocumentedAndItsDefaultInRange) {
-  ASSERT_NE(lib.descriptor, nullptr);
-  const ParamSchema* schema = lib.descriptor->schema();
+  const ParamSchema* schema = plugin.info.schema;
+  ASSERT_NE(schema, nullptr);
   ASSERT_GE(schema->specs().size(), 15u);
   for (const auto& p : schema->specs()) {
     EXPECT_FALSE(p.doc.empty()) << p.name;
@@ -83,11 +71,10 @@ TEST_P(EstimationPlugin, EveryParameterIsDocumentedAndItsDefaultInRange) {
 }
 
 TEST_P(EstimationPlugin, ConfiguredWithDefaultsItEstimatesAndReportsHealth) {
-  ASSERT_NE(lib.descriptor, nullptr);
-  auto ekf = lib.create();
+  const auto& ekf = plugin.instance;
   ASSERT_NE(ekf, nullptr);
   FakeContext ctx;
-  ekf->configure(Params::defaults(*lib.descriptor->schema()), ctx);
+  ekf->configure(Params::defaults(*plugin.info.schema), ctx);
   ekf->activate();
   EXPECT_FALSE(ekf->health().ok);
   for (int k = 0; k <= 100; ++k) {
@@ -111,10 +98,9 @@ TEST_P(EstimationPlugin, ConfiguredWithDefaultsItEstimatesAndReportsHealth) {
 }
 
 TEST_P(EstimationPlugin, RejectionsAreCountedAndLogged) {
-  ASSERT_NE(lib.descriptor, nullptr);
-  auto ekf = lib.create();
+  const auto& ekf = plugin.instance;
   FakeContext ctx;
-  ekf->configure(Params::defaults(*lib.descriptor->schema()), ctx);
+  ekf->configure(Params::defaults(*plugin.info.schema), ctx);
   ImuSample bad = hover(0.0);
   bad.specific_force.z() = std::nan("");
   ekf->on_imu(bad);
@@ -125,10 +111,9 @@ TEST_P(EstimationPlugin, RejectionsAreCountedAndLogged) {
 }
 
 TEST_P(EstimationPlugin, AnOdometryGapIsLoggedAsAWarning) {
-  ASSERT_NE(lib.descriptor, nullptr);
-  auto ekf = lib.create();
+  const auto& ekf = plugin.instance;
   FakeContext ctx;
-  ekf->configure(Params::defaults(*lib.descriptor->schema()), ctx);
+  ekf->configure(Params::defaults(*plugin.info.schema), ctx);
   OdometryEstimate o;
   ekf->on_odometry(o);
   for (int k = 0; k <= 50; ++k) {
@@ -143,10 +128,9 @@ TEST_P(EstimationPlugin, AnOdometryGapIsLoggedAsAWarning) {
 }
 
 TEST_P(EstimationPlugin, AnOutOfRangeValueFailsConfigureWithItsName) {
-  ASSERT_NE(lib.descriptor, nullptr);
-  auto ekf = lib.create();
+  const auto& ekf = plugin.instance;
   FakeContext ctx;
-  Params p = Params::defaults(*lib.descriptor->schema());
+  Params p = Params::defaults(*plugin.info.schema);
   p.set("history_length", -1.0);  // past the config validator, the core still refuses it
   try {
     ekf->configure(p, ctx);
@@ -159,11 +143,10 @@ TEST_P(EstimationPlugin, AnOutOfRangeValueFailsConfigureWithItsName) {
 TEST(EstimationPlugins, OnlyTheErrorStateFilterRunsOnABareImu) {
   // A recording's gyro and accelerometer without a fused attitude.
   for (const std::string name : {"ekf", "eskf"}) {
-    Library lib(name);
-    ASSERT_NE(lib.descriptor, nullptr) << name;
-    auto est = lib.create();
+    const auto [est, info] = load(name);
+    ASSERT_NE(est, nullptr) << name;
     FakeContext ctx;
-    est->configure(Params::defaults(*lib.descriptor->schema()), ctx);
+    est->configure(Params::defaults(*info.schema), ctx);
     for (int k = 0; k <= 50; ++k) {
       ctx.t = 0.02 * k;
       ImuSample s = hover(ctx.t);

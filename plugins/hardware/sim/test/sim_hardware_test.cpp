@@ -1,5 +1,4 @@
 // The built `sim` plugin, loaded the way the executive loads it.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -9,6 +8,7 @@
 
 #include "kestrel/plugin.hpp"
 #include "kestrel/slots/hardware.hpp"
+#include "kestrel/testing/load_plugin.hpp"
 
 using namespace kestrel;
 
@@ -35,18 +35,11 @@ struct Sink : SensorSink {
   void on_imu(const ImuSample& m) override { imu.push_back(m); }
 };
 
-const KestrelPluginDescriptor* descriptor() {
-  static void* lib = dlopen(KESTREL_PLUGIN_DIR "/libkestrel_hardware_sim.so", RTLD_NOW | RTLD_LOCAL);
-  if (!lib) {
-    ADD_FAILURE() << dlerror();
-    return nullptr;
-  }
-  return static_cast<const KestrelPluginDescriptor*>(dlsym(lib, "kestrel_plugin_descriptor"));
-}
+// What the loader read of the plugin; throws with the loader's reason if it could not load it.
+const PluginInfo& plugin() { return kestrel::testing::build_plugins().find("hardware", "sim"); }
 
-std::unique_ptr<Hardware> make(const Params& p, FakeContext& ctx) {
-  auto* d = descriptor();
-  std::unique_ptr<Hardware> hw(static_cast<Hardware*>(d->create()));  // slot checked above: hardware
+std::shared_ptr<Hardware> make(const Params& p, FakeContext& ctx) {
+  auto hw = kestrel::testing::load_plugin<Hardware>("hardware", "sim").instance;
   hw->configure(p, ctx);
   return hw;
 }
@@ -67,13 +60,14 @@ const std::string kWorld = std::string(KESTREL_SOURCE_DIR) + "/configs/worlds/in
 }  // namespace
 
 TEST(SimPlugin, DescriptorAndSchema) {
-  auto* d = descriptor();
+  const KestrelPluginDescriptor* d = plugin().descriptor;
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->abi_version, kAbiVersion);
   EXPECT_STREQ(d->slot, "hardware");
   EXPECT_STREQ(d->name, "sim");
   EXPECT_EQ(d->flags, uint32_t(kNone));
-  const ParamSchema* s = d->schema();
+  const ParamSchema* s = plugin().schema;
+  ASSERT_NE(s, nullptr);
   ASSERT_GT(s->specs().size(), 30u);
   for (const ParamSpec& p : s->specs()) {
     EXPECT_FALSE(p.doc.empty()) << p.name;
@@ -86,7 +80,7 @@ TEST(SimPlugin, DescriptorAndSchema) {
 TEST(SimPlugin, OneSecondOfSensorsFromTheConfiguredWorld) {
   FakeContext ctx;
   ctx.world = kWorld;
-  auto hw = make(Params::defaults(*descriptor()->schema()), ctx);
+  auto hw = make(Params::defaults(*plugin().schema), ctx);
   Sink sink;
   hw->advance(0.5, sink);
   hw->advance(1.0, sink);
@@ -105,7 +99,7 @@ TEST(SimPlugin, OneSecondOfSensorsFromTheConfiguredWorld) {
 TEST(SimPlugin, TakesOffOnCommandAndReports) {
   FakeContext ctx;
   ctx.world = kWorld;
-  auto hw = make(Params::defaults(*descriptor()->schema()), ctx);
+  auto hw = make(Params::defaults(*plugin().schema), ctx);
   Sink sink;
   take_off(*hw, sink);
   EXPECT_GT(hw->ground_truth()->truth().pose.position.z(), 2.5);
@@ -117,7 +111,7 @@ TEST(SimPlugin, TakesOffOnCommandAndReports) {
 TEST(SimPlugin, ParametersReachTheSimulator) {
   FakeContext ctx;
   ctx.world = kWorld;
-  Params p = Params::defaults(*descriptor()->schema());
+  Params p = Params::defaults(*plugin().schema);
   p.set("lidar_rings", int64_t(32));
   p.set("lidar_columns", int64_t(512));
   p.set("lidar_rate", 20.0);
@@ -136,7 +130,7 @@ TEST(SimPlugin, SameSeedSameScansOtherSeedOther) {
   FakeContext a, b;
   a.world = b.world = kWorld;
   b.seed_ = 8;
-  const Params p = Params::defaults(*descriptor()->schema());
+  const Params p = Params::defaults(*plugin().schema);
   auto ha = make(p, a), hb = make(p, b), hc = make(p, a);
   Sink sa, sb, sc;
   ha->advance(0.1, sa);
@@ -150,7 +144,7 @@ TEST(SimPlugin, SameSeedSameScansOtherSeedOther) {
 
 TEST(SimPlugin, MissingOrBrokenWorldIsAClearError) {
   FakeContext ctx;
-  const Params p = Params::defaults(*descriptor()->schema());
+  const Params p = Params::defaults(*plugin().schema);
   try {
     make(p, ctx);
     FAIL();
@@ -169,7 +163,7 @@ TEST(SimPlugin, MissingOrBrokenWorldIsAClearError) {
 TEST(SimPlugin, InconsistentParametersAreRejected) {
   FakeContext ctx;
   ctx.world = kWorld;
-  Params p = Params::defaults(*descriptor()->schema());
+  Params p = Params::defaults(*plugin().schema);
   p.set("lidar_min_range", 3.0);
   p.set("lidar_max_range", 2.0);
   EXPECT_THROW(make(p, ctx), std::invalid_argument);
@@ -178,7 +172,7 @@ TEST(SimPlugin, InconsistentParametersAreRejected) {
 TEST(SimPlugin, GnssFixesGoToTheLogOutsideAndStopInTheHall) {
   FakeContext ctx;
   ctx.world = kWorld;
-  Params p = Params::defaults(*descriptor()->schema());
+  Params p = Params::defaults(*plugin().schema);
   p.set("gnss_enabled", true);
   EXPECT_THROW(make(p, ctx), std::invalid_argument);  // needs a file
   const std::string log = (std::filesystem::temp_directory_path() / "kestrel_sim_gnss.txt").string();
@@ -212,7 +206,7 @@ TEST(SimPlugin, CollisionEndsTheFlightUnlessToldToFlyOn) {
   for (bool crash : {true, false}) {
     FakeContext ctx;
     ctx.world = world;
-    Params p = Params::defaults(*descriptor()->schema());
+    Params p = Params::defaults(*plugin().schema);
     p.set("crash_on_collision", crash);
     auto hw = make(p, ctx);
     Sink sink;
@@ -231,12 +225,12 @@ TEST(SimPlugin, TheMountHandedToThePluginsCarriesTheConfiguredError) {
   // Measured by hand, a mount is off by millimetres and tenths of a degree; the plugins get that.
   FakeContext ctx;
   ctx.world = kWorld;
-  Params p = Params::defaults(*descriptor()->schema());
+  Params p = Params::defaults(*plugin().schema);
   p.set("lidar_extrinsic_error_m", 0.01);
   p.set("lidar_extrinsic_error_rad", 0.005);
   auto hw = make(p, ctx);
   const Iso3 told = hw->lidar_extrinsic();
-  const Iso3 truth = make(Params::defaults(*descriptor()->schema()), ctx)->lidar_extrinsic();
+  const Iso3 truth = make(Params::defaults(*plugin().schema), ctx)->lidar_extrinsic();
   EXPECT_NEAR((told.translation() - truth.translation()).norm(), 0.01, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(truth.linear().transpose() * told.linear()).angle(), 0.005, 1e-9);
   EXPECT_TRUE(make(p, ctx)->lidar_extrinsic().isApprox(told)) << "the same seed, the same error";
@@ -245,7 +239,7 @@ TEST(SimPlugin, TheMountHandedToThePluginsCarriesTheConfiguredError) {
 TEST(SimPlugin, RigidBodyDynamicsTakeOffAndTheirErrorsNameTheParameter) {
   FakeContext ctx;
   ctx.world = kWorld;
-  Params p = Params::defaults(*descriptor()->schema());
+  Params p = Params::defaults(*plugin().schema);
   EXPECT_EQ(p.get_string("dynamics"), "lagged");
   p.set("dynamics", std::string("rigid_body"));
   auto hw = make(p, ctx);

@@ -1,5 +1,4 @@
 // The built `ground_truth` plugin against the real simulator's truth.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -7,6 +6,7 @@
 #include "kestrel/plugin.hpp"
 #include "kestrel/sim/simulator.hpp"
 #include "kestrel/slots/odometry.hpp"
+#include "kestrel/testing/load_plugin.hpp"
 
 using namespace kestrel;
 
@@ -25,17 +25,11 @@ class FakeContext : public Context {
   Iso3 lidar_extrinsic() const override { return Iso3::Identity(); }
 };
 
-const KestrelPluginDescriptor* descriptor() {
-  static void* lib = dlopen(KESTREL_PLUGIN_DIR "/libkestrel_odometry_ground_truth.so", RTLD_NOW | RTLD_LOCAL);
-  if (!lib) {
-    ADD_FAILURE() << dlerror();
-    return nullptr;
-  }
-  return static_cast<const KestrelPluginDescriptor*>(dlsym(lib, "kestrel_plugin_descriptor"));
-}
+// What the loader read of the plugin; throws with the loader's reason if it could not load it.
+const PluginInfo& plugin() { return kestrel::testing::build_plugins().find("odometry", "ground_truth"); }
 
-std::unique_ptr<Odometry> make(const Params& p, FakeContext& ctx) {
-  std::unique_ptr<Odometry> o(static_cast<Odometry*>(descriptor()->create()));  // slot: odometry
+std::shared_ptr<Odometry> make(const Params& p, FakeContext& ctx) {
+  auto o = kestrel::testing::load_plugin<Odometry>("odometry", "ground_truth").instance;
   o->configure(p, ctx);
   return o;
 }
@@ -68,12 +62,13 @@ struct Flight {
 }  // namespace
 
 TEST(GroundTruthPlugin, DescriptorAsksForGroundTruth) {
-  auto* d = descriptor();
+  const KestrelPluginDescriptor* d = plugin().descriptor;
   ASSERT_NE(d, nullptr);
   EXPECT_STREQ(d->slot, "odometry");
   EXPECT_STREQ(d->name, "ground_truth");
   EXPECT_EQ(d->flags & kNeedsGroundTruth, uint32_t(kNeedsGroundTruth));
-  for (const ParamSpec& s : d->schema()->specs()) {
+  ASSERT_NE(plugin().schema, nullptr);
+  for (const ParamSpec& s : plugin().schema->specs()) {
     EXPECT_FALSE(s.doc.empty()) << s.name;
     EXPECT_TRUE(s.min && s.max) << s.name;
   }
@@ -82,7 +77,7 @@ TEST(GroundTruthPlugin, DescriptorAsksForGroundTruth) {
 TEST(GroundTruthPlugin, RefusesToConfigureWithoutGroundTruth) {
   FakeContext ctx;
   try {
-    make(Params::defaults(*descriptor()->schema()), ctx);
+    make(Params::defaults(*plugin().schema), ctx);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("ground truth"), std::string::npos);
@@ -91,7 +86,7 @@ TEST(GroundTruthPlugin, RefusesToConfigureWithoutGroundTruth) {
 
 TEST(GroundTruthPlugin, ReportsTheTruePoseAtEachScansEndRelativeToTheStart) {
   Flight f;
-  auto odo = make(Params::defaults(*descriptor()->schema()), f.ctx);
+  auto odo = make(Params::defaults(*plugin().schema), f.ctx);
   f.fly(2.0);
   ASSERT_EQ(f.scans.size(), 20u);
   for (const ScanPtr& s : f.scans) {
@@ -109,7 +104,7 @@ TEST(GroundTruthPlugin, ReportsTheTruePoseAtEachScansEndRelativeToTheStart) {
 
 TEST(GroundTruthPlugin, NoiseParameterReachesTheEstimate) {
   Flight f;
-  Params p = Params::defaults(*descriptor()->schema());
+  Params p = Params::defaults(*plugin().schema);
   p.set("position_noise", 0.05);
   auto odo = make(p, f.ctx);
   f.fly(5.0);
@@ -125,7 +120,7 @@ TEST(GroundTruthPlugin, NoiseParameterReachesTheEstimate) {
 
 TEST(GroundTruthPlugin, RejectsEmptyNanAndOutOfOrderScans) {
   Flight f;
-  auto odo = make(Params::defaults(*descriptor()->schema()), f.ctx);
+  auto odo = make(Params::defaults(*plugin().schema), f.ctx);
   f.fly(0.3);
   Scan empty = *f.scans[0];
   empty.points.clear();

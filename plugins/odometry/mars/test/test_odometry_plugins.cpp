@@ -1,15 +1,16 @@
 // One suite over every odometry plugin of this folder pair (mars, gicp),
-// loaded as the executive loads them: dlopen, descriptor, schema defaults,
-// configure, scans in, estimates out, bad input rejected.
-#include <dlfcn.h>
+// loaded as the executive loads them: the framework's loader, descriptor,
+// schema defaults, configure, scans in, estimates out, bad input rejected.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "flight.hpp"
 #include "kestrel/testing/recording_context.hpp"
 #include "kestrel/slots/odometry.hpp"
+#include "kestrel/testing/load_plugin.hpp"
 
 using namespace kestrel;
 
@@ -17,36 +18,38 @@ namespace {
 // The shared test context (kestrel/testing/recording_context.hpp).
 using StubContext = kestrel::testing::RecordingContext;
 
-const KestrelPluginDescriptor* load(const std::string& name) {
-  const std::string path = std::string(KESTREL_PLUGIN_DIR) + "/libkestrel_odometry_" + name + ".so";
-  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (!h) return nullptr;  // kept loaded for the test's lifetime
-  return static_cast<const KestrelPluginDescriptor*>(dlsym(h, "kestrel_plugin_descriptor"));
+// gicp is optional in the build. Only a library that is not there skips:
+// one that is there but fails the loader's checks fails the test.
+bool built(const std::string& name) {
+  return std::filesystem::exists(std::string(KESTREL_PLUGIN_DIR) + "/libkestrel_odometry_" + name + ".so");
 }
 
-class OdometryPlugins : public ::testing::TestWithParam<std::string> {};
+class OdometryPlugins : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (!built(GetParam())) GTEST_SKIP() << GetParam() << " plugin not built";
+  }
+};
 }  // namespace
 
 TEST_P(OdometryPlugins, DescriptorAndSchemaAreComplete) {
-  const KestrelPluginDescriptor* d = load(GetParam());
-  if (!d) GTEST_SKIP() << GetParam() << " plugin not built";
+  const PluginInfo& info = kestrel::testing::build_plugins().find("odometry", GetParam());
+  const KestrelPluginDescriptor* d = info.descriptor;
+  ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->abi_version, kAbiVersion);
   EXPECT_STREQ(d->slot, "odometry");
   EXPECT_EQ(std::string(d->name), GetParam());
-  const ParamSchema* s = d->schema();
+  const ParamSchema* s = info.schema;
   ASSERT_NE(s, nullptr);
   EXPECT_GE(s->specs().size(), 8u);
   for (const ParamSpec& p : s->specs()) EXPECT_FALSE(p.doc.empty()) << p.name;
 }
 
 TEST_P(OdometryPlugins, TracksWithDefaultsAndRejectsBadScans) {
-  const KestrelPluginDescriptor* d = load(GetParam());
-  if (!d) GTEST_SKIP() << GetParam() << " plugin not built";
-  std::unique_ptr<Plugin> base(d->create());
-  auto* odo = dynamic_cast<Odometry*>(base.get());
+  const auto [odo, info] = kestrel::testing::load_plugin<Odometry>("odometry", GetParam());
   ASSERT_NE(odo, nullptr);
   StubContext ctx;
-  odo->configure(Params::defaults(*d->schema()), ctx);
+  odo->configure(Params::defaults(*info.schema), ctx);
   odo->activate();
   const synth::BoxWorld world = synth::box_room();
   synth::Recorder rec{&world, {}, synth::line(Vec3(0, 0, 1.5), Vec3(1, 0, 0), 0.5, 0.2)};

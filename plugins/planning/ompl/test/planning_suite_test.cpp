@@ -1,12 +1,12 @@
 // One suite over every planning plugin (uniform lattice, multiresolution
-// lattice, OMPL), loaded from their shared libraries through the descriptor's
-// factory, after ompl's tests/geometric/2d/2denvs.cpp: same worlds, same
+// lattice, OMPL), loaded from their shared libraries through the framework's
+// loader, after ompl's tests/geometric/2d/2denvs.cpp: same worlds, same
 // invariants, including a must-terminate case.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <functional>
 
+#include "kestrel/testing/load_plugin.hpp"
 #include "kestrel/testing/recording_context.hpp"
 #include "kestrel/slots/planning.hpp"
 #include "support/checks.hpp"
@@ -21,22 +21,16 @@ using TestContext = kestrel::testing::RecordingContext;
 
 struct PlannerCase {
   const char* label;
-  const char* library;
+  const char* plugin;  ///< the planning plugin's name
   std::vector<std::pair<std::string, ParamValue>> params;
 };
 
-// Loads the plugin library and builds a configured planner (the library stays loaded for the test binary).
-std::unique_ptr<Planner> make_planner(const PlannerCase& c) {
-  const std::string path = std::string(KESTREL_PLUGIN_DIR) + "/" + c.library;
-  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (!h) throw std::runtime_error(std::string("dlopen: ") + dlerror());
-  const auto* d = static_cast<const KestrelPluginDescriptor*>(dlsym(h, "kestrel_plugin_descriptor"));
-  if (!d) throw std::runtime_error("no descriptor in " + path);
-  if (d->abi_version != kAbiVersion || std::string(d->slot) != "planning") throw std::runtime_error("wrong ABI/slot");
-  Params p = Params::defaults(*d->schema());
+// Loads the plugin and builds a configured planner. The loader throws if the
+// library is missing or fails its checks (ABI version, slot, a Planner).
+std::shared_ptr<Planner> make_planner(const PlannerCase& c) {
+  const auto [planner, info] = kestrel::testing::load_plugin<Planner>("planning", c.plugin);
+  Params p = Params::defaults(*info.schema);
   for (const auto& [k, v] : c.params) p.set(k, v);
-  std::unique_ptr<Planner> planner(dynamic_cast<Planner*>(d->create()));
-  if (!planner) throw std::runtime_error("not a Planner");
   static TestContext ctx(42);
   planner->configure(p, ctx);
   return planner;
@@ -44,9 +38,9 @@ std::unique_ptr<Planner> make_planner(const PlannerCase& c) {
 
 const std::vector<PlannerCase>& cases() {
   static const std::vector<PlannerCase> c{
-      {"LatticeUniform", "libkestrel_planning_lattice.so", {{"lattice", std::string("uniform")}}},
-      {"LatticeMultires", "libkestrel_planning_lattice.so", {{"lattice", std::string("multiresolution")}}},
-      {"OmplRRTConnect", "libkestrel_planning_ompl.so", {{"planner", std::string("rrtconnect")}}},
+      {"LatticeUniform", "lattice", {{"lattice", std::string("uniform")}}},
+      {"LatticeMultires", "lattice", {{"lattice", std::string("multiresolution")}}},
+      {"OmplRRTConnect", "ompl", {{"planner", std::string("rrtconnect")}}},
   };
   return c;
 }
@@ -67,7 +61,7 @@ class EveryPlanner : public ::testing::TestWithParam<size_t> {
     planning_test::Limits l;  // the shared defaults: d_min 1 m, v_max 1 m/s, a_max 2 m/s^2 per axis
     return l;
   }
-  std::unique_ptr<Planner> planner_;
+  std::shared_ptr<Planner> planner_;
 };
 
 }  // namespace

@@ -1,12 +1,13 @@
-// The waypoint_sampler plugin as the executive sees it: loaded with dlopen,
-// configured from its schema's defaults, driven through the Tracker slot.
-#include <dlfcn.h>
+// The waypoint_sampler plugin as the executive sees it: loaded through the
+// framework's loader, configured from its schema's defaults, driven through
+// the Tracker slot.
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <stdexcept>
 #include <vector>
 
+#include "kestrel/testing/load_plugin.hpp"
 #include "kestrel/testing/recording_context.hpp"
 #include "kestrel/loader.hpp"
 #include "kestrel/plugin.hpp"
@@ -18,18 +19,8 @@ namespace {
 // The shared test context (kestrel/testing/recording_context.hpp).
 using FakeContext = kestrel::testing::RecordingContext;
 
-struct Library {
-  void* handle = nullptr;
-  const KestrelPluginDescriptor* descriptor = nullptr;
-  Library() {
-    handle = dlopen(KESTREL_PLUGIN_DIR "/libkestrel_tracking_waypoint_sampler.so", RTLD_NOW | RTLD_LOCAL);
-    if (handle) descriptor = static_cast<const KestrelPluginDescriptor*>(dlsym(handle, "kestrel_plugin_descriptor"));
-  }
-  ~Library() {
-    if (handle) dlclose(handle);
-  }
-  std::unique_ptr<Tracker> create() const { return std::unique_ptr<Tracker>(dynamic_cast<Tracker*>(descriptor->create())); }
-};
+// Through the loader, as the executive gets it; a failure to load throws with the loader's reason.
+testing::LoadedPlugin<Tracker> load() { return testing::load_plugin<Tracker>("tracking", "waypoint_sampler"); }
 
 VehicleState at(const Vec3& p) {
   VehicleState s;
@@ -39,13 +30,13 @@ VehicleState at(const Vec3& p) {
 }
 
 TEST(WaypointSamplerPlugin, LoadsWithTheRightDescriptorAndDocumentedParameters) {
-  Library lib;
-  ASSERT_NE(lib.handle, nullptr) << dlerror();
-  ASSERT_NE(lib.descriptor, nullptr);
-  EXPECT_EQ(lib.descriptor->abi_version, kAbiVersion);
-  EXPECT_STREQ(lib.descriptor->slot, "tracking");
-  EXPECT_STREQ(lib.descriptor->name, "waypoint_sampler");
-  const ParamSchema* schema = lib.descriptor->schema();
+  const PluginInfo& info = testing::build_plugins().find("tracking", "waypoint_sampler");
+  ASSERT_NE(info.descriptor, nullptr);
+  EXPECT_EQ(info.descriptor->abi_version, kAbiVersion);
+  EXPECT_STREQ(info.descriptor->slot, "tracking");
+  EXPECT_STREQ(info.descriptor->name, "waypoint_sampler");
+  const ParamSchema* schema = info.schema;
+  ASSERT_NE(schema, nullptr);
   for (const char* key : {"dt", "t0", "d_tracking", "d_replan", "rate", "yaw_mode"})
     EXPECT_NE(schema->find(key), nullptr) << key;
   for (const auto& p : schema->specs()) {
@@ -60,7 +51,7 @@ TEST(WaypointSamplerPlugin, LoadsWithTheRightDescriptorAndDocumentedParameters) 
 }
 
 TEST(WaypointSamplerPlugin, TheFrameworkLoaderFindsAndBuildsIt) {
-  const PluginRegistry registry({KESTREL_PLUGIN_DIR}, false);
+  const PluginRegistry& registry = testing::build_plugins();
   const auto tracker = registry.create<Tracker>("tracking", "waypoint_sampler");
   ASSERT_NE(tracker, nullptr);
   FakeContext ctx;
@@ -69,11 +60,10 @@ TEST(WaypointSamplerPlugin, TheFrameworkLoaderFindsAndBuildsIt) {
 }
 
 TEST(WaypointSamplerPlugin, TracksAndLogsTheReplanRequest) {
-  Library lib;
-  ASSERT_NE(lib.descriptor, nullptr);
-  auto tracker = lib.create();
+  const auto [tracker, info] = load();
+  ASSERT_NE(tracker, nullptr);
   FakeContext ctx;
-  tracker->configure(Params::defaults(*lib.descriptor->schema()), ctx);
+  tracker->configure(Params::defaults(*info.schema), ctx);
   EXPECT_EQ(tracker->step(at(Vec3::Zero()), 0.0).status, TrackingStatus::Idle);
   Trajectory tr(0.0);
   tr.append(TrajectorySegment{10.0, Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3::Zero()});
@@ -93,11 +83,10 @@ TEST(WaypointSamplerPlugin, TracksAndLogsTheReplanRequest) {
 }
 
 TEST(WaypointSamplerPlugin, ContradictoryParametersFailConfigure) {
-  Library lib;
-  ASSERT_NE(lib.descriptor, nullptr);
-  auto tracker = lib.create();
+  const auto [tracker, info] = load();
+  ASSERT_NE(tracker, nullptr);
   FakeContext ctx;
-  Params p = Params::defaults(*lib.descriptor->schema());
+  Params p = Params::defaults(*info.schema);
   p.set("finish_radius", 3.0);  // in its own range, but larger than d_tracking
   EXPECT_THROW(tracker->configure(p, ctx), std::invalid_argument);
 }
