@@ -13,13 +13,18 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "kestrel/sim/world_io.hpp"
 
 namespace kestrel::sim::test {
 
 /// Writes bytes to a file of this name in the temp folder; returns its path.
+/// The process id is in the name: ctest -j runs each test in its own process,
+/// and two of them writing and removing one file fail each other.
 inline std::string mesh_file(const std::string& name, const std::string& bytes) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("kestrel_mesh_" + name)).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("kestrel_mesh_" + std::to_string(::getpid()) + "_" + name)).string();
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   return path;
 }

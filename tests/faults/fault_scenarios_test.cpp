@@ -2,6 +2,8 @@
 // plugins: each must end in its expected safe state, without a collision,
 // with the event in the log and nothing recorded lost.
 #include <gtest/gtest.h>
+#include <memory>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -29,18 +31,21 @@ struct Flight {
   Json summary;
   std::vector<Json> records;  ///< flight.jsonl, every line
   std::string dir;
+  std::shared_ptr<void> cleanup;  ///< removes dir with the last copy (a recording is tens of MB)
 };
 
 Flight fly(const std::string& name) {
   kestrel::PluginRegistry reg({KESTREL_PLUGIN_DIR});
   const auto cfg = kestrel::load_pipeline(std::string(KESTREL_SOURCE_DIR) + "/configs/faults/" + name + ".yaml", reg);
   kestrel::RunOptions o;
-  o.out_dir = (fs::temp_directory_path() / ("kestrel_fault_" + name)).string();
+  // The process id in the name: ctest -j may fly one scenario in two tests at once.
+  o.out_dir = (fs::temp_directory_path() / ("kestrel_fault_" + name + "_" + std::to_string(::getpid()))).string();
   fs::remove_all(o.out_dir);
   o.progress = false;
   Flight f;
   f.summary = kestrel::run_pipeline(cfg, reg, o).summary;
   f.dir = o.out_dir;
+  f.cleanup = std::shared_ptr<void>(nullptr, [dir = f.dir](void*) { fs::remove_all(dir); });
   std::ifstream in(o.out_dir + "/flight.jsonl");
   std::string line;
   while (std::getline(in, line)) f.records.push_back(Json::parse(line));  // throws on a torn line
