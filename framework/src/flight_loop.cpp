@@ -432,7 +432,7 @@ void FlightLoop::step_mission(double t) {
     }
     waypoint_ = {t, hold_p_, hold_yaw_};
     if (mode_ == SafetyMode::Land) waypoint_.position = landing_waypoint(t);
-    else land_spot_.reset(), relocating_ = false;
+    else forget_landing_spot();
     return;
   }
   if (before != SafetyMode::Nominal) {
@@ -450,7 +450,7 @@ void FlightLoop::step_mission(double t) {
     hold_p_ = waypoint_.position;
     hold_yaw_ = waypoint_.yaw;
   }
-  if (intent_.kind != MissionIntent::Land) land_spot_.reset(), relocating_ = false;
+  if (intent_.kind != MissionIntent::Land) forget_landing_spot();
   // Only a goto follows a plan (and has its tracking error measured).
   if (intent_.kind != MissionIntent::FollowPlan && following_) stop_following(t);
   switch (intent_.kind) {
@@ -509,6 +509,11 @@ void FlightLoop::stop_following(double t) {
   replan_now_ = replan_from_current_ = guard_replanning_ = braking_ = false;
   path_.clear();
   guarded(t, "tracking", [&] { p_.tracker->clear(); });
+}
+
+void FlightLoop::forget_landing_spot() {
+  land_spot_.reset();
+  relocating_ = false;
 }
 
 Vec3 FlightLoop::landing_waypoint(double t) {

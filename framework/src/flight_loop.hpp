@@ -71,6 +71,7 @@ class FlightLoop : public SensorSink {
   /// The landing's waypoint: the spot over a clear column (chosen once per landing, landing_spot.hpp) at the
   /// landing's altitude until the vehicle is over it, then the spot on the ground; sets relocating_.
   Vec3 landing_waypoint(double t);
+  void forget_landing_spot();  ///< not landing (any more): the next landing looks again
   void start_watchdog();
   /// Tells the watchdog the loop is alive and about to call `where` (a string with static storage).
   void beat(const char* where);
