@@ -29,6 +29,8 @@ class RangeImage {
     const int c = ((column % columns_) + columns_) % columns_;
     return at_[size_t(ring) * size_t(columns_) + size_t(c)];
   }
+  /// at() for a ring and column already inside the image (no checks: the hot loops').
+  int at_inside(int ring, int column) const { return at_[size_t(ring) * size_t(columns_) + size_t(column)]; }
 
  private:
   int rings_ = 0, columns_ = 0;
