@@ -139,13 +139,13 @@ class StaleEstimation final : public Forwarding<Estimation> {
 // A step call that throws in its window (plugin_throw) or, with `hang` > 0,
 // the first call in it that does not return for `hang` seconds of wall time
 // (plugin_hang): the loop stalls, which only the watchdog can see.
-struct Thrower {
+struct Misbehaviour {
   Clock clock;
   Window w;
   std::string slot;
   double hang = 0.0;
   std::shared_ptr<std::atomic<bool>> hung = std::make_shared<std::atomic<bool>>(false);
-  void maybe_throw() const {
+  void maybe_misbehave() const {
     if (!w.contains(clock())) return;
     if (hang <= 0) throw std::runtime_error("injected fault: " + slot + " step threw");
     if (!hung->exchange(true)) std::this_thread::sleep_for(std::chrono::duration<double>(hang));
@@ -154,82 +154,82 @@ struct Thrower {
 
 class ThrowingOdometry final : public Forwarding<Odometry> {
  public:
-  ThrowingOdometry(std::shared_ptr<Odometry> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
-  std::optional<OdometryEstimate> on_scan(const Scan& scan) override { th_.maybe_throw(); return inner_->on_scan(scan); }
+  ThrowingOdometry(std::shared_ptr<Odometry> in, Misbehaviour th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  std::optional<OdometryEstimate> on_scan(const Scan& scan) override { th_.maybe_misbehave(); return inner_->on_scan(scan); }
   void on_scan_progress(const ScanProgress& p) override { inner_->on_scan_progress(p); }
   void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
   bool deskewed_last_scan(const Scan& scan, std::vector<Vec3f>* points) const override {
     return inner_->deskewed_last_scan(scan, points);
   }
  private:
-  Thrower th_;
+  Misbehaviour th_;
 };
 
 class ThrowingMapping final : public Forwarding<Mapping> {
  public:
-  ThrowingMapping(std::shared_ptr<Mapping> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
-  void insert(const RegisteredScan& scan) override { th_.maybe_throw(); inner_->insert(scan); }
+  ThrowingMapping(std::shared_ptr<Mapping> in, Misbehaviour th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  void insert(const RegisteredScan& scan) override { th_.maybe_misbehave(); inner_->insert(scan); }
   ObstacleMapPtr obstacles() const override { return inner_->obstacles(); }
   void counts(size_t* occupied, size_t* free) const override { inner_->counts(occupied, free); }
  private:
-  Thrower th_;
+  Misbehaviour th_;
 };
 
 class ThrowingEstimation final : public Forwarding<Estimation> {
  public:
-  ThrowingEstimation(std::shared_ptr<Estimation> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  ThrowingEstimation(std::shared_ptr<Estimation> in, Misbehaviour th) : Forwarding(std::move(in)), th_(std::move(th)) {}
   void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
   void on_odometry(const OdometryEstimate& odom) override { inner_->on_odometry(odom); }
-  VehicleState state(double t) override { th_.maybe_throw(); return inner_->state(t); }
+  VehicleState state(double t) override { th_.maybe_misbehave(); return inner_->state(t); }
   EstimatorHealth health() const override { return inner_->health(); }
  private:
-  Thrower th_;
+  Misbehaviour th_;
 };
 
 class ThrowingPlanner final : public Forwarding<Planner> {
  public:
-  ThrowingPlanner(std::shared_ptr<Planner> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
-  PlanResult plan(const PlanRequest& rq) override { th_.maybe_throw(); return inner_->plan(rq); }
+  ThrowingPlanner(std::shared_ptr<Planner> in, Misbehaviour th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  PlanResult plan(const PlanRequest& rq) override { th_.maybe_misbehave(); return inner_->plan(rq); }
  private:
-  Thrower th_;
+  Misbehaviour th_;
 };
 
 class ThrowingTracker final : public Forwarding<Tracker> {
  public:
-  ThrowingTracker(std::shared_ptr<Tracker> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  ThrowingTracker(std::shared_ptr<Tracker> in, Misbehaviour th) : Forwarding(std::move(in)), th_(std::move(th)) {}
   void set_trajectory(const Trajectory& tr, double yaw) override { inner_->set_trajectory(tr, yaw); }
-  TrackingOutput step(const VehicleState& s, double t) override { th_.maybe_throw(); return inner_->step(s, t); }
+  TrackingOutput step(const VehicleState& s, double t) override { th_.maybe_misbehave(); return inner_->step(s, t); }
   void clear() override { inner_->clear(); }
  private:
-  Thrower th_;
+  Misbehaviour th_;
 };
 
 class ThrowingController final : public Forwarding<Controller> {
  public:
-  ThrowingController(std::shared_ptr<Controller> in, Thrower th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  ThrowingController(std::shared_ptr<Controller> in, Misbehaviour th) : Forwarding(std::move(in)), th_(std::move(th)) {}
   AttitudeCommand step(const VehicleState& s, const Waypoint& g, double t) override {
-    th_.maybe_throw();
+    th_.maybe_misbehave();
     return inner_->step(s, g, t);
   }
   Json debug() const override { return inner_->debug(); }
  private:
-  Thrower th_;
+  Misbehaviour th_;
 };
 
 // The hardware's link failing: advance() throws (no sensors, no time passes
 // for the executive's view of it) until the window ends.
 class ThrowingHardware final : public ForwardingHardware {
  public:
-  ThrowingHardware(std::shared_ptr<Hardware> in, Thrower th) : ForwardingHardware(std::move(in)), th_(std::move(th)) {}
+  ThrowingHardware(std::shared_ptr<Hardware> in, Misbehaviour th) : ForwardingHardware(std::move(in)), th_(std::move(th)) {}
   void advance(double t_end, SensorSink& sink) override {
-    th_.maybe_throw();
+    th_.maybe_misbehave();
     inner_->advance(t_end, sink);
   }
  private:
-  Thrower th_;
+  Misbehaviour th_;
 };
 
-void wrap_thrower(Pipeline& p, Thrower th) {
+void wrap_misbehaving(Pipeline& p, Misbehaviour th) {
   const std::string& s = th.slot;
   if (s == "hardware") p.hardware = std::make_shared<ThrowingHardware>(p.hardware, th);
   else if (s == "odometry") p.odometry = std::make_shared<ThrowingOdometry>(p.odometry, th);
@@ -254,9 +254,9 @@ void inject_faults(const PipelineConfig& cfg, const Clock& clock, Pipeline& p) {
       p.odometry = std::make_shared<DivergingOdometry>(p.odometry, w.at, Vec3(o[0], o[1], o[2]));
     } else if (f.type == "planner_fail") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::NoSolution);
     else if (f.type == "planner_overrun") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::Timeout);
-    else if (f.type == "plugin_throw") wrap_thrower(p, Thrower{clock, w, f.params.get_string("slot")});
+    else if (f.type == "plugin_throw") wrap_misbehaving(p, Misbehaviour{clock, w, f.params.get_string("slot")});
     else if (f.type == "plugin_hang")
-      wrap_thrower(p, Thrower{clock, Window{w.at, 1e9}, f.params.get_string("slot"), f.params.get_double("hang")});
+      wrap_misbehaving(p, Misbehaviour{clock, Window{w.at, 1e9}, f.params.get_string("slot"), f.params.get_double("hang")});
     else if (f.type == "estimator_stale") p.estimation = std::make_shared<StaleEstimation>(p.estimation, w);
     else throw std::invalid_argument("unknown fault type '" + f.type + "'");  // the config's schema prevents this
   }
