@@ -380,7 +380,7 @@ void FlightLoop::start_watchdog() {
       stall_message_ = msg.str();
     }
     std::cerr << "\n[watchdog] " << msg.str() << "\n" << std::flush;
-  });
+  }, !opts_.realtime);
 }
 
 void FlightLoop::beat(const char* where) {
@@ -646,7 +646,7 @@ RunResult FlightLoop::run() {
   for (;; ++k) {
     t = k * dt_;
     clock_->store(t, std::memory_order_relaxed);
-    beat("loop");
+    beat(LoopWatchdog::kLoop);
     if (opts_.realtime) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
     // Operator console: a simulated flight paced for a watching operator (the sleep changes nothing simulated).
     else if (opts_.pace > 0) std::this_thread::sleep_until(wall0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t / opts_.pace)));

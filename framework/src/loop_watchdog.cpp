@@ -4,8 +4,8 @@
 
 namespace kestrel {
 
-LoopWatchdog::LoopWatchdog(double timeout_s, OnStall on_stall)
-    : timeout_s_(timeout_s), on_stall_(std::move(on_stall)), last_(now_ns()) {
+LoopWatchdog::LoopWatchdog(double timeout_s, OnStall on_stall, bool scale_with_steps)
+    : timeout_s_(timeout_s), scale_with_steps_(scale_with_steps), on_stall_(std::move(on_stall)), last_(now_ns()) {
   if (timeout_s_ > 0) thread_ = std::thread([this] { watch(); });
 }
 
@@ -26,7 +26,7 @@ void LoopWatchdog::watch() {
     cv_.wait_for(l, period, [this] { return stop_; });
     if (stop_ || tripped_.load()) continue;
     const double stalled = double(now_ns() - last_.load(std::memory_order_acquire)) * 1e-9;
-    if (stalled < timeout_s_) continue;
+    if (stalled < allowed_s()) continue;
     tripped_.store(true, std::memory_order_release);
     l.unlock();  // the callback may take its time (a link to an autopilot); stop() must not wait on the lock meanwhile
     on_stall_(where_.load(std::memory_order_relaxed), stalled);

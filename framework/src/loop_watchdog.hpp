@@ -5,9 +5,11 @@
 // it, so the callback hands the vehicle to the hardware's own failsafe
 // directly. The loop beats before each of its calls, naming it, so the
 // message says where it hung.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -19,16 +21,38 @@ class LoopWatchdog {
  public:
   /// where: the call the loop was in (a string literal); stalled_s: wall time since its last beat.
   using OnStall = std::function<void(const char* where, double stalled_s)>;
-  /// timeout_s <= 0: no thread, beat() does nothing.
-  LoopWatchdog(double timeout_s, OnStall on_stall);
+  /// timeout_s <= 0: no thread, beat() does nothing. scale_with_steps: on
+  /// a simulated clock the loop steps as fast as the machine lets it, and a
+  /// loaded machine (a campaign beside a build) makes every step slow: a
+  /// stall is then also judged against kStallSteps of the loop's typical
+  /// step (wall time between "loop" beats, smoothed), whichever is longer.
+  /// On the vehicle's real-time clock the timeout alone holds.
+  LoopWatchdog(double timeout_s, OnStall on_stall, bool scale_with_steps = false);
+  static constexpr double kStallSteps = 50;
   ~LoopWatchdog();
   LoopWatchdog(const LoopWatchdog&) = delete;
   LoopWatchdog& operator=(const LoopWatchdog&) = delete;
 
   /// From the loop's thread: alive, and about to call `where` (a string literal, or "loop").
   void beat(const char* where) {
+    const int64_t now = now_ns();
+    if (scale_with_steps_ && std::strcmp(where, kLoop) == 0) {
+      // Only the loop's thread writes these: a plain smoothing of the step's wall time.
+      if (last_step_ns_ > 0) {
+        const double step = double(now - last_step_ns_) * 1e-9;
+        const double prev = typical_step_s_.load(std::memory_order_relaxed);
+        typical_step_s_.store(prev <= 0 ? step : prev + 0.05 * (step - prev), std::memory_order_relaxed);
+      }
+      last_step_ns_ = now;
+    }
     where_.store(where, std::memory_order_relaxed);
-    last_.store(now_ns(), std::memory_order_release);
+    last_.store(now, std::memory_order_release);
+  }
+  /// The name the loop beats with once per step.
+  static constexpr const char* kLoop = "loop";
+  /// Wall time after which the watchdog trips now (s).
+  double allowed_s() const {
+    return std::max(timeout_s_, kStallSteps * typical_step_s_.load(std::memory_order_relaxed));
   }
   /// True once the callback has run (it runs at most once).
   bool tripped() const { return tripped_.load(std::memory_order_acquire); }
@@ -41,7 +65,10 @@ class LoopWatchdog {
   void watch();
 
   const double timeout_s_;
+  const bool scale_with_steps_;
   OnStall on_stall_;
+  int64_t last_step_ns_ = 0;              // the loop's thread only
+  std::atomic<double> typical_step_s_{0};  // s, smoothed wall time per step
   std::atomic<int64_t> last_;
   std::atomic<const char*> where_{"loop"};
   std::atomic<bool> tripped_{false};

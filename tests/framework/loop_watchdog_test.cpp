@@ -52,3 +52,33 @@ TEST(LoopWatchdog, ZeroTimeoutIsNoWatchdog) {
   }
   EXPECT_EQ(calls.load(), 0);
 }
+
+// On a simulated clock a loaded machine slows every step: the stall the
+// watchdog allows grows with the loop's typical step (kStallSteps of it),
+// never below the timeout, and a hang after slow steps still trips. No
+// timing is asserted, only what the beats imply.
+TEST(LoopWatchdog, OnASimulatedClockTheAllowanceFollowsTheSteps) {
+  std::atomic<int> calls{0};
+  LoopWatchdog w(0.05, [&](const char*, double) { ++calls; }, /*scale_with_steps=*/true);
+  EXPECT_DOUBLE_EQ(w.allowed_s(), 0.05);
+  for (int k = 0; k < 20; ++k) {  // steps of at least 10 ms: 50 of them at least 0.5 s
+    w.beat(LoopWatchdog::kLoop);
+    w.beat("mapping");  // a slot call inside the step does not count as a step
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_GE(w.allowed_s(), LoopWatchdog::kStallSteps * 0.009);
+  w.beat("control");
+  for (int k = 0; k < 1000 && !w.tripped(); ++k) std::this_thread::sleep_for(10ms);
+  EXPECT_TRUE(w.tripped());
+  EXPECT_EQ(calls.load(), 1);
+}
+
+// On the real-time clock the timeout alone holds, however slow the steps.
+TEST(LoopWatchdog, OnTheRealTimeClockTheTimeoutAloneHolds) {
+  LoopWatchdog w(0.05, [](const char*, double) {});
+  for (int k = 0; k < 3; ++k) {
+    w.beat(LoopWatchdog::kLoop);
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_DOUBLE_EQ(w.allowed_s(), 0.05);
+}
