@@ -29,6 +29,9 @@ hardware:
 odometry:
   params:
     isolated_neighbours: 0
+    self_filter_min: [-0.25, -0.2, -0.05]
+    self_filter_max: [0.25, 0.2, 0.12]
+    extent_weight: 1.0
 mapping:
   params:
     self_filter_radius: 0

@@ -29,6 +29,9 @@ hardware:
 odometry:
   params:
     isolated_neighbours: 3         # smoke's and dust's early returns do not reach MARS's surfels (DROR's k_min)
+    self_filter_min: [-0.46, -0.46, -0.45]  # the M210's props (0.42 m out) and legs (0.4 m down) stay out of MARS:
+    self_filter_max: [0.46, 0.46, 0.15]     # they move with the sensor and pin the pose to "not moved"
+    extent_weight: 0.0             # plane-to-plane surfel pairs: where the beams fell in a cell is no information (docs/simulator.md, tunnel)
 mapping:
   params:
     self_filter_radius: 0.7        # the M210's props and legs stay out of the map

@@ -53,6 +53,9 @@ kestrel::ParamSchema mars_schema() {
       .add_double("basin_radius", d.basin_radius, "m", 0.05, 20.0,
                   "association search radius of the coarse alignment on the coarsest level")
       .add_double("surfel_noise_floor", d.surfel_noise_floor, "m", 0.001, 1.0, "std added to surfel covariances")
+      .add_double("extent_weight", d.extent_weight, "", 0.0, 1.0,
+                  "weight of a surfel pair's residual along its extended (in-plane) directions: 1 MARS as "
+                  "published, 0 plane-to-plane (where the beams fell in a cell pulls the pose towards not moved)")
       .add_double("smoothness_position", d.smoothness_position, "m", 1e-4, 10.0,
                   "std of the spline's second difference (motion prior), position")
       .add_double("smoothness_rotation", d.smoothness_rotation, "rad", 1e-4, 10.0,
@@ -115,6 +118,7 @@ class MarsPlugin : public kestrel::Odometry {
     c.basin_radius = p.get_double("basin_radius");
     c.smoothness_loss = p.get_double("smoothness_loss");
     c.surfel_noise_floor = p.get_double("surfel_noise_floor");
+    c.extent_weight = p.get_double("extent_weight");
     c.smoothness_position = p.get_double("smoothness_position");
     c.smoothness_rotation = p.get_double("smoothness_rotation");
     c.imu_tilt_std = p.get_double("imu_tilt_std");

@@ -1,5 +1,8 @@
 #include "degeneracy.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Eigenvalues>
 #include <sstream>
 
@@ -24,11 +27,14 @@ DegeneracyReport check_degeneracy(const Mat6& H, double ratio) {
     const Vec3 ev = es.eigenvalues();  // ascending
     const double q = ev(2) > 0.0 ? std::max(0.0, ev(0)) / ev(2) : 0.0;
     (b == 0 ? r.translation_ratio : r.rotation_ratio) = q;
+    // The data's own standard deviation along the weakest direction.
+    const double sd = 1.0 / std::sqrt(std::max(ev(0), 1e-300));
+    if (b == 0) r.translation_sigma = sd;
     if (q < ratio) {
       r.degenerate = true;
       const Vec3 d = es.eigenvectors().col(0);
       note << names[b] << " weakly constrained along (" << d.x() << ", " << d.y() << ", " << d.z()
-           << "), eigenvalue ratio " << q << "; ";
+           << "), eigenvalue ratio " << q << (b == 0 ? ", sd " : ", sd (rad) ") << sd << "; ";
     }
   }
   r.note = note.str();

@@ -15,6 +15,10 @@ struct DegeneracyReport {
   std::string note;              ///< which block, which direction, the ratio
   double translation_ratio = 1;  ///< min/max eigenvalue of the marginal translation information
   double rotation_ratio = 1;
+  /// m, the data's standard deviation along the weakest translation
+  /// direction. Only a figure for the log: in a tunnel's first metres it
+  /// read 3 cm while the estimate slid 1.4 m (docs/simulator.md).
+  double translation_sigma = 0;
 };
 
 DegeneracyReport check_degeneracy(const Mat6& information, double ratio);

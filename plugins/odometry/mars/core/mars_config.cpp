@@ -33,6 +33,7 @@ void MarsConfig::validate() const {
   require(positive(basin_radius), "basin_radius must be > 0");
   require(std::isfinite(smoothness_loss) && smoothness_loss >= 0.0, "smoothness_loss must be >= 0 (0: quadratic)");
   require(positive(surfel_noise_floor), "surfel_noise_floor must be > 0");
+  require(extent_weight >= 0.0 && extent_weight <= 1.0, "extent_weight must be in [0, 1]");
   require(positive(smoothness_position) && positive(smoothness_rotation), "smoothness std must be > 0");
   require(std::isfinite(imu_tilt_std) && imu_tilt_std >= 0.0, "imu_tilt_std must be >= 0 (0 disables the IMU prior)");
   require(std::isfinite(residual_correlation) && residual_correlation >= 1.0, "residual_correlation must be >= 1");

@@ -46,6 +46,10 @@ struct MarsConfig {
   int basin_steps = 30;
   double basin_radius = 2.0;  ///< m
   double surfel_noise_floor = 0.01;  ///< m, std added to every surfel covariance
+  /// Weight of a surfel pair's residual along its extended directions (a
+  /// plane's in-plane axes: registration.cpp, pair_information): 1 is MARS
+  /// as published, 0 plane-to-plane.
+  double extent_weight = 1.0;
   double smoothness_position = 0.005;  ///< m, std of the spline's second difference (motion prior)
   double smoothness_rotation = 0.005;  ///< rad, same for rotation
   /// Huber scale of the motion prior, in its sigmas (0: quadratic, the

@@ -190,6 +190,12 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   return est;
 }
 
+double MarsOdometry::localizability_sigma(const RegistrationResult& r, int i) const {
+  // The strong terms' information along the direction, counted as the
+  // reported covariance counts it (residual_correlation residuals a measurement).
+  return std::sqrt(cfg_.residual_correlation / std::max(r.localizability[i], 1e-300));
+}
+
 Mat3 MarsOdometry::weak_translation(const RegistrationResult& r) const {
   Mat3 P = Mat3::Zero();
   const double strongest = r.localizability.maxCoeff();
@@ -240,7 +246,8 @@ void MarsOdometry::fill_covariance(const Mat6& info, const Iso3& T_map_lidar, Od
     std::ostringstream os;
     os.precision(2);
     os << "translation localizability along (" << dir.x() << ", " << dir.y() << ", " << dir.z() << ") "
-       << last_reg_.localizability[i] / std::max(last_reg_.localizability.maxCoeff(), 1e-300) << " of the strongest; ";
+       << last_reg_.localizability[i] / std::max(last_reg_.localizability.maxCoeff(), 1e-300) << " of the strongest, sd "
+       << localizability_sigma(last_reg_, static_cast<int>(i)) << " m; ";
     est->degenerate = true;
     est->note += os.str();
   }

@@ -113,6 +113,8 @@ class MarsOdometry {
   /// Moves the free part of the trajectory along the poorly constrained
   /// translation directions to the estimator's prediction; returns the
   /// projector onto them (zero: nothing remapped).
+  /// Standard deviation (m) the strong terms give along localizability direction i.
+  double localizability_sigma(const RegistrationResult& r, int i) const;
   Mat3 remap_degenerate(const RegistrationResult& reg, long first_free, double t_end);
   /// Projector onto the translation directions whose localizability is
   /// below degeneracy_ratio of the strongest's (zero: none).

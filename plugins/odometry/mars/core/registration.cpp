@@ -31,6 +31,17 @@ void index_segments(WindowScan* w, int segments) {
   }
 }
 
+Eigen::Matrix3d pair_information(const Eigen::Matrix3d& sigma, double extent_weight) {
+  if (extent_weight >= 1.0) return sigma.inverse();
+  constexpr double kExtended = 3.0;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(sigma);
+  const Eigen::Vector3d lambda = es.eigenvalues().cwiseMax(1e-12);  // ascending
+  Eigen::Vector3d w;
+  for (int i = 0; i < 3; ++i) w[i] = (lambda[i] >= kExtended * lambda[0] ? extent_weight : 1.0) / lambda[i];
+  return es.eigenvectors() * w.asDiagonal() * es.eigenvectors().transpose();
+}
+
 namespace {
 
 double robust_weight(const MarsConfig& cfg, double d2) {
@@ -84,7 +95,7 @@ bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineS
       const Eigen::Matrix3d& scan_cov = w->surfels[k].match_cov;  // only when re-associated
       const Eigen::Matrix3d sigma =
           m.match_cov + R0 * scan_cov * R0.transpose() + Eigen::Matrix3d::Identity() * (2.0 * floor2);
-      c.omega = sigma.inverse();
+      c.omega = pair_information(sigma, cfg.extent_weight);
     }
   }
   if (c.id < 0) return false;

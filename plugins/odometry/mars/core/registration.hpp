@@ -62,6 +62,16 @@ struct WindowScan {
 /// and lays out what the rounds read of them (WindowScan::placed).
 void index_segments(WindowScan* w, int segments);
 
+/// The information of a surfel pair with combined covariance sigma. Along a
+/// pair's extended directions (a plane's two in-plane axes, a line's axis:
+/// variance at least 3 times the smallest) where in its cell the mean lies
+/// is set by where the beams fell, not by the surface, and that sampling
+/// pattern moves with the sensor: summed over a tunnel's thousands of wall
+/// surfels it holds the pose at "not moved". extent_weight scales the
+/// information along those directions (1: sigma's inverse, MARS's
+/// distribution-to-distribution distance as published; 0: plane-to-plane).
+Eigen::Matrix3d pair_information(const Eigen::Matrix3d& sigma, double extent_weight);
+
 struct RegistrationResult {
   Mat6 information = Mat6::Zero();  ///< newest scan, at its end pose: [position, rotation]
   /// Translation localizability (after X-ICP, Tuna et al., T-RO 2023): along
