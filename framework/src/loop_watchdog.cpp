@@ -18,6 +18,16 @@ LoopWatchdog::~LoopWatchdog() {
   if (thread_.joinable()) thread_.join();
 }
 
+void LoopWatchdog::step_ended(int64_t now) {
+  if (last_step_ns_ > 0) {
+    recent_[static_cast<size_t>(next_)] = double(now - last_step_ns_) * 1e-9;
+    next_ = (next_ + 1) % kRecentSteps;
+    // A max over 256 doubles per step: tens of ns, beside a step of milliseconds.
+    slowest_recent_s_.store(*std::max_element(recent_.begin(), recent_.end()), std::memory_order_relaxed);
+  }
+  last_step_ns_ = now;
+}
+
 void LoopWatchdog::watch() {
   // Looks ten times per timeout (at most every 50 ms): a stall is seen within 10 % of it.
   const auto period = std::chrono::duration<double>(std::min(0.05, timeout_s_ / 10));

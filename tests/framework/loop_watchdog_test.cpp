@@ -53,15 +53,15 @@ TEST(LoopWatchdog, ZeroTimeoutIsNoWatchdog) {
   EXPECT_EQ(calls.load(), 0);
 }
 
-// On a simulated clock a loaded machine slows every step: the stall the
-// watchdog allows grows with the loop's typical step (kStallSteps of it),
+// On a simulated clock a loaded machine slows the steps: the stall the
+// watchdog allows grows with the slowest recent step (kStallSteps of it),
 // never below the timeout, and a hang after slow steps still trips. No
 // timing is asserted, only what the beats imply.
 TEST(LoopWatchdog, OnASimulatedClockTheAllowanceFollowsTheSteps) {
   std::atomic<int> calls{0};
   LoopWatchdog w(0.05, [&](const char*, double) { ++calls; }, /*scale_with_steps=*/true);
   EXPECT_DOUBLE_EQ(w.allowed_s(), 0.05);
-  for (int k = 0; k < 20; ++k) {  // steps of at least 10 ms: 50 of them at least 0.5 s
+  for (int k = 0; k < 20; ++k) {  // steps of at least 10 ms: 20 of them at least 0.2 s
     w.beat(LoopWatchdog::kLoop);
     w.beat("mapping");  // a slot call inside the step does not count as a step
     std::this_thread::sleep_for(10ms);
