@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -76,10 +77,25 @@ struct Header {
 Header read_header(const File& path, std::ifstream& in, const std::string& last, bool prefix_keys) {
   Header h;
   uint64_t at = 0;  // counted, not tellg(): that is -1 once a last line without its newline is read
+  int number = 0;
   for (std::string line; std::getline(in, line);) {
     at += line.size() + 1;
+    ++number;
     if (at > kMaxHeaderBytes)
       refuse(path, "no '" + last + "' line in the first " + std::to_string(kMaxHeaderBytes) + " bytes (not a header)");
+    // A header is text. PCL's PLY parser splits its lines on spaces and
+    // asserts (aborts the process) on a keyword wrapped in form feeds that
+    // tokens() reads as blanks (found by fuzzing: tests/fuzz/known_crashes).
+    for (size_t k = 0; k < line.size(); ++k) {
+      const unsigned char c = static_cast<unsigned char>(line[k]);
+      const bool ends_crlf = c == '\r' && k + 1 == line.size();
+      if ((c < 0x20 && c != '\t' && !ends_crlf) || c == 0x7f) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", c);
+        refuse(path, "header line " + std::to_string(number) + " holds the control character " + hex +
+                         " (a header is text)");
+      }
+    }
     std::vector<std::string> t = tokens(line);
     if (t.empty() || (prefix_keys && t[0][0] == '#')) continue;
     if (prefix_keys) {

@@ -190,6 +190,26 @@ TEST(ScanFiles, FieldOfUnknownTypeIsAnErrorNotAnOverread) {
                           "g.pcd': PCD field 'time' has TYPE G of SIZE 4 (I or U of 1, 2, 4, 8 bytes, F of 4 or 8)"));
 }
 
+// Found by fuzzing (tests/fuzz/ply, tests/fuzz/known_crashes): a header
+// keyword wrapped in form feeds passed the header check, which reads them as
+// blanks, and PCL's PLY parser asserted on it: the process aborted. A
+// header with a control character is refused first, naming its line.
+TEST(ScanFiles, HeaderWithAControlCharacterIsRefusedNotAborted) {
+  const std::string dir = temp_dir("control_char");
+  write_text(dir + "/ff.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+                              "\f\fobj_info\f\f\nproperty float y\nproperty float z\nend_header\n" +
+                                  std::string(24, '\0'));
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/ff.ply", ReadOptions{}); },
+                          "ff.ply': header line 5 holds the control character 0x0c (a header is text)"));
+  write_text(dir + "/nul.pcd", "VERSION .7\nFIELDS x y z" + std::string(1, '\0') + "\nSIZE 4 4 4\n");
+  EXPECT_TRUE(throws_with([&] { read_scan(dir + "/nul.pcd", ReadOptions{}); },
+                          "nul.pcd': header line 2 holds the control character 0x00"));
+  // CRLF line ends and tabs are text.
+  write_text(dir + "/crlf.pcd", "VERSION .7\r\nFIELDS x\ty z\r\nSIZE 4 4 4\r\nTYPE F F F\r\nCOUNT 1 1 1\r\nWIDTH 1\r\n"
+                                "HEIGHT 1\r\nVIEWPOINT 0 0 0 1 0 0 0\r\nPOINTS 1\r\nDATA ascii\r\n1 2 3\r\n");
+  EXPECT_EQ(read_scan(dir + "/crlf.pcd", ReadOptions{}).points.size(), 1u);
+}
+
 TEST(ScanSequence, WriterAndReaderAgreeOnStampsExtrinsicAndPoints) {
   const std::string dir = temp_dir("sequence");
   SequenceMeta meta;
