@@ -368,7 +368,8 @@ void FlightLoop::deliver_plan(double t) {
 }
 
 void FlightLoop::start_watchdog() {
-  watchdog_ = std::make_unique<LoopWatchdog>(cfg_.supervisor.get_double("watchdog_timeout"), [this](const char* where, double stalled) {
+  const double timeout = cfg_.supervisor.get_double(opts_.realtime ? "watchdog_timeout" : "watchdog_timeout_simulated");
+  watchdog_ = std::make_unique<LoopWatchdog>(timeout, [this](const char* where, double stalled) {
     std::ostringstream msg;
     msg << std::fixed << std::setprecision(1) << "the loop has not stepped for " << stalled << " s (in its " << where
         << " call): ";

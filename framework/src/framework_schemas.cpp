@@ -58,8 +58,11 @@ const ParamSchema& supervisor_schema() {
       .add_double("watchdog_timeout", 5.0, "s", 0, 600,
                   "wall time without a step of the flight loop (a slot call that hangs) after which its watchdog "
                   "thread hands the vehicle to the hardware's own failsafe (hover, then land); on a vehicle "
-                  "(--realtime) a few control periods, e.g. 0.5; on a simulated clock at least 20 times the slowest "
-                  "of the last 256 steps on this machine (0: no watchdog)")
+                  "(--realtime) a few control periods, e.g. 0.5 (0: no watchdog)")
+      .add_double("watchdog_timeout_simulated", 30.0, "s", 0, 600,
+                  "the same on a simulated clock (no --realtime), at least 20 times the slowest of the last 256 "
+                  "steps: a simulated vehicle does not move while the loop waits, and a loaded machine's waits "
+                  "(5 s seen beside builds) are no hang (0: no watchdog)")
       .add_double("landing_search_radius", 5.0, "m", 0, 50,
                   "a landing whose column holds a mapped obstacle (a roof, rubble) first moves at its altitude "
                   "to the nearest clear column within this distance (landing_spot.hpp; 0: straight down)")
