@@ -12,11 +12,11 @@ tools/build.sh
 # executions in CI, ASan's allocator found its own metadata overwritten (a
 # write out of bounds inside PCL's PCD reader, which is not instrumented, on
 # some earlier input; docs/fuzzing.md). Until that input is found it would
-# fail a run at random; tools/fuzz.sh still runs it. Nor `ply`: PCL's PLY
-# reader asserts (aborts) on an obj_info header line it cannot parse
-# (tests/fuzz/known_crashes/ply_pcl_obj_info_assert.ply, reproducible), found
-# after about 200k executions; the header check must refuse it first.
+# fail a run at random; tools/fuzz.sh still runs it. `ply` is back: the
+# header check refuses control characters before PCL's PLY parser asserts on
+# them (tests/fuzz/known_crashes/ply_pcl_obj_info_assert.ply); 281k
+# executions in 120 s found nothing more.
 if [ "${KESTREL_FUZZ_SECONDS:-30}" -gt 0 ]; then
   KESTREL_FUZZ_JOBS=${KESTREL_FUZZ_JOBS:-2} tools/fuzz.sh "${KESTREL_FUZZ_SECONDS:-30}" \
-    config world mesh kitti_bin recording foxglove
+    config world mesh ply kitti_bin recording foxglove
 fi
