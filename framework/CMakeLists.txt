@@ -28,7 +28,9 @@ add_library(kestrel_framework SHARED
   src/pipeline.cpp
   src/fault_injection.cpp
   src/flight_guard.cpp
+  src/flight_mode.cpp
   src/flight_loop.cpp
+  src/flight_loop_modes.cpp
   src/slot_worker.cpp
   src/thread_nice.cpp
   src/flight_operator.cpp

@@ -21,6 +21,11 @@ kestrel_add_gtest(framework_slot_worker_test SOURCES framework/slot_worker_test.
 if(TARGET framework_slot_worker_test)
   target_include_directories(framework_slot_worker_test PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
 endif()
+# The flight-mode table (a private header of the framework) against its specification.
+kestrel_add_gtest(framework_flight_mode_test SOURCES framework/flight_mode_test.cpp LIBS ${_fw_libs})
+if(TARGET framework_flight_mode_test)
+  target_include_directories(framework_flight_mode_test PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
+endif()
 foreach(t framework_params_test framework_loader_test framework_config_test framework_supervisor_test framework_recorder_test framework_executive_test)
   if(TARGET ${t})
     add_dependencies(${t} kestrel_broken_plugins kestrel_hardware_testbed kestrel_odometry_truth_echo

@@ -16,7 +16,7 @@ namespace kestrel {
 
 void FlightLoop::guard_trajectory(double t) {
   const double clearance = cfg_.supervisor.get_double("guard_clearance");
-  if (clearance <= 0.0 || !following_ || trajectory_.empty() || mode_ != SafetyMode::Nominal || !map_) return;
+  if (clearance <= 0.0 || !following_ || trajectory_.empty() || !nominal(modes_.mode()) || !map_) return;
   if (braking_) return;  // stopping already; the plan from rest is on its way
   // The vehicle flies somewhere between now and its waypoint (which leads it by
   // the tracker's t0, or lags when the tracker holds it).

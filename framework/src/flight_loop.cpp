@@ -2,11 +2,8 @@
 
 #include "kestrel/isolated_returns.hpp"
 #include "kestrel/mixed_pixels.hpp"
-#include "kestrel/stop_signal.hpp"
-
 
 #include <pthread.h>
-#include <csignal>
 #include <sched.h>
 #include <unistd.h>
 
@@ -38,6 +35,13 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+LandingSpotConfig landing_spot_config(const Params& supervisor) {
+  LandingSpotConfig c;
+  c.search_radius = supervisor.get_double("landing_search_radius");
+  c.clearance = supervisor.get_double("landing_clearance");
+  return c;
+}
+
 // The level hover command the vehicle falls back to when nothing better is known.
 AttitudeCommand hover_command(double t) {
   AttitudeCommand c;
@@ -54,7 +58,8 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
       odometry_worker_(!p.contexts.at("odometry")->reads_ground_truth()),
       mapping_worker_(!p.contexts.at("mapping")->reads_ground_truth(), background_nice(cfg, opts)),
       planning_worker_(!p.contexts.at("planning")->reads_ground_truth(), background_nice(cfg, opts)),
-      land_detector_(LandDetector::Config{}, cfg.supervisor.get_double("land_speed")) {
+      land_detector_(LandDetector::Config{}, cfg.supervisor.get_double("land_speed")),
+      approach_(landing_spot_config(cfg.supervisor)) {
   dt_ = cfg.timing.get_double("step");
   est_ticks_ = ticks_of(cfg.rates.estimator, dt_);
   trk_ticks_ = ticks_of(cfg.rates.tracker, dt_);
@@ -65,8 +70,6 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
   isolated_.radius_factor = cfg.scan_filter.get_double("isolated_radius_factor");
   isolated_.min_radius = cfg.scan_filter.get_double("isolated_min_radius");
   brake_acceleration_ = cfg.supervisor.get_double("brake_acceleration");
-  landing_.search_radius = cfg.supervisor.get_double("landing_search_radius");
-  landing_.clearance = cfg.supervisor.get_double("landing_clearance");
   scan_rate_ = SensorRateCheck("scan", cfg.rates.scan);
   imu_rate_ = SensorRateCheck("imu", cfg.rates.imu);
   measured_ = charged_measured(cfg, opts);
@@ -318,7 +321,9 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
 
 // Holding because the planner failed: it keeps trying from where the vehicle
 // hovers, so that a planner that recovers lets the mission go on.
-bool FlightLoop::retrying_plan() const { return mode_ == SafetyMode::Hold && sup_.active(Fault::PlannerFailing); }
+bool FlightLoop::retrying_plan() const {
+  return modes_.mode() == FlightMode::Hold && sup_.active(Fault::PlannerFailing);
+}
 
 void FlightLoop::deliver_plan(double t) {
   if (async_running_ && async_plan_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
@@ -356,7 +361,7 @@ void FlightLoop::deliver_plan(double t) {
   if (pp.generation != plan_generation_) return;  // overtaken by the guard's own request
   if (!ok || !current) return;
   // In hold the plan only proves the planner works again; the mission resumes afresh.
-  if (mode_ != SafetyMode::Nominal) return;
+  if (!nominal(modes_.mode())) return;
   // A replan whose start lies behind the vehicle's commitment is dropped.
   trajectory_ = pp.splice && !trajectory_.empty() ? trajectory_.spliced(pp.result.trajectory) : pp.result.trajectory;
   guarded(t, "tracking", [&] { p_.tracker->set_trajectory(trajectory_, plan_yaw_); });
@@ -387,180 +392,20 @@ void FlightLoop::beat(const char* where) {
   if (watchdog_) watchdog_->beat(where);
 }
 
-void FlightLoop::step_mission(double t) {
-  if (watchdog_ && watchdog_->tripped() && !sup_.active(Fault::LoopStalled)) {
-    // The loop is back after the watchdog handed the vehicle over: follow it down.
-    std::lock_guard<std::mutex> l(stall_mutex_);
-    sup_.raise(t, Fault::LoopStalled, stall_message_);
-    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "watchdog"}, {"msg", stall_message_}});
-  }
-  // On the ground, by the estimate (never the truth): land_detector.hpp.
-  const bool landing = intent_.kind == MissionIntent::Land || mode_ == SafetyMode::Land;
-  landed_ = land_detector_.update(t, landing, state_.position.z(), initial_.position.z(), state_.velocity.z());
-  if (const int sig = pending_stop_signal(); sig != 0 && !stop_requested_) {
-    // SIGINT / SIGTERM (stop_signal.hpp): land here, then the run ends as a landed flight does.
-    stop_requested_ = true;
-    const std::string why = std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received: landing, then exiting";
-    sup_.request_land(t, why);
-    mission_.land_now();
-    if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", why}});
-    observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", why); });
-  }
-  // A plugin that threw is a fault until it has stepped cleanly for a while.
-  constexpr double kThrowMemory = 1.0;
-  std::string thrown;
-  for (const auto& [slot, tm] : last_throw_)
-    if (t - tm.first < kThrowMemory) thrown = tm.second;
-  if (!thrown.empty()) sup_.raise(t, Fault::PluginThrew, thrown);
-  else sup_.clear(Fault::PluginThrew);
-  const SafetyMode before = mode_;
-  mode_ = sup_.update(t, state_.position, landed_);
-  for (const SafetyEvent& ev : sup_.take_new_events()) {
-    std::cerr << "\n[failsafe] t=" << std::fixed << std::setprecision(2) << ev.t << " " << to_string(ev.from) << " -> "
-              << to_string(ev.to) << ": " << ev.cause << "\n";
-    if (rec_) rec_->write("failsafe", ev.t, {{"from", to_string(ev.from)}, {"to", to_string(ev.to)}, {"cause", ev.cause}});
-    observe([&](FlightObserver& o) {  // operator console
-      o.on_event(ev.t, LogLevel::Warn, "failsafe", std::string(to_string(ev.from)) + " -> " + to_string(ev.to) + ": " + ev.cause);
-    });
-  }
-  if (mode_ != SafetyMode::Nominal) {
-    apply_operator(t);  // operator console: in a failsafe only "land" changes anything
-    if (before == SafetyMode::Nominal) {
-      hold_p_ = state_.position;
-      hold_yaw_ = state_.yaw();
-      stop_following(t);
-    }
-    waypoint_ = {t, hold_p_, hold_yaw_};
-    if (mode_ == SafetyMode::Land) waypoint_.position = landing_waypoint(t);
-    else forget_landing_spot();
-    return;
-  }
-  if (before != SafetyMode::Nominal) {
-    // Recovered from hold: the mission resumes, planning afresh.
-    intent_.new_goal = true;
-  }
-  if (mission_done_) return;
-  if (!sup_.armed()) return;  // on the ground, waiting for a valid state
-  apply_operator(t);          // operator console: goals, hold, land
-  const MissionIntent::Kind was = intent_.kind;
-  intent_ = mission_.update(t, state_, track_, landed_);
-  // Landing starts where the vehicle was last sent (the last goto's goal), not
-  // at a hold point left over from an earlier task.
-  if (intent_.kind == MissionIntent::Land && was != MissionIntent::Land) {
-    hold_p_ = waypoint_.position;
-    hold_yaw_ = waypoint_.yaw;
-  }
-  if (intent_.kind != MissionIntent::Land) forget_landing_spot();
-  // Only a goto follows a plan (and has its tracking error measured).
-  if (intent_.kind != MissionIntent::FollowPlan && following_) stop_following(t);
-  switch (intent_.kind) {
-    case MissionIntent::HoldAt:
-      waypoint_ = intent_.waypoint;
-      hold_p_ = waypoint_.position;
-      hold_yaw_ = waypoint_.yaw;
-      break;
-    case MissionIntent::FollowPlan: {
-      const bool fresh = intent_.new_goal || !following_ || (goal_ - intent_.goal).norm() > 1e-6;
-      goal_ = intent_.goal;
-      plan_yaw_ = intent_.yaw;
-      if (fresh) {
-        stop_following(t);  // whatever was flown before: a new goal plans afresh
-        following_ = true;
-        pending_plan_.reset();
-        track_ = TrackingOutput();
-        maybe_plan(t, true);
-      }
-      if (!trajectory_.empty()) {
-        guarded(t, "tracking", [&] { track_ = p_.tracker->step(state_, t); });
-        // Case 2: a plan spliced onto the trajectory the vehicle has left is
-        // no use; drop one under way and plan from where the vehicle is (the
-        // tracker asks every step until the new plan arrives: ask once).
-        const bool asked = (pending_plan_ || async_running_) && last_request_from_current_;
-        if (track_.status == TrackingStatus::ReplanRequested && !asked) {
-          pending_plan_.reset();
-          ++plan_generation_;
-          replan_now_ = replan_from_current_ = true;
-        }
-        if (track_.status != TrackingStatus::Idle) waypoint_ = track_.waypoint;
-      } else {
-        waypoint_ = {t, hold_p_, plan_yaw_};
-      }
-      break;
-    }
-    case MissionIntent::Land:
-      waypoint_ = {t, landing_waypoint(t), hold_yaw_};
-      break;
-    case MissionIntent::Done:
-    case MissionIntent::Failed:
-      if (!mission_done_) {
-        mission_done_ = true;
-        done_t_ = t;
-        if (intent_.kind == MissionIntent::Failed) sup_.request_land(t, "mission failed: " + mission_.failure());
-      }
-      break;
-  }
-  if (rec_) rec_->write("waypoint", t, {{"p", vec(waypoint_.position)}, {"yaw", waypoint_.yaw},
-                                        {"status", to_string(track_.status)}, {"phase", mission_.phase()}});
-}
-
-void FlightLoop::stop_following(double t) {
-  following_ = false;
-  trajectory_ = Trajectory();
-  replan_now_ = replan_from_current_ = guard_replanning_ = braking_ = false;
-  path_.clear();
-  guarded(t, "tracking", [&] { p_.tracker->clear(); });
-}
-
-void FlightLoop::forget_landing_spot() {
-  land_spot_.reset();
-  relocating_ = false;
-}
-
-Vec3 FlightLoop::landing_waypoint(double t) {
-  const double ground = initial_.position.z();
-  if (!land_spot_) {
-    const Vec3 from(hold_p_.x(), hold_p_.y(), std::max(state_.position.z(), hold_p_.z()));
-    const std::optional<Vec3> spot = find_landing_spot(*map_, from, ground, landing_);
-    land_spot_ = spot ? *spot : from;
-    relocating_ = true;
-    const double moved = (land_spot_->head<2>() - from.head<2>()).norm();
-    if (moved > 0 || !spot) {
-      std::ostringstream msg;
-      msg << std::fixed << std::setprecision(2) << "landing: an obstacle is mapped under (" << from.x() << ", "
-          << from.y() << "); " << (spot ? "coming down at (" : "no clear column within the search radius: down at (")
-          << land_spot_->x() << ", " << land_spot_->y() << ")" << (spot ? ", " + std::to_string(moved) + " m away" : "");
-      if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"}, {"msg", msg.str()}});
-      observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "supervisor", msg.str()); });
-    }
-  }
-  // The move at the landing's altitude until over the spot, then the descent
-  // (a gust that pushes the descending vehicle off the spot does not bring it back up).
-  if (relocating_ && (state_.position.head<2>() - land_spot_->head<2>()).norm() <= 0.3) relocating_ = false;
-  return relocating_ ? *land_spot_ : Vec3(land_spot_->x(), land_spot_->y(), ground);
-}
-
 void FlightLoop::step_control(double t) {
   AttitudeCommand cmd = hover_command(t);
-  if (mode_ == SafetyMode::Disarm || (mission_done_ && landed_)) {
+  const bool landed = land_detector_.landed();
+  if (modes_.mode() == FlightMode::Disarmed || (modes_.mode() == FlightMode::MissionOver && landed)) {
     cmd.armed = false;
-  } else if (sup_.active(Fault::EstimateUnresponsive) || sup_.active(Fault::EstimatorStale) || blind_) {
-    // The estimate has come loose or stopped: brake and descend on the commands alone.
-    if (!blind_) {
-      const Eigen::Vector2d v = state_.velocity.head<2>() + sup_.velocity_error();
-      blind_.emplace(v.allFinite() ? v : Eigen::Vector2d::Zero(), std::isfinite(state_.yaw()) ? state_.yaw() : 0.0);
-      if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"},
-                                       {"msg", "blind descent: braking from an estimated true velocity of (" +
-                                                   std::to_string(v.x()) + ", " + std::to_string(v.y()) + ") m/s"}});
-    }
+  } else if (modes_.mode() == FlightMode::BlindDescent || start_blind_descent(t)) {
     cmd = blind_->step(t, ctrl_ticks_ * dt_, cfg_.supervisor.get_double("land_speed"));
-    if (landed_) cmd.armed = false;
+    if (landed) cmd.armed = false;
   } else if (finite_state(state_)) {
     guarded(t, "control", [&] { cmd = p_.controller->step(state_, waypoint_, t); });
-    const bool landing = mode_ == SafetyMode::Land || intent_.kind == MissionIntent::Land;
     // Landing: hold x/y with the controller, descend at a fixed rate (as the
     // DJI does), once over the landing spot.
-    if (landing && !relocating_) cmd.climb_rate = -cfg_.supervisor.get_double("land_speed");
-    if (landed_) cmd.armed = false;
+    if (landing() && !approach_.relocating()) cmd.climb_rate = -cfg_.supervisor.get_double("land_speed");
+    if (landed) cmd.armed = false;
   }
   if (!std::isfinite(cmd.roll) || !std::isfinite(cmd.pitch) || !std::isfinite(cmd.climb_rate) ||
       !std::isfinite(cmd.yaw_rate)) {
@@ -575,9 +420,10 @@ void FlightLoop::step_control(double t) {
     if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", std::string("command: ") + e.what()}});
   }
   // Off its checked path the vehicle is where no plan was checked against the map.
-  sup_.tracking(t, following_ && mode_ == SafetyMode::Nominal ? path_distance(state_.position, path_) : 0.0);
+  sup_.tracking(t, following_ && nominal(modes_.mode()) ? path_distance(state_.position, path_) : 0.0);
   // Off the ground only: on its gear the vehicle does not follow a tilt.
-  const bool airborne = !landed_ && mode_ != SafetyMode::Disarm && state_.position.z() - initial_.position.z() > 0.5;
+  const bool airborne =
+      !landed && modes_.mode() != FlightMode::Disarmed && state_.position.z() - initial_.position.z() > 0.5;
   sup_.control(t, cmd, state_, airborne);
   if (opts_.realtime) {
     const auto now = Clock::now();
@@ -619,7 +465,7 @@ void FlightLoop::progress(double t, bool final_line) {
   const double wall = since(wall0_);
   std::ostringstream os;
   os << std::fixed << std::setprecision(1) << "t=" << t << "s  " << std::setw(12) << std::left << mission_.phase()
-     << std::right << " mode=" << to_string(mode_) << "  pos=(" << state_.position.x() << ", " << state_.position.y()
+     << std::right << " mode=" << to_string(modes_.mode()) << "  pos=(" << state_.position.x() << ", " << state_.position.y()
      << ", " << state_.position.z() << ")  v=" << std::setprecision(2) << state_.velocity.norm() << " m/s  rtf="
      << std::setprecision(1) << (wall > 0 ? t / wall : 0.0) << "x";
   std::cerr << (tty ? "\r" : "") << os.str() << (tty ? "\033[K" : "\n") << (final_line && tty ? "\n" : "") << std::flush;
@@ -695,21 +541,25 @@ RunResult FlightLoop::run() {
       step_mission(t);
       observe_tick(t);  // operator console
     }
-    if (replan_now_ && following_ && mode_ == SafetyMode::Nominal && !pending_plan_ && !async_running_) {
+    const bool plans = following_ && nominal(modes_.mode());  // a goto's plan is flown
+    if (replan_now_ && plans && !pending_plan_ && !async_running_) {
       maybe_plan(t, replan_from_current_ || trajectory_.empty());
       replan_now_ = replan_from_current_ = false;
     }
-    if (k % plan_ticks_ == 0 && following_ && mode_ == SafetyMode::Nominal) maybe_plan(t, trajectory_.empty());
+    if (k % plan_ticks_ == 0 && plans) maybe_plan(t, trajectory_.empty());
     else if (k % plan_ticks_ == 0 && retrying_plan()) maybe_plan(t, true);
     if (k % ctrl_ticks_ == 0) {
       step_control(t);
       evaluate(t);
     }
     progress(t, false);
-    if (mode_ == SafetyMode::Disarm && (landed_ || t - done_t_ > 1.0)) break;
-    if (mission_done_ && (landed_ || mission_.results().empty() || mission_.results().back()["type"] != "land")) {
-      if (!mission_.failed()) break;
-    }
+    const FlightMode mode = modes_.mode();
+    const bool landed = land_detector_.landed();
+    if (mode == FlightMode::Disarmed && (landed || t - done_t_ > 1.0)) break;
+    // Done: on the ground after the land task, or with no land task to wait for.
+    if (mode == FlightMode::MissionOver && !mission_.failed() &&
+        (landed || mission_.results().empty() || mission_.results().back()["type"] != "land"))
+      break;
     if (p_.hardware->finished()) break;
     if (t > max_time && !timed_out) {
       timed_out = true;
@@ -717,7 +567,7 @@ RunResult FlightLoop::run() {
       done_t_ = t;
     }
     if (timed_out && t > max_time + kWindDown) break;
-    if (mission_done_ && t - done_t_ > kWindDown) break;
+    if (done_t_ >= 0 && t - done_t_ > kWindDown) break;  // the mission's end (max_time's has its own)
   }
   watchdog_.reset();  // the workers' drain below may take long: not a stall
   if (async_running_) async_plan_.wait();
@@ -766,6 +616,11 @@ RunResult FlightLoop::run() {
   for (const SafetyEvent& e : sup_.events())
     ev.push_back({{"t", e.t}, {"from", to_string(e.from)}, {"to", to_string(e.to)}, {"cause", e.cause}});
   s["failsafes"] = ev;
+  Json fm = Json::array();
+  for (const FlightModeChange& c : modes_.changes())
+    fm.push_back({{"t", c.t}, {"from", to_string(c.from)}, {"event", to_string(c.event)}, {"to", to_string(c.to)}});
+  s["flight_modes"] = fm;
+  s["flight_mode"] = to_string(modes_.mode());  // the mode the flight ended in
   Json pl = Json::object(), mods = Json::object();
   for (const auto& slot : slot_names()) {
     pl[slot] = cfg_.slots.at(slot).plugin;

@@ -1,6 +1,7 @@
 #pragma once
 // One flight: the executive's tick loop over a built pipeline.
 #include "blind_descent.hpp"
+#include "flight_mode.hpp"
 #include "sensor_rates.hpp"
 #include <atomic>
 #include <deque>
@@ -62,16 +63,30 @@ class FlightLoop : public SensorSink {
   /// A config that does not match what the vehicle does: a warning on the terminal, in the log, to the console.
   void warn_config(double t, const std::string& msg);
   void deliver_odometry(double t);
-  void step_mission(double t);
+  void step_mission(double t);  ///< 10 Hz: the supervisor, the flight mode, the mission (flight_loop_modes.cpp)
   void maybe_plan(double t, bool from_current_state);
   void deliver_plan(double t);
   bool retrying_plan() const;
   void guard_trajectory(double t);  // flight_guard.cpp
   void stop_following(double t);    ///< drops the plan being flown (hold, land, end of the goto)
-  /// The landing's waypoint: the spot over a clear column (chosen once per landing, landing_spot.hpp) at the
-  /// landing's altitude until the vehicle is over it, then the spot on the ground; sets relocating_.
+  // The flight modes (flight_mode.hpp), in flight_loop_modes.cpp.
+  /// Applies `e` to the mode: a change is logged and recorded ("mode"); a refused event changes nothing.
+  void fire(double t, FlightEvent e, const std::string& cause);
+  /// The supervisor's new events: logged and recorded ("failsafe"), and fired as flight events.
+  void follow_supervisor(double t);
+  /// The estimate has come loose or stopped (estimate_unresponsive, estimator_stale): the blind
+  /// descent starts (its braking from the velocity the commands say the vehicle has). Whether it flies.
+  bool start_blind_descent(double t);
+  /// Out of the mission into a failsafe: the plan is dropped, the hold (or the landing) is where the vehicle is.
+  void enter_failsafe(double t);
+  /// The failsafe's waypoint (hold, or the landing over a clear spot) and its operator commands.
+  void step_failsafe(double t, bool was_nominal);
+  /// The mission's intent turned into waypoints and plans, its changes into flight events.
+  void step_intent(double t);
+  /// A descent is commanded: the mission's land task, or the supervisor's landing.
+  bool landing() const { return intent_.kind == MissionIntent::Land || failsafe_landing(modes_.mode()); }
+  /// The landing's waypoint (landing_spot.hpp), its choice of spot logged.
   Vec3 landing_waypoint(double t);
-  void forget_landing_spot();  ///< not landing (any more): the next landing looks again
   void start_watchdog();
   /// Tells the watchdog the loop is alive and about to call `where` (a string with static storage).
   void beat(const char* where);
@@ -131,20 +146,18 @@ class FlightLoop : public SensorSink {
   double plan_yaw_ = 0;
   Vec3 goal_ = Vec3::Zero();
   std::vector<Vec3> path_;
-  SafetyMode mode_ = SafetyMode::Nominal;
+  FlightModeMachine modes_;  ///< the flight mode (flight_mode.hpp): its changes come from fire() alone
   Vec3 hold_p_ = Vec3::Zero();
   double hold_yaw_ = 0;
-  LandDetector land_detector_;
-  bool landed_ = false;
+  LandDetector land_detector_;  ///< landed(): on the ground, as of the last mission step
   SensorRateCheck scan_rate_{"scan", 10.0}, imu_rate_{"imu", 50.0};  ///< rates.scan / rates.imu against the stamps delivered
   double brake_acceleration_ = 1.0;   ///< supervisor.brake_acceleration (the guard's stop)
-  bool stop_requested_ = false;
-  double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)        ///< a SIGINT / SIGTERM has been turned into a landing
+  bool stop_requested_ = false;        ///< a SIGINT / SIGTERM has been turned into a landing
+  double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
   IsolatedReturnFilter isolated_;      ///< scan_filter.isolated_*
-  std::optional<BlindDescent> blind_;  ///< set once the estimate came loose (Fault::EstimateUnresponsive)
-  bool mission_done_ = false;
-  double done_t_ = -1;
+  std::optional<BlindDescent> blind_;  ///< the blind descent's braking, from its start (FlightMode::BlindDescent)
+  double done_t_ = -1;  ///< when the mission ended or max_time ran out (-1: neither): the wind-down counts from it
   int odom_rejected_ = 0;
   int plugin_errors_ = 0;
   int guard_stops_ = 0, guard_replans_ = 0;
@@ -161,13 +174,11 @@ class FlightLoop : public SensorSink {
   double last_progress_ = -1e9;
   double last_map_record_ = -1e9;
   MapTruthMetric map_truth_;  // the map's phantom voxels, against the simulator's geometry
-  Iso3 T_world_map_ = Iso3::Identity();
+  Iso3 T_world_map_ = Iso3::Identity();  // the odometry's frame in the truth's, at the newest odometry
   std::unique_ptr<LoopWatchdog> watchdog_;  // while run() steps
   std::mutex stall_mutex_;
   std::string stall_message_;  // the watchdog's, for the supervisor once the loop is back
-  LandingSpotConfig landing_;          // supervisor.landing_*
-  std::optional<Vec3> land_spot_;      // where this landing comes down (and its altitude until it is there)
-  bool relocating_ = false;            // on the way to land_spot_, not yet descending  // the odometry's frame in the truth's, at the newest odometry
+  LandingApproach approach_;  // the landing's spot and phase (supervisor.landing_*)
   bool observed_path_empty_ = true;  ///< operator console: the observers last saw no plan
   std::chrono::steady_clock::time_point wall0_, last_ctrl_wall_;
 };

@@ -50,7 +50,7 @@ void FlightLoop::observe_tick(double t) {
     observe([&](FlightObserver& o) { o.on_plan(t, path_); });
     observed_path_empty_ = true;
   }
-  const std::string phase = mission_.phase(), mode = to_string(mode_);
+  const std::string phase = mission_.phase(), mode = to_string(modes_.mode());
   observe([&](FlightObserver& o) { o.on_waypoint(t, waypoint_, phase, mode); });
 }
 
@@ -59,18 +59,18 @@ void FlightLoop::apply_operator(double t) {
   for (const OperatorCommand& c : opts_.commands->take()) {
     std::string reply;
     LogLevel level = LogLevel::Info;
-    const bool failsafe = mode_ != SafetyMode::Nominal;
+    const bool failsafe = !nominal(modes_.mode());
     if (failsafe && c.kind != OperatorCommand::Invalid) {
       // The supervisor has the vehicle: the operator may make it safer (land
       // now), not send it anywhere.
       if (c.kind == OperatorCommand::Land) {
         sup_.request_land(t, "operator: land");
         mission_.land_now();
-        reply = "land: the supervisor lands here (it was in " + std::string(to_string(mode_)) + ")";
+        reply = "land: the supervisor lands here (it was in " + std::string(to_string(modes_.mode())) + ")";
       } else if (c.kind == OperatorCommand::Hold) {
-        reply = std::string("hold: the supervisor is already in ") + to_string(mode_);
+        reply = std::string("hold: the supervisor is already in ") + to_string(modes_.mode());
       } else {
-        reply = std::string("goal rejected: the supervisor is in ") + to_string(mode_) +
+        reply = std::string("goal rejected: the supervisor is in ") + to_string(modes_.mode()) +
                 "; goals are taken again once it is nominal";
         level = LogLevel::Warn;
       }

@@ -1,6 +1,8 @@
 #include "landing_spot.hpp"
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace kestrel {
 namespace {
@@ -43,6 +45,25 @@ std::optional<Vec3> find_landing_spot(const ObstacleMap& map, const Vec3& p, dou
     if (best) return best;
   }
   return std::nullopt;
+}
+
+Vec3 LandingApproach::waypoint(const ObstacleMap& map, const Vec3& from, const Vec3& at, double ground_z,
+                               std::string* note) {
+  if (!spot_) {
+    const std::optional<Vec3> spot = find_landing_spot(map, from, ground_z, cfg_);
+    spot_ = spot ? *spot : from;
+    relocating_ = true;
+    const double moved = (spot_->head<2>() - from.head<2>()).norm();
+    if (note && (moved > 0 || !spot)) {
+      std::ostringstream msg;
+      msg << std::fixed << std::setprecision(2) << "landing: an obstacle is mapped under (" << from.x() << ", "
+          << from.y() << "); " << (spot ? "coming down at (" : "no clear column within the search radius: down at (")
+          << spot_->x() << ", " << spot_->y() << ")" << (spot ? ", " + std::to_string(moved) + " m away" : "");
+      *note = msg.str();
+    }
+  }
+  if (relocating_ && (at.head<2>() - spot_->head<2>()).norm() <= kOverSpot) relocating_ = false;
+  return relocating_ ? *spot_ : Vec3(spot_->x(), spot_->y(), ground_z);
 }
 
 }  // namespace kestrel

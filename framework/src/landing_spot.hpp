@@ -7,6 +7,7 @@
 // the nearest spot whose column is clear, along a clear straight line.
 // Unknown space counts as clear, as it does for the planner.
 #include <optional>
+#include <string>
 
 #include "kestrel/obstacle_map.hpp"
 
@@ -27,5 +28,32 @@ bool column_clear(const ObstacleMap& map, const Vec3& p, double ground_z, double
 /// clear) at p's altitude; nullopt when none lies within search_radius.
 std::optional<Vec3> find_landing_spot(const ObstacleMap& map, const Vec3& p, double ground_z,
                                       const LandingSpotConfig& cfg);
+
+/// One landing's way down, in two phases: relocating (the move to the spot at
+/// the landing's altitude) until the vehicle is over the spot, then the
+/// descent. A gust that pushes the descending vehicle off the spot does not
+/// bring it back up: the phase never goes back.
+class LandingApproach {
+ public:
+  explicit LandingApproach(const LandingSpotConfig& cfg) : cfg_(cfg) {}
+  /// The landing's waypoint. Its first call of a landing chooses the spot once
+  /// (find_landing_spot from `from`, or `from` itself when no column is clear) and,
+  /// when the spot is not straight below `from`, returns the reason in `note`.
+  /// `at`: where the vehicle is now.
+  Vec3 waypoint(const ObstacleMap& map, const Vec3& from, const Vec3& at, double ground_z, std::string* note);
+  /// Not landing (any more): the next landing looks again.
+  void forget() {
+    spot_.reset();
+    relocating_ = false;
+  }
+  /// On the way to the spot, not yet descending.
+  bool relocating() const { return relocating_; }
+
+ private:
+  static constexpr double kOverSpot = 0.3;  ///< m, horizontally: over the spot, the descent starts
+  LandingSpotConfig cfg_;
+  std::optional<Vec3> spot_;  ///< where this landing comes down (and its altitude until over it)
+  bool relocating_ = false;
+};
 
 }  // namespace kestrel

@@ -23,6 +23,9 @@ struct Scenario {
   std::vector<std::string> modes;  ///< the supervisor's modes, in order ("to" of each failsafe event)
   std::string first_cause;         ///< a word of the first event's cause
   bool mission_finished;           ///< every task done despite the fault
+  /// The flight modes (flight_mode.hpp) the loop went through, in order ("to" of each change); the
+  /// last is the end state.
+  std::vector<std::string> flight_modes;
 };
 
 std::ostream& operator<<(std::ostream& os, const Scenario& s) { return os << s.name; }
@@ -52,6 +55,12 @@ Flight fly(const std::string& name) {
   return f;
 }
 
+std::vector<std::string> flight_modes_of(const Json& summary) {
+  std::vector<std::string> m;
+  for (const Json& c : summary["flight_modes"]) m.push_back(c["to"]);
+  return m;
+}
+
 std::vector<std::string> modes_of(const Json& summary) {
   std::vector<std::string> m;
   for (const Json& e : summary["failsafes"]) m.push_back(e["to"]);
@@ -74,6 +83,22 @@ TEST_P(FaultScenario, EndsInItsSafeStateWithoutCollisionAndLogsIt) {
   bool all_done = s["tasks"].size() == 4;  // base.yaml's four tasks
   for (const Json& t : s["tasks"]) all_done = all_done && t["ok"].get<bool>();
   EXPECT_EQ(all_done, sc.mission_finished);
+  EXPECT_EQ(flight_modes_of(s), sc.flight_modes);
+  ASSERT_FALSE(sc.flight_modes.empty());
+  EXPECT_EQ(s["flight_mode"], sc.flight_modes.back());
+  // The mode records of flight.jsonl are the summary's changes, each leaving the mode the last one entered.
+  std::string mode = "standby";
+  size_t changes = 0;
+  for (const Json& r : f.records) {
+    if (r["ch"] != "mode") continue;
+    ASSERT_LT(changes, s["flight_modes"].size());
+    EXPECT_EQ(r["from"], mode);
+    EXPECT_EQ(r["event"], s["flight_modes"][changes]["event"]);
+    EXPECT_EQ(r["to"], s["flight_modes"][changes]["to"]);
+    mode = r["to"];
+    ++changes;
+  }
+  EXPECT_EQ(changes, s["flight_modes"].size());
   // Whatever happened, the vehicle ends on the ground, disarmed or landed.
   const Json& last_cmd = *std::find_if(f.records.rbegin(), f.records.rend(),
                                        [](const Json& r) { return r["ch"] == "command"; });
@@ -91,20 +116,32 @@ TEST_P(FaultScenario, EndsInItsSafeStateWithoutCollisionAndLogsIt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Faults, FaultScenario,
-    ::testing::Values(Scenario{"lidar_dropout", {"hold", "nominal"}, "odometry", true},
-                      Scenario{"odometry_jump", {"hold", "land", "disarm"}, "odometry_jump", false},
-                      Scenario{"imu_nan", {"land", "disarm"}, "imu_stale", false},
-                      Scenario{"planner_fail", {"hold", "nominal"}, "planner_failing", true},
-                      Scenario{"planner_overrun", {"hold", "land", "disarm"}, "planner_failing", false},
+    ::testing::Values(Scenario{"lidar_dropout", {"hold", "nominal"}, "odometry", true,
+                               {"mission", "hold", "mission", "land", "mission_over"}},
+                      Scenario{"odometry_jump", {"hold", "land", "disarm"}, "odometry_jump", false,
+                               {"mission", "hold", "failsafe_land", "disarmed"}},
+                      Scenario{"imu_nan", {"land", "disarm"}, "imu_stale", false,
+                               {"mission", "failsafe_land", "disarmed"}},
+                      Scenario{"planner_fail", {"hold", "nominal"}, "planner_failing", true,
+                               {"mission", "hold", "mission", "land", "mission_over"}},
+                      Scenario{"planner_overrun", {"hold", "land", "disarm"}, "planner_failing", false,
+                               {"mission", "hold", "failsafe_land", "disarmed"}},
                       // From 25 m the landing outlasts land_timeout: logged (land -> land), never disarmed in the air.
-                      Scenario{"high_landing", {"hold", "land", "land", "disarm"}, "planner_failing", false},
-                      Scenario{"plugin_throw", {"hold", "nominal"}, "mapping", true},
+                      Scenario{"high_landing", {"hold", "land", "land", "disarm"}, "planner_failing", false,
+                               {"mission", "hold", "failsafe_land", "disarmed"}},
+                      Scenario{"plugin_throw", {"hold", "nominal"}, "mapping", true,
+                               {"mission", "hold", "mission", "land", "mission_over"}},
                       // goal_in_obstacle and wall_appears have tests of their own, below.
-                      Scenario{"plugin_throw_control", {"hold", "nominal"}, "control", true},
-                      Scenario{"hardware_throw", {"land", "disarm"}, "hardware_error", false},
-                      Scenario{"estimator_stale", {"land", "disarm"}, "estimator_stale", false},
-                      Scenario{"hung_control", {"land", "disarm"}, "loop_stalled", false},
-                      Scenario{"hung_estimation", {"land", "disarm"}, "loop_stalled", false}),
+                      Scenario{"plugin_throw_control", {"hold", "nominal"}, "control", true,
+                               {"mission", "hold", "mission", "land", "mission_over"}},
+                      Scenario{"hardware_throw", {"land", "disarm"}, "hardware_error", false,
+                               {"mission", "failsafe_land", "disarmed"}},
+                      Scenario{"estimator_stale", {"land", "disarm"}, "estimator_stale", false,
+                               {"mission", "failsafe_land", "blind_descent", "disarmed"}},
+                      Scenario{"hung_control", {"land", "disarm"}, "loop_stalled", false,
+                               {"mission", "failsafe_land", "disarmed"}},
+                      Scenario{"hung_estimation", {"land", "disarm"}, "loop_stalled", false,
+                               {"mission", "failsafe_land", "disarmed"}}),
     [](const auto& info) { return info.param.name; });
 
 // A slot call that hangs: the watchdog says where, on the watchdog's own
@@ -138,6 +175,11 @@ TEST(FaultScenarioGoal, GoalInsideAnObstacleTimesOutWithoutCollision) {
   for (const Json& e : s["failsafes"])
     mission_failed = mission_failed || e["cause"].get<std::string>().find("mission failed") != std::string::npos;
   EXPECT_TRUE(mission_failed);
+  // The failed mission is over, then the supervisor lands it.
+  const std::vector<std::string> flown = flight_modes_of(s);
+  ASSERT_GE(flown.size(), 3u);
+  EXPECT_EQ(std::vector<std::string>(flown.end() - 3, flown.end()),
+            (std::vector<std::string>{"mission_over", "failsafe_land", "disarmed"}));
   // Plans never dip into the unseen space below the ground (the planning floor is
   // 0.5 m above the take-off point; before it, plans came up into the container from below).
   for (const Json& r : f.records) {

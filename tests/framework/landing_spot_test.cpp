@@ -70,3 +70,45 @@ TEST(LandingSpot, NoClearColumnWithinTheRadiusIsNone) {
   straight_down.search_radius = 0;
   EXPECT_FALSE(find_landing_spot(*map, Vec3(0, 0, 3), kGround, straight_down));
 }
+
+// One landing's phases (LandingApproach): over a container it relocates at
+// its altitude, says why once, descends once over the spot and stays
+// descending when pushed off it; forgotten, the next landing looks again.
+TEST(LandingApproach, RelocatesThenDescendsAndNeverGoesBack) {
+  const ObstacleMapPtr map = floor_with({{Vec3(-1.25, -1.25, 0.125), Vec3(1.25, 1.25, 2.375)}});
+  LandingApproach a{LandingSpotConfig{}};
+  EXPECT_FALSE(a.relocating());
+  const Vec3 from(0, 0, 3.5);
+  std::string note;
+  const Vec3 spot = a.waypoint(*map, from, from, kGround, &note);
+  EXPECT_TRUE(a.relocating());
+  EXPECT_DOUBLE_EQ(spot.z(), 3.5) << "the move is at the landing's altitude";
+  EXPECT_NE(note.find("an obstacle is mapped under (0.00, 0.00)"), std::string::npos) << note;
+  // On the way: the same spot, no second note.
+  note.clear();
+  EXPECT_EQ(a.waypoint(*map, from, Vec3(0.5 * spot.x(), 0.5 * spot.y(), 3.5), kGround, &note), spot);
+  EXPECT_TRUE(note.empty());
+  EXPECT_TRUE(a.relocating());
+  // Within 0.3 m of it: down to the ground there.
+  const Vec3 over(spot.x() + 0.2, spot.y(), 3.4);
+  EXPECT_EQ(a.waypoint(*map, from, over, kGround, &note), Vec3(spot.x(), spot.y(), kGround));
+  EXPECT_FALSE(a.relocating());
+  // A gust pushes it 2 m off: it descends on over the spot, it does not go back up.
+  EXPECT_EQ(a.waypoint(*map, from, over + Vec3(2, 0, -1), kGround, &note), Vec3(spot.x(), spot.y(), kGround));
+  EXPECT_FALSE(a.relocating());
+  a.forget();
+  EXPECT_FALSE(a.relocating());
+  EXPECT_EQ(a.waypoint(*map, from, from, kGround, &note), spot);
+  EXPECT_TRUE(a.relocating());
+}
+
+TEST(LandingApproach, OverClearGroundItDescendsAtOnceWithoutANote) {
+  const ObstacleMapPtr map = floor_with({});
+  LandingApproach a{LandingSpotConfig{}};
+  std::string note;
+  const Vec3 from(1, 2, 3);
+  // Relocating to where it already is: the first step's check finds it over the spot.
+  EXPECT_EQ(a.waypoint(*map, from, from, kGround, &note), Vec3(1, 2, kGround));
+  EXPECT_FALSE(a.relocating());
+  EXPECT_TRUE(note.empty());
+}

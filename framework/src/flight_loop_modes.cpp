@@ -1,0 +1,217 @@
+// The flight loop's mission step: the supervisor's changes and the mission's
+// intents fired as flight-mode events (flight_mode.hpp), and what each mode
+// flies (the failsafe's hold or landing, the mission's waypoints and plans).
+#include <cmath>
+#include <csignal>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "flight_loop.hpp"
+#include "kestrel/stop_signal.hpp"
+
+namespace kestrel {
+namespace {
+
+Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+// The flight event a change of the supervisor's mode is.
+FlightEvent event_of(SafetyMode to) {
+  switch (to) {
+    case SafetyMode::Nominal: return FlightEvent::Resume;
+    case SafetyMode::Hold: return FlightEvent::Hold;
+    case SafetyMode::Land: return FlightEvent::FailsafeLand;
+    case SafetyMode::Disarm: break;
+  }
+  return FlightEvent::Disarm;
+}
+
+}  // namespace
+
+void FlightLoop::fire(double t, FlightEvent e, const std::string& cause) {
+  const FlightModeChange* c = modes_.apply(t, e, cause);
+  if (!c) return;  // not a change in this mode (the table has no row): nothing to say
+  std::ostringstream msg;
+  msg << std::fixed << std::setprecision(2) << "t=" << t << " flight mode " << to_string(c->from) << " -> "
+      << to_string(c->to) << " on " << to_string(e) << ": " << cause;
+  if (rec_) {
+    rec_->write("mode", t, {{"from", to_string(c->from)}, {"event", to_string(e)}, {"to", to_string(c->to)},
+                            {"cause", cause}});
+    rec_->write("log", t, {{"level", "info"}, {"source", "executive"}, {"msg", msg.str()}});
+  }
+  observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Info, "executive", msg.str()); });  // operator console
+}
+
+void FlightLoop::follow_supervisor(double t) {
+  for (const SafetyEvent& ev : sup_.take_new_events()) {
+    std::cerr << "\n[failsafe] t=" << std::fixed << std::setprecision(2) << ev.t << " " << to_string(ev.from) << " -> "
+              << to_string(ev.to) << ": " << ev.cause << "\n";
+    if (rec_) rec_->write("failsafe", ev.t, {{"from", to_string(ev.from)}, {"to", to_string(ev.to)}, {"cause", ev.cause}});
+    observe([&](FlightObserver& o) {  // operator console
+      o.on_event(ev.t, LogLevel::Warn, "failsafe", std::string(to_string(ev.from)) + " -> " + to_string(ev.to) + ": " + ev.cause);
+    });
+    // The loop takes the supervisor's changes here, once a mission step (a
+    // land requested in between is flown from this step on).
+    if (ev.to != ev.from) fire(t, event_of(ev.to), ev.cause);  // from == to: a note (the overlong landing)
+  }
+}
+
+bool FlightLoop::start_blind_descent(double t) {
+  const bool unresponsive = sup_.active(Fault::EstimateUnresponsive);
+  if (!unresponsive && !sup_.active(Fault::EstimatorStale)) return false;
+  const bool was_nominal = nominal(modes_.mode());
+  fire(t, FlightEvent::EstimateLost, unresponsive ? "estimate_unresponsive" : "estimator_stale");
+  if (modes_.mode() != FlightMode::BlindDescent) return false;  // refused (not in the air)
+  if (was_nominal) enter_failsafe(t);  // before the supervisor's own step sees the fault (10 Hz)
+  const Eigen::Vector2d v = state_.velocity.head<2>() + sup_.velocity_error();
+  blind_.emplace(v.allFinite() ? v : Eigen::Vector2d::Zero(), std::isfinite(state_.yaw()) ? state_.yaw() : 0.0);
+  if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"},
+                                   {"msg", "blind descent: braking from an estimated true velocity of (" +
+                                               std::to_string(v.x()) + ", " + std::to_string(v.y()) + ") m/s"}});
+  return true;
+}
+
+void FlightLoop::step_mission(double t) {
+  if (watchdog_ && watchdog_->tripped() && !sup_.active(Fault::LoopStalled)) {
+    // The loop is back after the watchdog handed the vehicle over: follow it down.
+    std::lock_guard<std::mutex> l(stall_mutex_);
+    sup_.raise(t, Fault::LoopStalled, stall_message_);
+    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "watchdog"}, {"msg", stall_message_}});
+  }
+  // On the ground, by the estimate (never the truth): land_detector.hpp.
+  land_detector_.update(t, landing(), state_.position.z(), initial_.position.z(), state_.velocity.z());
+  if (const int sig = pending_stop_signal(); sig != 0 && !stop_requested_) {
+    // SIGINT / SIGTERM (stop_signal.hpp): land here, then the run ends as a landed flight does.
+    stop_requested_ = true;
+    const std::string why = std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received: landing, then exiting";
+    sup_.request_land(t, why);
+    mission_.land_now();
+    if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", why}});
+    observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", why); });
+  }
+  // A plugin that threw is a fault until it has stepped cleanly for a while.
+  constexpr double kThrowMemory = 1.0;
+  std::string thrown;
+  for (const auto& [slot, tm] : last_throw_)
+    if (t - tm.first < kThrowMemory) thrown = tm.second;
+  if (!thrown.empty()) sup_.raise(t, Fault::PluginThrew, thrown);
+  else sup_.clear(Fault::PluginThrew);
+  const bool was_nominal = nominal(modes_.mode());
+  sup_.update(t, state_.position, land_detector_.landed());
+  follow_supervisor(t);
+  if (!nominal(modes_.mode())) return step_failsafe(t, was_nominal);
+  // Back from a hold, a goto plans afresh (stop_following dropped its plan);
+  // a mission that was over before the hold is over again.
+  const MissionIntent::Kind k = intent_.kind;
+  if (modes_.mode() == FlightMode::Mission && (k == MissionIntent::Done || k == MissionIntent::Failed))
+    fire(t, FlightEvent::MissionEnd, "the mission was over before the hold");
+  if (modes_.mode() == FlightMode::MissionOver) return;
+  if (modes_.mode() == FlightMode::Standby) {
+    if (!sup_.armed()) return;  // on the ground, waiting for a valid state
+    fire(t, FlightEvent::Arm, "the supervisor armed: " + mission_.phase());
+  }
+  step_intent(t);
+}
+
+void FlightLoop::step_failsafe(double t, bool was_nominal) {
+  apply_operator(t);  // operator console: in a failsafe only "land" changes anything
+  if (was_nominal) enter_failsafe(t);
+  waypoint_ = {t, hold_p_, hold_yaw_};
+  if (failsafe_landing(modes_.mode())) waypoint_.position = landing_waypoint(t);
+  else approach_.forget();
+}
+
+void FlightLoop::enter_failsafe(double t) {
+  hold_p_ = state_.position;
+  hold_yaw_ = state_.yaw();
+  stop_following(t);
+}
+
+void FlightLoop::step_intent(double t) {
+  apply_operator(t);  // operator console: goals, hold, land
+  const MissionIntent::Kind was = intent_.kind;
+  intent_ = mission_.update(t, state_, track_, land_detector_.landed());
+  // The table refuses what is no change (a land task already being flown).
+  if (intent_.kind == MissionIntent::Land) fire(t, FlightEvent::LandTask, mission_.phase());
+  else if (intent_.kind == MissionIntent::HoldAt || intent_.kind == MissionIntent::FollowPlan)
+    fire(t, FlightEvent::MissionTask, mission_.phase());
+  // Landing starts where the vehicle was last sent (the last goto's goal), not
+  // at a hold point left over from an earlier task.
+  if (intent_.kind == MissionIntent::Land && was != MissionIntent::Land) {
+    hold_p_ = waypoint_.position;
+    hold_yaw_ = waypoint_.yaw;
+  }
+  if (intent_.kind != MissionIntent::Land) approach_.forget();
+  // Only a goto follows a plan (and has its tracking error measured).
+  if (intent_.kind != MissionIntent::FollowPlan && following_) stop_following(t);
+  switch (intent_.kind) {
+    case MissionIntent::HoldAt:
+      waypoint_ = intent_.waypoint;
+      hold_p_ = waypoint_.position;
+      hold_yaw_ = waypoint_.yaw;
+      break;
+    case MissionIntent::FollowPlan: {
+      const bool fresh = intent_.new_goal || !following_ || (goal_ - intent_.goal).norm() > 1e-6;
+      goal_ = intent_.goal;
+      plan_yaw_ = intent_.yaw;
+      if (fresh) {
+        stop_following(t);  // whatever was flown before: a new goal plans afresh
+        following_ = true;
+        pending_plan_.reset();
+        track_ = TrackingOutput();
+        maybe_plan(t, true);
+      }
+      if (!trajectory_.empty()) {
+        guarded(t, "tracking", [&] { track_ = p_.tracker->step(state_, t); });
+        // Case 2: a plan spliced onto the trajectory the vehicle has left is
+        // no use; drop one under way and plan from where the vehicle is (the
+        // tracker asks every step until the new plan arrives: ask once).
+        const bool asked = (pending_plan_ || async_running_) && last_request_from_current_;
+        if (track_.status == TrackingStatus::ReplanRequested && !asked) {
+          pending_plan_.reset();
+          ++plan_generation_;
+          replan_now_ = replan_from_current_ = true;
+        }
+        if (track_.status != TrackingStatus::Idle) waypoint_ = track_.waypoint;
+      } else {
+        waypoint_ = {t, hold_p_, plan_yaw_};
+      }
+      break;
+    }
+    case MissionIntent::Land:
+      waypoint_ = {t, landing_waypoint(t), hold_yaw_};
+      break;
+    case MissionIntent::Done:
+    case MissionIntent::Failed: {
+      // Only once: from MissionOver the mission is not stepped.
+      const bool failed = intent_.kind == MissionIntent::Failed;
+      fire(t, FlightEvent::MissionEnd, failed ? "mission failed: " + mission_.failure() : "mission done");
+      done_t_ = t;
+      if (failed) sup_.request_land(t, "mission failed: " + mission_.failure());
+      break;
+    }
+  }
+  if (rec_) rec_->write("waypoint", t, {{"p", vec(waypoint_.position)}, {"yaw", waypoint_.yaw},
+                                        {"status", to_string(track_.status)}, {"phase", mission_.phase()}});
+}
+
+void FlightLoop::stop_following(double t) {
+  following_ = false;
+  trajectory_ = Trajectory();
+  replan_now_ = replan_from_current_ = guard_replanning_ = braking_ = false;
+  path_.clear();
+  guarded(t, "tracking", [&] { p_.tracker->clear(); });
+}
+
+Vec3 FlightLoop::landing_waypoint(double t) {
+  const Vec3 from(hold_p_.x(), hold_p_.y(), std::max(state_.position.z(), hold_p_.z()));
+  std::string note;
+  const Vec3 wp = approach_.waypoint(*map_, from, state_.position, initial_.position.z(), &note);
+  if (!note.empty()) {
+    if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"}, {"msg", note}});
+    observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "supervisor", note); });
+  }
+  return wp;
+}
+
+}  // namespace kestrel
