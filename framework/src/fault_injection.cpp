@@ -48,11 +48,18 @@ class ForwardingHardware : public Forwarding<Hardware> {
   bool failsafe(const std::string& why) override { return inner_->failsafe(why); }
 };
 
-// LiDAR dropout and IMU NaN: a sensor sink between the hardware and the executive.
+/// The flight controller's clock steps (a time-sync jump): every IMU sample
+/// stamped `at` or later is stamped `offset` later (earlier, when negative).
+struct ClockJump {
+  double at = std::numeric_limits<double>::infinity();
+  double offset = 0.0;
+};
+
+// LiDAR dropout, IMU NaN and the IMU's clock jump: a sensor sink between the hardware and the executive.
 class FaultyHardware final : public ForwardingHardware, private SensorSink {
  public:
-  FaultyHardware(std::shared_ptr<Hardware> inner, Window lidar_off, Window imu_nan)
-      : ForwardingHardware(std::move(inner)), lidar_off_(lidar_off), imu_nan_(imu_nan) {}
+  FaultyHardware(std::shared_ptr<Hardware> inner, Window lidar_off, Window imu_nan, ClockJump jump = {})
+      : ForwardingHardware(std::move(inner)), lidar_off_(lidar_off), imu_nan_(imu_nan), jump_(jump) {}
   void advance(double t_end, SensorSink& sink) override {
     out_ = &sink;
     inner_->advance(t_end, *this);
@@ -66,14 +73,18 @@ class FaultyHardware final : public ForwardingHardware, private SensorSink {
     if (!lidar_off_.contains(p.stamp + p.period)) out_->on_scan_progress(p);
   }
   void on_imu(const ImuSample& imu) override {
-    if (!imu_nan_.contains(imu.t)) return out_->on_imu(imu);
+    if (!imu_nan_.contains(imu.t) && imu.t < jump_.at) return out_->on_imu(imu);
     ImuSample bad = imu;
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    bad.specific_force = Vec3::Constant(nan);
-    bad.angular_velocity = Vec3::Constant(nan);
+    if (imu.t >= jump_.at) bad.t += jump_.offset;
+    if (imu_nan_.contains(imu.t)) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      bad.specific_force = Vec3::Constant(nan);
+      bad.angular_velocity = Vec3::Constant(nan);
+    }
     out_->on_imu(bad);
   }
   Window lidar_off_, imu_nan_;
+  ClockJump jump_;
   SensorSink* out_ = nullptr;
 };
 
@@ -249,6 +260,8 @@ void inject_faults(const PipelineConfig& cfg, const Clock& clock, Pipeline& p) {
     const Window w = window_of(f);
     if (f.type == "lidar_dropout") p.hardware = std::make_shared<FaultyHardware>(p.hardware, w, Window{});
     else if (f.type == "imu_nan") p.hardware = std::make_shared<FaultyHardware>(p.hardware, Window{}, w);
+    else if (f.type == "clock_jump")
+      p.hardware = std::make_shared<FaultyHardware>(p.hardware, Window{}, Window{}, ClockJump{w.at, f.params.get_double("offset")});
     else if (f.type == "odometry_jump") {
       const auto& o = f.params.get_vector("offset");
       p.odometry = std::make_shared<DivergingOdometry>(p.odometry, w.at, Vec3(o[0], o[1], o[2]));

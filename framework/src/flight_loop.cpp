@@ -70,6 +70,7 @@ FlightLoop::FlightLoop(const PipelineConfig& cfg, const RunOptions& opts, Pipeli
   isolated_.radius_factor = cfg.scan_filter.get_double("isolated_radius_factor");
   isolated_.min_radius = cfg.scan_filter.get_double("isolated_min_radius");
   brake_acceleration_ = cfg.supervisor.get_double("brake_acceleration");
+  imu_timeout_ = cfg.supervisor.get_double("imu_timeout");
   scan_rate_ = SensorRateCheck("scan", cfg.rates.scan);
   imu_rate_ = SensorRateCheck("imu", cfg.rates.imu);
   measured_ = charged_measured(cfg, opts);
@@ -96,8 +97,20 @@ void FlightLoop::warn_config(double t, const std::string& msg) {
 
 void FlightLoop::handle_sensors(double t) {
   for (const ImuSample& imu : imus_) {
-    const bool ok = std::isfinite(imu.t) && imu.specific_force.allFinite() && imu.angular_velocity.allFinite() &&
-                    all_finite(imu.orientation);
+    // A sample stamped further ahead of the loop's clock than the IMU
+    // watchdog's timeout (the flight controller's clock jumped) would keep
+    // the watchdog content for as long as the jump, while the estimator
+    // refuses it: it counts as no sample, so the watchdog trips (configs/faults/clock_jump.yaml).
+    const bool ahead = imu.t > t + imu_timeout_;
+    if (ahead && imu_ahead_++ == 0) {
+      std::ostringstream msg;
+      msg << std::fixed << std::setprecision(3) << "IMU sample stamped " << imu.t << " s, " << imu.t - t
+          << " s ahead of the loop's clock (more than imu_timeout): rejected, as every such sample";
+      if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", msg.str()}});
+      observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Error, "hardware", msg.str()); });
+    }
+    const bool ok = std::isfinite(imu.t) && !ahead && imu.specific_force.allFinite() &&
+                    imu.angular_velocity.allFinite() && all_finite(imu.orientation);
     sup_.imu(imu.t, ok);
     if (!ok) continue;
     if (auto w = imu_rate_.sample(imu.t)) warn_config(t, *w);

@@ -152,6 +152,8 @@ class FlightLoop : public SensorSink {
   LandDetector land_detector_;  ///< landed(): on the ground, as of the last mission step
   SensorRateCheck scan_rate_{"scan", 10.0}, imu_rate_{"imu", 50.0};  ///< rates.scan / rates.imu against the stamps delivered
   double brake_acceleration_ = 1.0;   ///< supervisor.brake_acceleration (the guard's stop)
+  double imu_timeout_ = 0.2;          ///< supervisor.imu_timeout: IMU samples stamped further ahead are refused
+  long imu_ahead_ = 0;                ///< IMU samples refused as stamped ahead of the loop's clock
   bool stop_requested_ = false;        ///< a SIGINT / SIGTERM has been turned into a landing
   double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle

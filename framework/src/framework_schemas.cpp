@@ -29,7 +29,9 @@ const ParamSchema& supervisor_schema() {
   static const ParamSchema s = ParamSchema()
       .add_double("startup_grace", 5.0, "s", 0, 120,
                   "watchdogs arm this long after start, or as soon as the state is valid; the mission waits for a valid state")
-      .add_double("imu_timeout", 0.2, "s", 0.01, 10, "IMU older than this trips the IMU watchdog")
+      .add_double("imu_timeout", 0.2, "s", 0.01, 10,
+                  "IMU older than this trips the IMU watchdog; a sample stamped further ahead of the loop's clock "
+                  "(a clock jump) counts as none")
       .add_double("odometry_timeout", 0.6, "s", 0.05, 10, "odometry older than this trips the odometry watchdog")
       .add_double("odometry_jump", 0.5, "m", 0.05, 100,
                   "an odometry pose farther than this from the last accepted one, beyond what the vehicle can have "
@@ -165,7 +167,8 @@ const ParamSchema* task_schema(const std::string& type) {
 
 const std::vector<std::string>& fault_types() {
   static const std::vector<std::string> t = {"lidar_dropout", "imu_nan", "odometry_jump", "planner_fail",
-                                             "planner_overrun", "plugin_throw", "plugin_hang", "estimator_stale"};
+                                             "planner_overrun", "plugin_throw", "plugin_hang", "estimator_stale",
+                                             "clock_jump"};
   return t;
 }
 
@@ -203,6 +206,11 @@ const ParamSchema* fault_schema(const std::string& type) {
   if (type == "plugin_throw") return &thrower;
   if (type == "plugin_hang") return &hanger;
   if (type == "estimator_stale") return &stale;
+  static const ParamSchema clock = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the flight controller's clock steps").required()
+      .add_double("offset", 2.0, "s", -1e3, 1e3,
+                  "added to the stamp of every IMU sample from then on (negative: back in time)");
+  if (type == "clock_jump") return &clock;
   return nullptr;
 }
 

@@ -141,6 +141,11 @@ INSTANTIATE_TEST_SUITE_P(
                       Scenario{"hung_control", {"land", "disarm"}, "loop_stalled", false,
                                {"mission", "failsafe_land", "disarmed"}},
                       Scenario{"hung_estimation", {"land", "disarm"}, "loop_stalled", false,
+                               {"mission", "failsafe_land", "disarmed"}},
+                      // IMU stamps 2 s ahead are refused (they would look fresh), 2 s behind are stale.
+                      Scenario{"clock_jump", {"land", "disarm"}, "imu_stale", false,
+                               {"mission", "failsafe_land", "disarmed"}},
+                      Scenario{"clock_jump_back", {"land", "disarm"}, "imu_stale", false,
                                {"mission", "failsafe_land", "disarmed"}}),
     [](const auto& info) { return info.param.name; });
 
@@ -157,6 +162,22 @@ TEST(FaultScenarioHang, TheWatchdogNamesTheHungCallAndTheHardwareTakesOver) {
     }
   EXPECT_TRUE(named) << "no watchdog record naming the control call";
   EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
+}
+
+// The flight controller's clock 2 s ahead: the executive says once why it
+// refuses the samples, and records none of them.
+TEST(FaultScenarioClockJump, SamplesStampedAheadOfTheLoopAreRefusedAndSaidSo) {
+  const Flight f = fly("clock_jump");
+  int said = 0;
+  for (const Json& r : f.records) {
+    if (r["ch"] == "log" && r.value("source", "") == "hardware" &&
+        r["msg"].get<std::string>().find("s ahead of the loop's clock") != std::string::npos)
+      ++said;
+    if (r["ch"] == "imu") {
+      EXPECT_LT(r["t"].get<double>(), 12.0) << "a sample of the jumped clock was recorded";
+    }
+  }
+  EXPECT_EQ(said, 1);
 }
 
 // The goal inside a container: the vehicle must stop short and the goto time
