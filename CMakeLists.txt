@@ -31,6 +31,8 @@ set(KESTREL_ONLY_PLUGINS "" CACHE STRING "If set, only these plugins/<slot>/<nam
 # The libFuzzer targets of tests/fuzz (docs/fuzzing.md): clang, sanitizers, and
 # only the parser libraries they need (the CMakePresets.json preset `fuzz`).
 option(KESTREL_FUZZ "Build the libFuzzer targets (clang only) instead of the project" OFF)
+# The whole project under sanitizers (docs/sanitizers.md; the presets asan and tsan).
+set(KESTREL_SANITIZE "" CACHE STRING "-fsanitize= list for every target, e.g. address,undefined or thread")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -52,6 +54,8 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(KestrelWarnings)
 if(KESTREL_FUZZ)
   include(KestrelFuzz)
+elseif(KESTREL_SANITIZE)
+  include(KestrelSanitize)
 endif()
 include(KestrelPluginFunctions)
 
