@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # The README's test command: set up, build, run the whole suite.
+#   tools/test.sh              the suite, then the bounded fuzz run
+#   tools/test.sh --sanitize   and then CI's sanitizer subsets (tools/sanitize.sh,
+#                              docs/sanitizers.md): ASan + UBSan, then TSan
 set -euo pipefail
 cd "$(dirname "$0")/.."
+sanitize=0
+for a in "$@"; do
+  case "$a" in
+    --sanitize) sanitize=1 ;;
+    *) echo "usage: tools/test.sh [--sanitize]" >&2; exit 2 ;;
+  esac
+done
 tools/setup.sh
 tools/build.sh
 (cd "${KESTREL_BUILD:-build}" && ctest -j2 --output-on-failure --timeout 900)
@@ -19,4 +29,9 @@ tools/build.sh
 if [ "${KESTREL_FUZZ_SECONDS:-30}" -gt 0 ]; then
   KESTREL_FUZZ_JOBS=${KESTREL_FUZZ_JOBS:-2} tools/fuzz.sh "${KESTREL_FUZZ_SECONDS:-30}" \
     config world mesh kitti_bin recording foxglove
+fi
+# The sanitizer builds (build-asan/, build-tsan/) and CI's subset of the
+# suite under each: about 20 minutes with a warm ccache (docs/sanitizers.md).
+if [ "$sanitize" -eq 1 ]; then
+  tools/sanitize.sh asan tsan
 fi
