@@ -10,7 +10,7 @@
 // Not under GCC's sanitizers (docs/sanitizers.md): the ifunc's resolver runs
 // while the dynamic linker relocates the plugin, and its instrumentation calls
 // the sanitizer's runtime through a PLT entry not yet relocated (a SEGV when
-// the plugin is dlopen()ed).
+// the plugin is dlopen()ed, seen under TSan).
 #ifdef KESTREL_TO_HOT
 #elif defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__) && \
     !defined(__SANITIZE_ADDRESS__)
