@@ -1,7 +1,25 @@
 #!/usr/bin/env bash
-# The README's test command: set up, build, run the whole suite.
+# The README's test command: set up, build, run the whole suite, then the
+# bounded fuzz run, then CI's sanitizer subsets (tools/sanitize.sh,
+# docs/sanitizers.md: ASan + UBSan, then TSan) as far as the time budget
+# allows: CI has 90 minutes, and a sanitizer build after a change to a
+# framework header is a long one.
+#   tools/test.sh                 all of it; a subset that would not fit in
+#                                 KESTREL_TEST_BUDGET_MIN (60) minutes of the
+#                                 whole command is skipped, one that runs over
+#                                 it stopped, and either is said at the end
+#   tools/test.sh --sanitize      the sanitizer subsets whatever the budget
+#   tools/test.sh --no-sanitize   none
 set -euo pipefail
 cd "$(dirname "$0")/.."
+sanitize=budget
+for a in "$@"; do
+  case "$a" in
+    --sanitize) sanitize=always ;;
+    --no-sanitize) sanitize=never ;;
+    *) echo "usage: tools/test.sh [--sanitize|--no-sanitize]" >&2; exit 2 ;;
+  esac
+done
 tools/setup.sh
 tools/build.sh
 (cd "${KESTREL_BUILD:-build}" && ctest -j2 --output-on-failure --timeout 900)
@@ -19,4 +37,30 @@ tools/build.sh
 if [ "${KESTREL_FUZZ_SECONDS:-30}" -gt 0 ]; then
   KESTREL_FUZZ_JOBS=${KESTREL_FUZZ_JOBS:-2} tools/fuzz.sh "${KESTREL_FUZZ_SECONDS:-30}" \
     config world mesh ply kitti_bin recording foxglove
+fi
+# The sanitizer builds (build-asan/, build-tsan/) and CI's subset of the
+# suite under each: about 5 and 7-18 minutes with a warm ccache
+# (docs/sanitizers.md). Under the budget, a subset starts only with at least
+# its `need` minutes left and is stopped when the budget is spent: a report
+# fails the run, the clock does not.
+budget_s=$(( ${KESTREL_TEST_BUDGET_MIN:-60} * 60 ))
+not_run=()
+for preset in asan tsan; do
+  [ "$sanitize" = never ] && break
+  need_min=$([ "$preset" = asan ] && echo 15 || echo 25)
+  left_s=$(( budget_s - SECONDS ))
+  if [ "$sanitize" = always ]; then
+    tools/sanitize.sh "$preset"
+  elif [ "$left_s" -lt $(( need_min * 60 )) ]; then
+    not_run+=("$preset (skipped: $(( left_s / 60 )) of the $(( need_min )) minutes it needs left)")
+  else
+    rc=0
+    timeout --foreground "$left_s" tools/sanitize.sh "$preset" || rc=$?
+    if [ "$rc" -eq 124 ]; then not_run+=("$preset (stopped at the budget, after $(( left_s / 60 )) minutes)")
+    elif [ "$rc" -ne 0 ]; then exit "$rc"; fi
+  fi
+done
+if [ ${#not_run[@]} -gt 0 ]; then
+  echo "tools/test.sh: sanitizer subsets not completed within ${KESTREL_TEST_BUDGET_MIN:-60} minutes: ${not_run[*]}"
+  echo "  (tools/test.sh --sanitize or tools/sanitize.sh runs them whatever the time)"
 fi
