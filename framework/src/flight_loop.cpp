@@ -386,7 +386,10 @@ void FlightLoop::deliver_plan(double t) {
 }
 
 void FlightLoop::start_watchdog() {
-  const double timeout = cfg_.supervisor.get_double(opts_.realtime ? "watchdog_timeout" : "watchdog_timeout_simulated");
+  // Both are read (and so both checked) whichever clock flies.
+  const double realtime_timeout = cfg_.supervisor.get_double("watchdog_timeout");
+  const double simulated_timeout = cfg_.supervisor.get_double("watchdog_timeout_simulated");
+  const double timeout = opts_.realtime ? realtime_timeout : simulated_timeout;
   watchdog_ = std::make_unique<LoopWatchdog>(timeout, [this](const char* where, double stalled) {
     std::ostringstream msg;
     msg << std::fixed << std::setprecision(1) << "the loop has not stepped for " << stalled << " s (in its " << where
