@@ -37,11 +37,13 @@ tsan_skip='_NOT_BUILT$|^MarsOdometry\.(TracksShortFlightInRoom|CovarianceMatches
 # ASan + UBSan: the framework's own tests (config and its includes, params,
 # the loader on broken plugins, supervisor, recorder and its reader, the
 # executive's 17 flights on the test plugins, the slot workers and the pool),
-# the telemetry's encoders and client messages, and MARS's core. Not the
-# plugins' flights (their build alone would take longer than CI has left on
-# a cold ccache): --all runs them.
+# the telemetry's encoders and client messages, MARS's core, and the MAVLink
+# codec's parser of bytes off a link (its gtest and, through mavlink_probe,
+# node-mavlink's frames). Not the plugins' flights (their build alone would
+# take longer than CI has left on a cold ccache): --all runs them.
 asan_targets=(framework_params_test framework_loader_test framework_config_test framework_supervisor_test
-  framework_recorder_test framework_executive_test framework_slot_worker_test telemetry_test mars_test)
+  framework_recorder_test framework_executive_test framework_slot_worker_test telemetry_test mars_test
+  mavlink_codec_test mavlink_probe)
 asan_tests='.'
 asan_skip='_NOT_BUILT$|^framework_|^missions_|^telemetry_js_|_flight_test$'
 
