@@ -25,8 +25,13 @@ export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 # recorder (a real flight: Executive.*, FaultScenarioHang), the plugins' pool
 # and the Context contract, the live console's server and the MCAP log's
 # worker (the node clients of tests/js and AsyncObserver) and MARS's workers.
+# The flights (the node clients' and FaultScenarioHang's) load the paper
+# pipeline's plugins: they are built too (a clean clone has none; found by
+# running the subset there).
 tsan_targets=(kestrel framework_executive_test framework_slot_worker_test telemetry_test mars_test
-  odometry_plugins_test fault_scenarios_test)
+  odometry_plugins_test fault_scenarios_test kestrel_hardware_sim kestrel_odometry_mars kestrel_odometry_ground_truth
+  kestrel_mapping_voxel_window kestrel_estimation_eskf kestrel_planning_lattice kestrel_tracking_waypoint_sampler
+  kestrel_control_time_optimal)
 tsan_tests='^(Executive\.|SlotWorker\.|WorkerPool\.|LoopWatchdog\.|ContextThreads\.|AsyncObserver\.|telemetry_js_|MarsOdometry\.|All/OdometryPlugins\.|FaultScenarioHang\.)'
 # Six of MARS's tests are left out of CI (317 s under TSan, a third of the
 # subset's time): longer sequences through the same worker pool and sweep
