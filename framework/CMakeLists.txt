@@ -31,6 +31,7 @@ add_library(kestrel_framework SHARED
   src/flight_mode.cpp
   src/flight_loop.cpp
   src/flight_loop_modes.cpp
+  src/flight_loop_fc.cpp
   src/slot_worker.cpp
   src/thread_nice.cpp
   src/flight_operator.cpp

@@ -401,6 +401,10 @@ PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& defa
     SlotConfig sc;
     if (read_slot_section(slot, *n, reg, &sc, issues)) cfg.slots[slot] = std::move(sc);
   }
+  if (const TreeNode* n = root.child("lidar")) {
+    SlotConfig sc;
+    if (read_slot_section("hardware", *n, reg, &sc, issues)) cfg.lidar = std::move(sc);
+  }
   if (const TreeNode* n = root.child("mission")) read_mission(*n, cfg, issues);
   else issues.push_back({SourceLoc{cfg.file, 1, 1}, "missing 'mission:' section (a list of tasks)"});
   if (const TreeNode* n = root.child("faults")) read_faults(*n, cfg, issues);

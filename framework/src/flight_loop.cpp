@@ -2,14 +2,21 @@
 
 #include "kestrel/isolated_returns.hpp"
 #include "kestrel/mixed_pixels.hpp"
+#include "kestrel/stop_signal.hpp"
+#include "kestrel/thread_nice.hpp"
 
 #include <pthread.h>
+#include <csignal>
 #include <sched.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <iomanip>
+#include <limits>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -43,6 +50,22 @@ LandingSpotConfig landing_spot_config(const Params& supervisor) {
 }
 
 // The level hover command the vehicle falls back to when nothing better is known.
+// The loop's stack, touched once before flight (locked by mlockall, it then
+// stays): 256 KiB, far more than a step uses.
+__attribute__((noinline)) void prefault_stack() {
+  constexpr size_t kBytes = 256 * 1024;
+  volatile char stack[kBytes];
+  for (size_t i = 0; i < kBytes; i += 4096) stack[i] = 0;
+}
+
+// The per-step records, as numbers (recorder.hpp: no JSON on the loop's thread).
+const RecordLayout kImuRecord{"imu", {{"f", 3}, {"w", 3}, {"q", 4}}};
+const RecordLayout kStateRecord{"state", {{"p", 3}, {"v", 3}, {"a", 3}, {"yaw", 1}, {"valid", 1, RecordField::Bool}}};
+const RecordLayout kCommandRecord{"command", {{"roll", 1}, {"pitch", 1}, {"climb_rate", 1}, {"yaw_rate", 1},
+                                              {"armed", 1, RecordField::Bool}}};
+const RecordLayout kTruthRecord{"truth", {{"p", 3}, {"v", 3}, {"yaw", 1}, {"q", 4}, {"a", 3}, {"clearance", 1},
+                                          {"collisions", 1, RecordField::Integer}, {"tracking_error", 1}}};
+
 AttitudeCommand hover_command(double t) {
   AttitudeCommand c;
   c.t = t;
@@ -116,8 +139,12 @@ void FlightLoop::handle_sensors(double t) {
     if (auto w = imu_rate_.sample(imu.t)) warn_config(t, *w);
     guarded(t, "estimation", [&] { p_.estimation->on_imu(imu); });
     odometry_imu_calls_.push_back(odometry_worker_.post(t, [this, imu] { p_.odometry->on_imu(imu); }));
-    if (rec_) rec_->write("imu", imu.t, {{"f", vec(imu.specific_force)}, {"w", vec(imu.angular_velocity)},
-                                         {"q", {imu.orientation.w(), imu.orientation.x(), imu.orientation.y(), imu.orientation.z()}}});
+    if (rec_) {
+      const Vec3& f = imu.specific_force;
+      const Vec3& w = imu.angular_velocity;
+      const Quat& q = imu.orientation;
+      rec_->write_numbers(kImuRecord, imu.t, {f.x(), f.y(), f.z(), w.x(), w.y(), w.z(), q.w(), q.x(), q.y(), q.z()});
+    }
   }
   imus_.clear();
   finish_odometry_calls(t, false);
@@ -310,8 +337,13 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
     return pp;
   };
   if (opts_.realtime) {
-    // Off the control path: a slow plan never delays a control step.
-    async_plan_ = std::async(std::launch::async, work);
+    // Off the control path: a slow plan never delays a control step, and
+    // it runs at normal priority (it would inherit the loop's SCHED_FIFO).
+    async_plan_ = std::async(std::launch::async, [work]() mutable {
+      leave_realtime_this_thread();
+      name_this_thread("kestrel-plan");
+      return work();
+    });
     async_running_ = true;
     return;
   }
@@ -410,9 +442,15 @@ void FlightLoop::beat(const char* where) {
 }
 
 void FlightLoop::step_control(double t) {
+  if (modes_.mode() == FlightMode::Pilot) return;  // yielded: the executive sends nothing, ever
   AttitudeCommand cmd = hover_command(t);
-  const bool landed = land_detector_.landed();
-  if (modes_.mode() == FlightMode::Disarmed || (modes_.mode() == FlightMode::MissionOver && landed)) {
+  // Down after the mission, it stays down: the detector only judges a descent.
+  if (modes_.mode() == FlightMode::MissionOver && land_detector_.landed()) landed_after_mission_ = true;
+  const bool landed = land_detector_.landed() || landed_after_mission_;
+  // A flight controller is asked to arm only once the supervisor could fly it.
+  if (fc_.reported && modes_.mode() == FlightMode::Standby && !sup_.armed()) {
+    cmd.armed = false;
+  } else if (modes_.mode() == FlightMode::Disarmed || (modes_.mode() == FlightMode::MissionOver && landed)) {
     cmd.armed = false;
   } else if (modes_.mode() == FlightMode::BlindDescent || start_blind_descent(t)) {
     cmd = blind_->step(t, ctrl_ticks_ * dt_, cfg_.supervisor.get_double("land_speed"));
@@ -451,8 +489,8 @@ void FlightLoop::step_control(double t) {
       last_scan_wall_ = -1;
     }
   }
-  if (rec_) rec_->write("command", t, {{"roll", cmd.roll}, {"pitch", cmd.pitch}, {"climb_rate", cmd.climb_rate},
-                                       {"yaw_rate", cmd.yaw_rate}, {"armed", cmd.armed}});
+  if (rec_)
+    rec_->write_numbers(kCommandRecord, t, {cmd.roll, cmd.pitch, cmd.climb_rate, cmd.yaw_rate, cmd.armed ? 1.0 : 0.0});
 }
 
 void FlightLoop::evaluate(double t) {
@@ -467,10 +505,11 @@ void FlightLoop::evaluate(double t) {
     VehicleState s;
     s.orientation = tr.pose.orientation;
     const Quat& q = tr.pose.orientation;
-    rec_->write("truth", t, {{"p", vec(tr.pose.position)}, {"v", vec(tr.velocity)}, {"yaw", s.yaw()},
-                             {"q", {q.w(), q.x(), q.y(), q.z()}}, {"a", vec(tr.acceleration)},
-                             {"clearance", gt->clearance()}, {"collisions", gt->collisions()},
-                             {"tracking_error", tracked ? Json(tracking_error) : Json()}});
+    const Vec3 &p = tr.pose.position, &v = tr.velocity, &a = tr.acceleration;
+    rec_->write_numbers(kTruthRecord, t,
+                        {p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), s.yaw(), q.w(), q.x(), q.y(), q.z(), a.x(), a.y(),
+                         a.z(), gt->clearance(), double(gt->collisions()),
+                         tracked ? tracking_error : std::numeric_limits<double>::quiet_NaN()});
   }
 }
 
@@ -488,16 +527,25 @@ void FlightLoop::progress(double t, bool final_line) {
   std::cerr << (tty ? "\r" : "") << os.str() << (tty ? "\033[K" : "\n") << (final_line && tty ? "\n" : "") << std::flush;
 }
 
+void FlightLoop::enter_realtime() {
+  name_this_thread("kestrel-loop");
+  // Memory first: no page fault in the loop (the heap and the stack it has,
+  // and everything mapped later), then the stack it will use touched once.
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    std::cerr << "kestrel: warning: memory not locked (mlockall: " << std::strerror(errno)
+              << "; needs CAP_IPC_LOCK or a higher RLIMIT_MEMLOCK): page faults may delay the loop\n";
+  prefault_stack();
+  sched_param sp{};
+  sp.sched_priority = 50;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+    std::cerr << "kestrel: warning: no real-time priority for the control loop (needs CAP_SYS_NICE or root); "
+                 "running at normal priority\n";
+}
+
 RunResult FlightLoop::run() {
   wall0_ = Clock::now();
   last_ctrl_wall_ = wall0_;
-  if (opts_.realtime) {
-    sched_param sp{};
-    sp.sched_priority = 50;
-    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
-      std::cerr << "kestrel: warning: no real-time priority for the control loop (needs CAP_SYS_NICE or root); "
-                   "running at normal priority\n";
-  }
+  if (opts_.realtime) enter_realtime();
   const double max_time = opts_.max_time > 0 ? opts_.max_time : cfg_.mission.max_time;
   // After the mission ends (or fails) the loop runs on until disarmed, at most this much longer.
   constexpr double kWindDown = 60.0;
@@ -534,6 +582,7 @@ RunResult FlightLoop::run() {
         break;
       }
     }
+    follow_flight_controller(t);
     handle_sensors(t);
     deliver_odometry(t);
     if (k % est_ticks_ == 0) {
@@ -550,8 +599,11 @@ RunResult FlightLoop::run() {
       guarded(t, "estimation", [&] { h = p_.estimation->health(); });
       if (!h.ok) sup_.raise(t, Fault::EstimatorUnhealthy, h.reason);
       else sup_.clear(Fault::EstimatorUnhealthy);
-      if (rec_) rec_->write("state", t, {{"p", vec(s.position)}, {"v", vec(s.velocity)}, {"a", vec(s.acceleration)},
-                                         {"yaw", s.yaw()}, {"valid", ok}});
+      if (rec_) {
+        const Vec3 &p = s.position, &v = s.velocity, &a = s.acceleration;
+        rec_->write_numbers(kStateRecord, t, {p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), a.x(), a.y(), a.z(), s.yaw(),
+                                              ok ? 1.0 : 0.0});
+      }
     }
     deliver_plan(t);
     if (k % trk_ticks_ == 0) {
@@ -571,13 +623,16 @@ RunResult FlightLoop::run() {
     }
     progress(t, false);
     const FlightMode mode = modes_.mode();
-    const bool landed = land_detector_.landed();
-    if (mode == FlightMode::Disarmed && (landed || t - done_t_ > 1.0)) break;
+    const bool landed = land_detector_.landed() || landed_after_mission_;
+    // A flight controller is left disarmed (or its link gone) before the executive ends.
+    const bool fc_safe = !fc_.reported || !fc_.armed || !fc_.link_ok || (done_t_ >= 0 && t - done_t_ > 10.0);
+    if (mode == FlightMode::Disarmed && (landed || t - done_t_ > 1.0) && fc_safe) break;
     // Done: on the ground after the land task, or with no land task to wait for.
-    if (mode == FlightMode::MissionOver && !mission_.failed() &&
+    if (mode == FlightMode::MissionOver && !mission_.failed() && fc_safe &&
         (landed || mission_.results().empty() || mission_.results().back()["type"] != "land"))
       break;
     if (p_.hardware->finished()) break;
+    if (flight_controller_ends(t)) break;
     if (t > max_time && !timed_out) {
       timed_out = true;
       sup_.request_land(t, "mission exceeded max_time " + std::to_string(max_time) + " s");
@@ -603,8 +658,9 @@ RunResult FlightLoop::run() {
   const GroundTruthSource* gt = p_.hardware->ground_truth();
   const bool mission_ok = mission_.finished() && !mission_.failed() && !timed_out;
   const bool safe = !gt || gt->collisions() == 0;
-  r.success = mission_ok && safe && sup_.events().empty();
+  r.success = mission_ok && safe && sup_.events().empty() && fc_end_.empty();
   if (!safe) r.failure = "collision";  // first: with the sim's crash_on_collision it also ended the flight
+  else if (!fc_end_.empty()) r.failure = fc_end_;
   else if (!mission_ok) r.failure = timed_out ? "mission exceeded max_time" : mission_.failure().empty() ? "mission did not finish: " + mission_.phase() : mission_.failure();
   else if (!sup_.events().empty()) r.failure = "failsafe triggered: " + sup_.events().front().cause;
 
@@ -638,6 +694,14 @@ RunResult FlightLoop::run() {
     fm.push_back({{"t", c.t}, {"from", to_string(c.from)}, {"event", to_string(c.event)}, {"to", to_string(c.to)}});
   s["flight_modes"] = fm;
   s["flight_mode"] = to_string(modes_.mode());  // the mode the flight ended in
+  if (stop_requested_) {
+    s["stopped_by_signal"] = pending_stop_signal() == SIGINT ? "SIGINT" : "SIGTERM";
+    s["stop_signals"] = stop_signal_count();
+  }
+  if (fc_.reported)
+    s["flight_controller"] = {{"phase", fc_.phase}, {"mode", fc_.mode}, {"armed", fc_.armed},
+                              {"was_in_control", fc_was_in_control_}, {"battery_voltage", fc_.battery_voltage},
+                              {"clock_offset_s", fc_.clock_offset}, {"ended_by", fc_end_}};
   Json pl = Json::object(), mods = Json::object();
   for (const auto& slot : slot_names()) {
     pl[slot] = cfg_.slots.at(slot).plugin;

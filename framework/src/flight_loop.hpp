@@ -74,6 +74,13 @@ class FlightLoop : public SensorSink {
   void fire(double t, FlightEvent e, const std::string& cause);
   /// The supervisor's new events: logged and recorded ("failsafe"), and fired as flight events.
   void follow_supervisor(double t);
+  /// --realtime: locked memory, a pre-faulted stack, SCHED_FIFO for this thread.
+  void enter_realtime();
+  /// After each advance(): the flight controller's status (a vehicle's
+  /// hardware): its link, a pilot's takeover, the battery (flight_loop_fc.cpp).
+  void follow_flight_controller(double t);
+  /// The flight controller ended the flight: its hand-over failed, or the pilot has the vehicle and disarmed.
+  bool flight_controller_ends(double t) const;
   /// The estimate has come loose or stopped (estimate_unresponsive, estimator_stale): the blind
   /// descent starts (its braking from the velocity the commands say the vehicle has). Whether it flies.
   bool start_blind_descent(double t);
@@ -155,6 +162,13 @@ class FlightLoop : public SensorSink {
   double imu_timeout_ = 0.2;          ///< supervisor.imu_timeout: IMU samples stamped further ahead are refused
   long imu_ahead_ = 0;                ///< IMU samples refused as stamped ahead of the loop's clock
   bool stop_requested_ = false;        ///< a SIGINT / SIGTERM has been turned into a landing
+  int stop_signals_seen_ = 0;          ///< signals the loop has answered (a second one is logged and ignored)
+  FlightControllerStatus fc_;          ///< the hardware's flight controller, as of the last advance()
+  bool landed_after_mission_ = false;  ///< the mission ended on the ground (waiting there for the flight controller to disarm)
+  bool fc_was_in_control_ = false;     ///< the executive has flown the vehicle (the hand-over succeeded once)
+  bool fc_battery_land_ = false;       ///< the low battery's landing has been asked for
+  std::string fc_end_;                 ///< why the flight controller ended the flight ("" while it has not)
+  std::string fc_logged_;              ///< the last status written to the recording (written on change)
   double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
   IsolatedReturnFilter isolated_;      ///< scan_filter.isolated_*

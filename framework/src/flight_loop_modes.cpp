@@ -89,6 +89,18 @@ void FlightLoop::step_mission(double t) {
     if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", why}});
     observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", why); });
   }
+  if (stop_requested_ && stop_signal_count() > stop_signals_seen_) {
+    // Another signal while landing: the safe answer is the landing already under way.
+    if (stop_signals_seen_ > 0) {
+      const std::string why = "stop signal " + std::to_string(stop_signal_count()) +
+                              " ignored: the landing goes on (SIGKILL would leave the vehicle to its autopilot's failsafe)";
+      std::cerr << "\nkestrel: " << why << "\n";
+      if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", why}});
+      observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", why); });
+    }
+    stop_signals_seen_ = stop_signal_count();
+  }
+  if (modes_.mode() == FlightMode::Pilot) return;  // the pilot flies: no mission, no failsafe of ours
   // A plugin that threw is a fault until it has stepped cleanly for a while.
   constexpr double kThrowMemory = 1.0;
   std::string thrown;
@@ -108,6 +120,7 @@ void FlightLoop::step_mission(double t) {
   if (modes_.mode() == FlightMode::MissionOver) return;
   if (modes_.mode() == FlightMode::Standby) {
     if (!sup_.armed()) return;  // on the ground, waiting for a valid state
+    if (fc_.reported && !fc_.in_control) return;  // the flight controller hands over first (armed, guided)
     fire(t, FlightEvent::Arm, "the supervisor armed: " + mission_.phase());
   }
   step_intent(t);

@@ -13,6 +13,7 @@ const char* to_string(FlightMode m) {
     case FlightMode::BlindDescent: return "blind_descent";
     case FlightMode::MissionOver: return "mission_over";
     case FlightMode::Disarmed: return "disarmed";
+    case FlightMode::Pilot: return "pilot";
   }
   return "?";
 }
@@ -28,6 +29,7 @@ const char* to_string(FlightEvent e) {
     case FlightEvent::FailsafeLand: return "failsafe_land";
     case FlightEvent::EstimateLost: return "estimate_lost";
     case FlightEvent::Disarm: return "disarm";
+    case FlightEvent::PilotTakeover: return "pilot_takeover";
   }
   return "?";
 }

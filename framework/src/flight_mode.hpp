@@ -26,6 +26,7 @@ enum class FlightMode : uint8_t {
   BlindDescent,  ///< the estimate came loose: braked and descended on the commands alone (blind_descent.hpp)
   MissionOver,   ///< every task ran (or one failed): hovering at the last waypoint, or on the ground after the land task
   Disarmed,      ///< the supervisor cut the motors (landed, or land_timeout_action: terminate); the flight ends
+  Pilot,         ///< a pilot or the autopilot took the vehicle (FlightControllerStatus::yielded): the executive only watches
 };
 
 enum class FlightEvent : uint8_t {
@@ -38,6 +39,7 @@ enum class FlightEvent : uint8_t {
   FailsafeLand,  ///< the supervisor went to land
   EstimateLost,  ///< the estimate stopped or stopped following the commands (estimator_stale, estimate_unresponsive)
   Disarm,        ///< the supervisor disarmed
+  PilotTakeover, ///< the flight controller says someone else flies the vehicle now
 };
 
 const char* to_string(FlightMode m);
@@ -87,6 +89,17 @@ inline constexpr FlightTransition kFlightTransitions[] = {
     {FlightMode::MissionOver, FlightEvent::FailsafeLand, FlightMode::FailsafeLand},
     {FlightMode::MissionOver, FlightEvent::EstimateLost, FlightMode::BlindDescent},
     // Disarmed has no way out.
+
+    // A pilot's switch (or the autopilot's own failsafe) takes the vehicle
+    // from any mode that flies it, at once; Pilot has no way out: the
+    // executive never takes a vehicle back in the air.
+    {FlightMode::Standby, FlightEvent::PilotTakeover, FlightMode::Pilot},
+    {FlightMode::Mission, FlightEvent::PilotTakeover, FlightMode::Pilot},
+    {FlightMode::Land, FlightEvent::PilotTakeover, FlightMode::Pilot},
+    {FlightMode::Hold, FlightEvent::PilotTakeover, FlightMode::Pilot},
+    {FlightMode::FailsafeLand, FlightEvent::PilotTakeover, FlightMode::Pilot},
+    {FlightMode::BlindDescent, FlightEvent::PilotTakeover, FlightMode::Pilot},
+    {FlightMode::MissionOver, FlightEvent::PilotTakeover, FlightMode::Pilot},
 };
 
 /// The mode `event` leads to from `from`, or nullopt when the table refuses it.

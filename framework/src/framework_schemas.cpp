@@ -8,7 +8,7 @@ namespace kestrel {
 
 const std::vector<std::string>& top_level_keys() {
   static const std::vector<std::string> k = {"include", "name", "description", "seed", "world", "plugin_paths",
-                                             "rates", "hardware", "odometry", "mapping", "estimation", "planning",
+                                             "rates", "hardware", "lidar", "odometry", "mapping", "estimation", "planning",
                                              "tracking", "control", "mission", "supervisor", "recorder", "timing",
                                              "scan_filter", "faults"};
   return k;

@@ -1,12 +1,29 @@
 #include "loop_watchdog.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
+
+#include "kestrel/thread_nice.hpp"
 
 namespace kestrel {
 
 LoopWatchdog::LoopWatchdog(double timeout_s, OnStall on_stall, bool scale_with_steps)
     : timeout_s_(timeout_s), scale_with_steps_(scale_with_steps), on_stall_(std::move(on_stall)), last_(now_ns()) {
-  if (timeout_s_ > 0) thread_ = std::thread([this] { watch(); });
+  if (timeout_s_ > 0)
+    thread_ = std::thread([this] {
+      name_this_thread("kestrel-watch");
+      // Created by a real-time loop it is real-time too: one priority above,
+      // so that a loop spinning at SCHED_FIFO cannot keep it from running.
+      int policy = SCHED_OTHER;
+      sched_param sp{};
+      if (pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO) {
+        sp.sched_priority = std::min(sp.sched_priority + 1, sched_get_priority_max(SCHED_FIFO));
+        (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+      }
+      watch();
+    });
 }
 
 LoopWatchdog::~LoopWatchdog() {

@@ -1,6 +1,7 @@
 #include "pipeline.hpp"
 
 #include "fault_injection.hpp"
+#include "lidar_composite.hpp"
 
 #include <iostream>
 
@@ -74,6 +75,25 @@ Pipeline build_pipeline(const PipelineConfig& cfg, const PluginRegistry& reg, co
   };
   // The hardware first: it defines whether we are simulated and where the LiDAR sits.
   configure("hardware");
+  if (cfg.lidar) {
+    // The vehicle's LiDAR half (lidar_composite.hpp), configured like a slot of its own.
+    std::shared_ptr<Hardware> lidar;
+    try {
+      lidar = reg.create<Hardware>("hardware", cfg.lidar->plugin);
+    } catch (const std::exception& e) {
+      throw BringUpError("cannot build lidar plugin '" + cfg.lidar->plugin + "': " + e.what());
+    }
+    auto ctx = std::make_unique<ExecContext>("lidar/" + cfg.lidar->plugin, clock, seed * 1000003ull, true, cfg.dir,
+                                             cfg.world, rec);
+    try {
+      lidar->configure(cfg.lidar->params, *ctx);
+    } catch (const std::exception& e) {
+      throw BringUpError("configure of lidar plugin '" + cfg.lidar->plugin + "' failed: " + e.what());
+    }
+    p.contexts["lidar"] = std::move(ctx);
+    p.hardware = std::make_shared<LidarComposite>(p.hardware, lidar);
+    p.by_slot["hardware"] = p.hardware;
+  }
   const bool simulated = p.hardware->ground_truth() != nullptr;
   const Iso3 extrinsic = p.hardware->lidar_extrinsic();
   for (auto& [slot, ctx] : p.contexts) {

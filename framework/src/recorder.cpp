@@ -55,6 +55,8 @@ Recorder::Recorder(const std::string& dir, double flush_period_s, int scan_decim
     throw std::runtime_error("cannot create the flight recording in '" + dir + "'");
   }
   thread_ = std::thread([this, nice] {
+    leave_realtime_this_thread();
+    name_this_thread("kestrel-rec");
     if (nice != 0) nice_this_thread(nice);
     writer();
   });
@@ -91,6 +93,10 @@ void Recorder::writer() {
   }
 }
 
+namespace {
+std::string numbers_line(const RecordLayout& layout, double t, const double* v);
+}  // namespace
+
 void Recorder::write_out(Pending& p) {
   auto put_file = [this](FILE* f, const std::string& b, const char* name) {
     if (b.empty()) return;
@@ -102,6 +108,7 @@ void Recorder::write_out(Pending& p) {
   for (Chunk& c : p.jsonl) {
     put_file(jsonl_, c.bytes, "flight.jsonl");
     if (c.later) put_file(jsonl_, c.later(), "flight.jsonl");
+    if (c.layout) put_file(jsonl_, numbers_line(*c.layout, c.t, c.numbers.data()), "flight.jsonl");
   }
   for (const ScanPtr& scan : p.scans) put_file(scans_, encode_scan(*scan), "scans.bin");
   put_file(timing_, p.timing, "timing.jsonl");
@@ -140,13 +147,49 @@ void Recorder::write_timing(const std::string& channel, double t, const Json& fi
 void Recorder::write(const std::string& channel, double t, const Json& fields) {
   const std::string line = json_line(channel, t, fields);
   std::lock_guard<std::mutex> lock(mu_);
-  if (pending_.jsonl.empty() || pending_.jsonl.back().later) pending_.jsonl.emplace_back();
+  if (pending_.jsonl.empty() || pending_.jsonl.back().later || pending_.jsonl.back().layout) pending_.jsonl.emplace_back();
   pending_.jsonl.back().bytes += line;
+}
+
+size_t RecordLayout::size() const {
+  size_t n = 0;
+  for (const RecordField& f : fields) n += f.count;
+  return n;
+}
+
+namespace {
+std::string numbers_line(const RecordLayout& layout, double t, const double* v) {
+  Json fields = Json::object();
+  for (const RecordField& f : layout.fields) {
+    auto one = [&](double x) -> Json {
+      if (!std::isfinite(x)) return Json();
+      if (f.kind == RecordField::Bool) return x != 0;
+      if (f.kind == RecordField::Integer) return static_cast<int64_t>(x);
+      return x;
+    };
+    if (f.count == 1) {
+      fields[f.name] = one(*v++);
+    } else {
+      Json a = Json::array();
+      for (uint8_t i = 0; i < f.count; ++i) a.push_back(one(*v++));
+      fields[f.name] = std::move(a);
+    }
+  }
+  return json_line(layout.channel, t, fields);
+}
+}  // namespace
+
+void Recorder::write_numbers(const RecordLayout& layout, double t, std::initializer_list<double> values) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Chunk& c = pending_.jsonl.emplace_back();
+  c.layout = &layout;
+  c.t = t;
+  std::copy_n(values.begin(), std::min(values.size(), c.numbers.size()), c.numbers.begin());
 }
 
 void Recorder::write_later(const std::string& channel, double t, std::function<Json()> fields) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (pending_.jsonl.empty() || pending_.jsonl.back().later) pending_.jsonl.emplace_back();
+  if (pending_.jsonl.empty() || pending_.jsonl.back().later || pending_.jsonl.back().layout) pending_.jsonl.emplace_back();
   pending_.jsonl.back().later = [channel, t, fields = std::move(fields)] { return json_line(channel, t, fields()); };
 }
 

@@ -13,6 +13,8 @@ void pin_clock(const double* t) { tl_pinned = t; }
 SlotWorker::SlotWorker(bool threaded, int nice) {
   if (!threaded) return;
   thread_ = std::thread([this, nice] {
+    leave_realtime_this_thread();
+    name_this_thread("kestrel-worker");
     if (nice != 0) nice_this_thread(nice);
     serve();
   });

@@ -7,9 +7,12 @@ namespace kestrel {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
+volatile std::sig_atomic_t g_count = 0;
 
 extern "C" void on_stop(int sig) {
-  if (g_signal == 0) g_signal = sig;  // async-signal-safe: a store, nothing else
+  // async-signal-safe: stores, nothing else
+  if (g_signal == 0) g_signal = sig;
+  g_count = g_count + 1;
 }
 
 }  // namespace
@@ -27,6 +30,11 @@ void install_stop_handlers() {
 
 int pending_stop_signal() { return g_signal; }
 
-void reset_stop_signal() { g_signal = 0; }
+int stop_signal_count() { return g_count; }
+
+void reset_stop_signal() {
+  g_signal = 0;
+  g_count = 0;
+}
 
 }  // namespace kestrel

@@ -32,6 +32,7 @@ const char* to_string(Fault f) {
     case Fault::TrackingError: return "tracking_error";
     case Fault::HardwareError: return "hardware_error";
     case Fault::LoopStalled: return "loop_stalled";
+    case Fault::AutopilotLink: return "autopilot_link";
   }
   return "?";
 }
@@ -43,6 +44,9 @@ SafetyMode required_mode(Fault f) {
     case Fault::ImuStale:
     case Fault::HardwareError:
     case Fault::LoopStalled:  // the hardware flies its own landing: the executive follows it down
+    // Whatever half of the link still works carries a landing; a hold would
+    // keep a vehicle up that may be flying its autopilot's own failsafe.
+    case Fault::AutopilotLink:
     case Fault::EstimateUnresponsive:  // holding on an estimate that has come loose holds nothing
     case Fault::EstimatorStale: return SafetyMode::Land;
     default: return SafetyMode::Hold;

@@ -10,6 +10,8 @@ namespace kestrel::telemetry {
 
 AsyncObserver::AsyncObserver(FlightObserver& inner, size_t capacity, int nice)
     : inner_(inner), capacity_(capacity), worker_([this, nice] {
+        leave_realtime_this_thread();
+        name_this_thread("kestrel-live");
         if (nice != 0) nice_this_thread(nice);
         work();
       }) {}

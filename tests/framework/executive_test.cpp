@@ -13,6 +13,7 @@
 
 #include "kestrel/config.hpp"
 #include "kestrel/executive.hpp"
+#include "kestrel/stop_signal.hpp"
 #include "test_util.hpp"
 
 using namespace kestrel;
@@ -288,6 +289,8 @@ TEST(Executive, SensorRatesOffTheConfigAreWarnedAndReported) {
 
 // issue 24: SIGTERM (or SIGINT) in the air lands, then the executive exits
 // by itself with the summary written; before, it died at once in the air.
+// Issue 25: it exits with its own status (4), and a second signal while it
+// lands (an impatient Ctrl-C) is logged and changes nothing.
 TEST(Executive, StopSignalInTheAirLandsThenExitsWithTheSummary) {
   TempDir d, out;
   const std::string cfg = d.write("p.yaml", testbed_pipeline("    - {type: takeoff}\n    - {type: hover, duration: 60}\n"));
@@ -307,6 +310,8 @@ TEST(Executive, StopSignalInTheAirLandsThenExitsWithTheSummary) {
   for (int i = 0; i < 200 && !airborne(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_TRUE(airborne()) << "never took off";
   ::kill(pid, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(pid, SIGINT);  // the second: ignored, the landing goes on
   int status = 0;
   for (int i = 0; i < 600 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   if (!WIFEXITED(status)) {
@@ -325,6 +330,13 @@ TEST(Executive, StopSignalInTheAirLandsThenExitsWithTheSummary) {
   EXPECT_TRUE(land) << s["failsafes"].dump();
   EXPECT_TRUE(disarm) << "landed and disarmed before exiting: " << s["failsafes"].dump();
   EXPECT_EQ(s.value("collisions", -1), 0);
+  EXPECT_EQ(WEXITSTATUS(status), kExitStopped);
+  EXPECT_EQ(s.value("stopped_by_signal", ""), "SIGTERM");
+  EXPECT_EQ(s.value("stop_signals", 0), 2);
+  bool ignored = false;
+  for (const Json& l : channel(out.path(), "log"))
+    ignored = ignored || l.value("msg", "").find("ignored: the landing goes on") != std::string::npos;
+  EXPECT_TRUE(ignored) << "the second signal is logged";
 }
 
 // The deployment executive: on the wall clock, the summary carries the

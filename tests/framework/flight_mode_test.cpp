@@ -16,9 +16,9 @@ using M = FlightMode;
 using E = FlightEvent;
 
 constexpr M kModes[] = {M::Standby, M::Mission, M::Land, M::Hold, M::FailsafeLand, M::BlindDescent, M::MissionOver,
-                        M::Disarmed};
+                        M::Disarmed, M::Pilot};
 constexpr E kEvents[] = {E::Arm, E::LandTask, E::MissionTask, E::MissionEnd, E::Hold,
-                         E::Resume, E::FailsafeLand, E::EstimateLost, E::Disarm};
+                         E::Resume, E::FailsafeLand, E::EstimateLost, E::Disarm, E::PilotTakeover};
 
 struct Row {
   M from;
@@ -51,6 +51,14 @@ const std::vector<Row>& expected() {
       {M::MissionOver, E::Hold, M::Hold},
       {M::MissionOver, E::FailsafeLand, M::FailsafeLand},
       {M::MissionOver, E::EstimateLost, M::BlindDescent},
+      // The pilot (or the autopilot) takes the vehicle from every mode that flies it (issue 25).
+      {M::Standby, E::PilotTakeover, M::Pilot},
+      {M::Mission, E::PilotTakeover, M::Pilot},
+      {M::Land, E::PilotTakeover, M::Pilot},
+      {M::Hold, E::PilotTakeover, M::Pilot},
+      {M::FailsafeLand, E::PilotTakeover, M::Pilot},
+      {M::BlindDescent, E::PilotTakeover, M::Pilot},
+      {M::MissionOver, E::PilotTakeover, M::Pilot},
   };
   return rows;
 }
@@ -132,11 +140,11 @@ TEST(FlightMode, TheTableHasExactlyTheSpecifiedRowsOnceEach) {
   EXPECT_EQ(std::size(kFlightTransitions), expected().size());
 }
 
-TEST(FlightMode, DisarmedIsTheOnlyModeWithoutAWayOutAndEveryModeIsReached) {
+TEST(FlightMode, DisarmedAndPilotAreTheOnlyModesWithoutAWayOutAndEveryModeIsReached) {
   for (M m : kModes) {
     bool out = false;
     for (E e : kEvents) out = out || next_mode(m, e).has_value();
-    EXPECT_EQ(out, m != M::Disarmed) << to_string(m);
+    EXPECT_EQ(out, m != M::Disarmed && m != M::Pilot) << to_string(m);
     machine_in(m);  // reachable from standby
   }
   // Every failsafe ends disarmed: from each supervised mode the table leads there.

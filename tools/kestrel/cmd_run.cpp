@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "kestrel/config.hpp"
 #include "kestrel/executive.hpp"
+#include "kestrel/stop_signal.hpp"
 #include "run_telemetry.hpp"
 
 namespace kestrel::cli {
@@ -55,6 +56,7 @@ int cmd_run(const Args& in) {
     std::cout << "  recording and summary.json in " << opts.out_dir << "\n" << std::flush;
     if (report && make_report(opts.out_dir) != 0) std::cerr << "kestrel run: warning: the report could not be made\n";
   }
+  if (r.summary.contains("stopped_by_signal")) return kExitStopped;  // landed as a signal asked: not a failure
   return r.success ? 0 : 1;
 }
 

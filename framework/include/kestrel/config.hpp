@@ -5,6 +5,7 @@
 // reported at once, as FILE:LINE:COL: error: ..., with the closest valid key
 // suggested for a typo. Nothing the user wrote is silently ignored.
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -74,6 +75,10 @@ struct PipelineConfig {
   std::vector<std::string> plugin_paths;
   Rates rates;
   std::map<std::string, SlotConfig> slots;  ///< slot name -> plugin and params
+  /// `lidar:`, a second hardware plugin whose scans fly instead of the
+  /// hardware's own (a vehicle: `mavlink` for the autopilot, `ouster` for the
+  /// LiDAR). Empty: the hardware's own scans.
+  std::optional<SlotConfig> lidar;
   MissionConfig mission;
   Params supervisor;  ///< see framework_schemas.cpp
   Params recorder;

@@ -10,7 +10,9 @@
 // The files are written by the recorder's own thread: the control loop only
 // appends to memory, so a slow disk (an SD card on the vehicle, a busy shared
 // disk) never stalls a control step.
+#include <array>
 #include <chrono>
+#include <initializer_list>
 #include <condition_variable>
 #include <cstdio>
 #include <functional>
@@ -34,6 +36,24 @@ namespace kestrel {
 constexpr double kScanPosUnit = 0.002;
 constexpr double kScanTimeUnit = 2e-6;
 
+/// A record of numbers only, laid out once for its channel: the control
+/// loop's per-step records (imu, state, command, truth) are queued as plain
+/// numbers and made JSON on the recorder's thread, so that a control step
+/// builds no JSON (issue 25). A field is `count` numbers (an array when > 1).
+struct RecordField {
+  enum Kind : uint8_t { Real, Integer, Bool };
+  const char* name;
+  uint8_t count = 1;
+  Kind kind = Real;
+};
+struct RecordLayout {
+  const char* channel;
+  std::vector<RecordField> fields;
+  /// How many numbers a record of this layout holds.
+  size_t size() const;
+};
+constexpr size_t kMaxRecordNumbers = 24;
+
 class Recorder {
  public:
   /// Creates `dir` if needed and truncates the files. `nice`: the writer
@@ -49,6 +69,10 @@ class Recorder {
   /// Measured compute times go to timing.jsonl, apart from flight.jsonl, so
   /// that flight.jsonl is bit-for-bit identical for a seed.
   void write_timing(const std::string& channel, double t, const Json& fields);
+  /// As write(), from `layout.size()` numbers in field order (NaN and
+  /// infinities are written as null); the line is made on the recorder's
+  /// thread. `layout` must outlive the recorder (a static).
+  void write_numbers(const RecordLayout& layout, double t, std::initializer_list<double> values);
   /// As write(), but the fields are made on the recorder's thread (a large
   /// record, the obstacle map): `fields` must only read what it captured.
   void write_later(const std::string& channel, double t, std::function<Json()> fields);
@@ -65,6 +89,9 @@ class Recorder {
   struct Chunk {
     std::string bytes;
     std::function<std::string()> later;
+    const RecordLayout* layout = nullptr;  ///< a numbers-only record, then (write_numbers)
+    double t = 0;
+    std::array<double, kMaxRecordNumbers> numbers{};
   };
   struct Pending {
     std::vector<Chunk> jsonl;

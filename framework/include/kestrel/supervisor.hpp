@@ -36,6 +36,7 @@ enum class Fault {
   TrackingError,    ///< the estimate is farther than max_tracking_error from the planned path -> hold (then replan)
   HardwareError,    ///< the hardware plugin threw (its link failed) -> land
   LoopStalled,      ///< the watchdog saw the loop stop stepping and handed the vehicle to the hardware's failsafe -> land
+  AutopilotLink,    ///< the flight controller's heartbeats stopped (FlightControllerStatus::link_ok) -> land
 };
 const char* to_string(Fault f);
 

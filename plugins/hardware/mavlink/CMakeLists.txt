@@ -1,11 +1,23 @@
-# The MAVLink link to an autopilot (issue 25). So far its codec: frames,
-# checksums and the common messages Kestrel speaks; the hardware plugin that
-# flies PX4 offboard / ArduPilot guided over it comes next.
+# The MAVLink link to an autopilot (issue 25): the codec (frames, checksums,
+# the common messages Kestrel speaks), the link (UDP, serial), the autopilot
+# side (handshake, telemetry, clock sync, climb-rate-to-thrust) and the
+# `mavlink` hardware plugin that flies PX4 offboard / ArduPilot guided.
 add_library(kestrel_mavlink_codec STATIC codec/crc.cpp codec/messages.cpp codec/frame.cpp)
 target_include_directories(kestrel_mavlink_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/codec)
 set_target_properties(kestrel_mavlink_codec PROPERTIES POSITION_INDEPENDENT_CODE ON)
 kestrel_warnings(kestrel_mavlink_codec)
 kestrel_add_gtest(mavlink_codec_test SOURCES test/test_codec.cpp LIBS kestrel_mavlink_codec)
+
+add_library(kestrel_mavlink_autopilot STATIC link/link.cpp autopilot/dialect.cpp autopilot/handshake.cpp
+  autopilot/telemetry.cpp)
+target_include_directories(kestrel_mavlink_autopilot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kestrel_mavlink_autopilot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/autopilot)
+target_link_libraries(kestrel_mavlink_autopilot PUBLIC kestrel_mavlink_codec Kestrel::framework)
+set_target_properties(kestrel_mavlink_autopilot PROPERTIES POSITION_INDEPENDENT_CODE ON)
+kestrel_warnings(kestrel_mavlink_autopilot)
+
+kestrel_add_plugin(mavlink hardware SOURCES mavlink_plugin.cpp LIBS kestrel_mavlink_autopilot)
+kestrel_add_gtest(mavlink_autopilot_test SOURCES test/test_autopilot.cpp LIBS kestrel_mavlink_autopilot)
 
 # The independent check: node-mavlink (tests/js) decodes what the codec
 # writes, and the codec decodes what node-mavlink writes.
@@ -18,5 +30,11 @@ if(KESTREL_BUILD_TESTS)
     add_test(NAME mavlink_codec_js COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/mavlink_codec.test.js
       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
     set_tests_properties(mavlink_codec_js PROPERTIES TIMEOUT 120 ENVIRONMENT "MAVLINK_PROBE=$<TARGET_FILE:mavlink_probe>")
+    # The closed loop: `kestrel run --realtime` flies node-mavlink's PX4
+    # stand-in (tests/js/px4_standin.js) over loopback UDP.
+    add_test(NAME mavlink_autopilot_js COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/mavlink_autopilot.test.js
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
+    set_tests_properties(mavlink_autopilot_js PROPERTIES TIMEOUT 400 ENVIRONMENT
+      "KESTREL=$<TARGET_FILE:kestrel>;KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR};KESTREL_TEST_PLUGIN_DIR=${KESTREL_TEST_PLUGIN_DIR}")
   endif()
 endif()

@@ -1,4 +1,7 @@
 #pragma once
+#include <limits>
+#include <string>
+
 #include "kestrel/plugin.hpp"
 
 namespace kestrel {
@@ -15,6 +18,25 @@ class SensorSink {
   /// owner, the same seq, stamp, period and storage as the Scan that
   /// follows, growing counts, and points that never change once reported.
   virtual void on_scan_progress(const ScanProgress& /*progress*/) {}
+};
+
+/// What a vehicle's flight controller reports (issue 25). Simulated hardware
+/// and replays have none: `reported` stays false and the executive flies as
+/// it always did.
+struct FlightControllerStatus {
+  bool reported = false;     ///< the hardware has a flight controller that reports
+  bool link_ok = true;       ///< its heartbeats arrive
+  bool in_control = false;   ///< the executive's commands fly the vehicle (guided mode, armed)
+  bool armed = false;
+  bool yielded = false;      ///< a pilot or the autopilot took the vehicle: the executive stops flying it, for good
+  bool battery_low = false;  ///< below the hardware's landing threshold
+  double battery_voltage = std::numeric_limits<double>::quiet_NaN();  ///< V
+  double battery_remaining = -1;  ///< 0..1, -1 unknown
+  double clock_offset = 0;   ///< s, the flight controller's clock minus the host's (0 until synchronised)
+  std::string mode;          ///< the flight controller's mode, by its own name
+  std::string phase;         ///< the hardware's hand-over phase ("arming", "in control"), for messages
+  std::string error;         ///< non-empty: the vehicle cannot be flown (a refused arming): the flight ends
+  std::string reason;        ///< why it yielded, or why the link is down
 };
 
 /// Slot `hardware`: the vehicle and its sensors (a real MAV, the simulator, a replay).
@@ -36,6 +58,11 @@ class KESTREL_API Hardware : public Plugin {
   /// surveyed take-off pose. Odometry plugins estimate relative to their own
   /// start; the executive composes the two.
   virtual Pose initial_pose() const { return Pose(); }
+  /// The flight controller's state, read by the loop after each advance().
+  /// The executive starts the mission once `in_control`, commands armed
+  /// before that to ask for it, yields for good on `yielded`, lands on a
+  /// lost link or a low battery and ends the flight on `error`.
+  virtual FlightControllerStatus flight_controller() const { return {}; }
   /// True once the hardware has no more data to give (a replay that ended).
   virtual bool finished() const { return false; }
   /// The executive's loop has stalled (its watchdog saw no step for

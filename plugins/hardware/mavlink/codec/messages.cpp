@@ -45,6 +45,8 @@ const std::map<uint32_t, MessageDef>& definitions() {
     add({31, "ATTITUDE_QUATERNION", {{"uint32_t", "time_boot_ms"}, {"float", "q1"}, {"float", "q2"}, {"float", "q3"},
                                      {"float", "q4"}, {"float", "rollspeed"}, {"float", "pitchspeed"},
                                      {"float", "yawspeed"}, {"float", "repr_offset_q", 4, true}}});
+    add({32, "LOCAL_POSITION_NED", {{"uint32_t", "time_boot_ms"}, {"float", "x"}, {"float", "y"}, {"float", "z"},
+                                    {"float", "vx"}, {"float", "vy"}, {"float", "vz"}}});
     std::vector<FieldDef> rc = {{"uint32_t", "time_boot_ms"}};
     for (const char* c : names::chan) rc.push_back({"uint16_t", c});
     rc.push_back({"uint8_t", "chancount"});
@@ -68,6 +70,8 @@ const std::map<uint32_t, MessageDef>& definitions() {
                               {"uint16_t", "fields_updated"}, {"uint8_t", "id", 0, true}}});
     add({111, "TIMESYNC", {{"int64_t", "tc1"}, {"int64_t", "ts1"}, {"uint8_t", "target_system", 0, true},
                            {"uint8_t", "target_component", 0, true}}});
+    add({253, "STATUSTEXT", {{"uint8_t", "severity"}, {"char", "text", 50}, {"uint16_t", "id", 0, true},
+                             {"uint8_t", "chunk_seq", 0, true}}});
     return m;
   }();
   return defs;
@@ -136,6 +140,7 @@ T PayloadReader::get(std::string_view field, size_t index) const {
 #define KESTREL_MAVLINK_FIELD_TYPE(T)                                                  \
   template PayloadWriter& PayloadWriter::put<T>(std::string_view, T, size_t); \
   template T PayloadReader::get<T>(std::string_view, size_t) const;
+KESTREL_MAVLINK_FIELD_TYPE(char)
 KESTREL_MAVLINK_FIELD_TYPE(uint8_t)
 KESTREL_MAVLINK_FIELD_TYPE(int8_t)
 KESTREL_MAVLINK_FIELD_TYPE(uint16_t)

@@ -8,6 +8,8 @@
 // values and node-mavlink decodes what this writes.
 #include <array>
 #include <cstdint>
+#include <cstring>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -147,6 +149,18 @@ struct AttitudeQuaternion {
   }
 };
 
+struct LocalPositionNed {
+  static constexpr uint32_t kId = 32;
+  uint32_t time_boot_ms = 0;
+  std::array<float, 3> p{};  ///< m, north east down from the autopilot's origin
+  std::array<float, 3> v{};  ///< m/s
+  template <class M, class IO>
+  static void fields(M& m, IO& io) {
+    io("time_boot_ms", m.time_boot_ms), io("x", m.p[0]), io("y", m.p[1]), io("z", m.p[2]);
+    io("vx", m.v[0]), io("vy", m.v[1]), io("vz", m.v[2]);
+  }
+};
+
 struct RcChannels {
   static constexpr uint32_t kId = 65;
   uint32_t time_boot_ms = 0;
@@ -215,6 +229,18 @@ struct Timesync {
   static void fields(M& m, IO& io) {
     io("tc1", m.tc1), io("ts1", m.ts1);
   }
+};
+
+/// The autopilot's own words: why it refused a mode or an arming.
+struct StatusText {
+  static constexpr uint32_t kId = 253;
+  uint8_t severity = 6;  ///< MAV_SEVERITY: 0 emergency .. 7 debug
+  std::array<char, 50> text{};  ///< not NUL-terminated when all 50 are used
+  template <class M, class IO>
+  static void fields(M& m, IO& io) {
+    io("severity", m.severity), io("text", m.text);
+  }
+  std::string str() const { return std::string(text.data(), strnlen(text.data(), text.size())); }
 };
 
 /// A typed message's payload.

@@ -27,7 +27,7 @@ TEST(MavlinkMessages, CrcExtraAndLengthsAreThePublishedOnes) {
   };
   const std::map<uint32_t, Published> published = {
       {0, {50, 9, 9}},     {1, {124, 43, 31}},  {26, {170, 24, 22}},  {31, {246, 48, 32}},  {65, {118, 42, 42}},
-      {76, {152, 33, 33}}, {77, {143, 10, 3}},  {82, {49, 51, 39}},   {105, {93, 63, 62}},  {111, {34, 18, 16}}};
+      {76, {152, 33, 33}}, {77, {143, 10, 3}},  {82, {49, 51, 39}},   {105, {93, 63, 62}},  {111, {34, 18, 16}}, {32, {185, 28, 28}}, {253, {83, 54, 51}}};
   for (const auto& [id, p] : published) {
     const MessageDef* d = find_message(id);
     ASSERT_NE(d, nullptr) << id;
