@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml
   libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev zlib1g-dev
+  libpcap-dev  # the ouster LiDAR input: pcap captures (plugins/hardware/ouster)
   clang libclang-rt-14-dev  # the fuzz targets (tools/fuzz.sh): libFuzzer and the sanitizers' runtimes
 )
 missing=()
