@@ -31,8 +31,16 @@ add_executable(kestrel
   map_poses.cpp
   map_writers.cpp
   offline_progress.cpp
+  scan_source_options.cpp
+  pcap_scan_source.cpp
+  export_scan_source.cpp
 )
 target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
+# --pcap FILE --metadata FILE: the Ouster input (plugins/hardware/ouster, built when libpcap is found).
+if(TARGET kestrel_ouster)
+  target_link_libraries(kestrel PRIVATE kestrel_ouster)
+  target_compile_definitions(kestrel PRIVATE KESTREL_WITH_OUSTER=1)
+endif()
 target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py

@@ -10,7 +10,9 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "export_scan_source.hpp"
 #include "recording_stream.hpp"
+#include "scan_source_options.hpp"
 #include "sequence.hpp"
 #include "tum_io.hpp"
 
@@ -18,7 +20,8 @@ namespace kestrel::cli {
 
 namespace {
 constexpr const char* kUsage =
-    "usage: kestrel export-sequence RECORDING_DIR --out DIR [--format pcd|ply|bin] [--start S] [--duration S]";
+    "usage: kestrel export-sequence (RECORDING_DIR | --pcap FILE --metadata FILE) --out DIR [--format pcd|ply|bin]\n"
+    "                               [--start S] [--duration S]";
 
 struct FlightLog {
   Iso3 lidar_extrinsic = Iso3::Identity();
@@ -97,6 +100,12 @@ int cmd_export_sequence(const Args& in) {
   const scanio::ScanFormat format = scanio::parse_format(take_option(args, "--format", "pcd"));
   const double start = std::stod(take_option(args, "--start", "0"));
   const double duration = std::stod(take_option(args, "--duration", "1e9"));
+  const ScanSourceOptions input = take_scan_source_options(args);
+  if (input.given()) {  // a capture (or a scan folder): sweeps and IMU, no ground truth
+    if (!args.empty() || out.empty()) throw std::invalid_argument(kUsage);
+    const std::unique_ptr<scanio::ScanSource> source = open_scan_source(input, std::nullopt);
+    return export_scan_source(*source, out, format, start, duration);
+  }
   if (args.size() != 1 || out.empty()) throw std::invalid_argument(kUsage);
   const std::string& rec = args[0];
 

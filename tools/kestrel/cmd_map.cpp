@@ -17,6 +17,7 @@
 #include "map_writers.hpp"
 #include "offline_progress.hpp"
 #include "offline_support.hpp"
+#include "scan_source_options.hpp"
 #include "sequence.hpp"
 #include "tum_io.hpp"
 
@@ -26,18 +27,19 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: kestrel map --plugin NAME --scans DIR (--poses POSES | --odometry NAME [--odometry-params FILE])\n"
+    "usage: kestrel map --plugin NAME (--scans DIR | --pcap FILE --metadata FILE)\n"
+    "                   (--poses POSES | --odometry NAME [--odometry-params FILE])\n"
     "                   [--out DIR] [--params FILE] [--period S] [--quiet] [key=value ...]";
 
 // Every scan is read once before any is mapped: an unreadable file or a pose
 // file that does not reach a scan stops the run before it has half a map.
-ScanTimes check_scans(const scanio::ScanSequence& seq) {
+ScanTimes check_scans(scanio::ScanSource& seq) {
   ScanTimes t;
   for (size_t i = 0; i < seq.size(); ++i) {
     const Scan s = seq.read(i);  // throws naming the file
     if (s.points.empty())
-      throw std::runtime_error("scan file '" + seq.path(i) + "' has no points: a mapping plugin cannot insert it");
-    t.files.push_back(seq.path(i));
+      throw std::runtime_error(seq.label(i) + " has no points: a mapping plugin cannot insert it");
+    t.files.push_back(seq.label(i));
     t.end.push_back(s.end_time());
   }
   return t;
@@ -79,7 +81,7 @@ void require_writable_folder(const std::string& dir) {
 int cmd_map(const Args& in) {
   Args args = in;
   const std::string plugin = take_option(args, "--plugin");
-  const std::string scans_dir = take_option(args, "--scans");
+  const ScanSourceOptions input = take_scan_source_options(args);
   const std::string poses_file = take_option(args, "--poses");
   const std::string odometry = take_option(args, "--odometry");
   const std::string odometry_params = take_option(args, "--odometry-params");
@@ -87,7 +89,7 @@ int cmd_map(const Args& in) {
   const std::string params_file = take_option(args, "--params");
   const std::string period_text = take_option(args, "--period");
   const bool quiet = take_flag(args, "--quiet");
-  if (plugin.empty() || scans_dir.empty()) throw std::invalid_argument(kUsage);
+  if (plugin.empty() || !input.given()) throw std::invalid_argument(kUsage);
   if (poses_file.empty() == odometry.empty())
     throw std::invalid_argument(std::string("give the poses either as --poses FILE or as --odometry NAME\n") + kUsage);
   if (!odometry_params.empty() && odometry.empty()) throw std::invalid_argument("--odometry-params needs --odometry");
@@ -97,15 +99,15 @@ int cmd_map(const Args& in) {
   if (!period_text.empty()) period = std::stod(period_text);
 
   // Everything that can be checked is checked before the first scan is mapped.
-  const scanio::ScanSequence seq(scans_dir, period);
+  const std::unique_ptr<scanio::ScanSource> source = open_scan_source(input, period);
+  scanio::ScanSource& seq = *source;
   PluginRegistry reg;
   const PluginInfo& info = reg.find("mapping", plugin);
   const Params params = plugin_params(*info.schema, "mapping", plugin, params_file, args);
   const Iso3 T_base_lidar = seq.meta().lidar_extrinsic;
   std::optional<OnlineOdometry> odo;
   if (!odometry.empty()) odo = make_odometry(reg, odometry, odometry_params, T_base_lidar);
-  if (!quiet) std::fprintf(stderr, "kestrel map: checking %zu .%s scans in %s\n", seq.size(),
-                           scanio::to_string(seq.format()), scans_dir.c_str());
+  if (!quiet) std::fprintf(stderr, "kestrel map: checking %s\n", seq.describe().c_str());
   const ScanTimes times = check_scans(seq);
   std::vector<Pose> poses;
   MapRun run;
@@ -124,7 +126,7 @@ int cmd_map(const Args& in) {
   if (odo) odo->plugin->activate();
 
   run.plugin = plugin;
-  run.scans_dir = scans_dir;
+  run.scans_dir = input.input();
   run.scans_in_sequence = seq.size();
   Progress progress(seq.size(), quiet, /*log_lines=*/false);
   for (size_t i = 0; i < seq.size(); ++i) {
@@ -152,7 +154,7 @@ int cmd_map(const Args& in) {
         ++run.scans_without_pose;  // an odometry that is still initialising
       }
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error("scan file '" + seq.path(i) + "': " + e.what());
+      throw std::runtime_error(seq.label(i) + ": " + e.what());
     }
     progress.update(i + 1, run.insert_ms.empty() ? 0.0 : run.insert_ms.back(), percentile(run.insert_ms, 0.5));
   }

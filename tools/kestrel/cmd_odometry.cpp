@@ -16,6 +16,7 @@
 #include "offline_progress.hpp"
 #include "offline_support.hpp"
 #include "imu_file.hpp"
+#include "scan_source_options.hpp"
 #include "sequence.hpp"
 #include "tum_io.hpp"
 
@@ -23,8 +24,10 @@ namespace kestrel::cli {
 
 namespace {
 constexpr const char* kUsage =
-    "usage: kestrel odometry --plugin NAME --scans DIR --out POSES.txt [--params FILE] [key=value ...]\n"
-    "                        [--imu FILE] [--deskewed-out DIR] [--period S] [--timing FILE.csv] [--quiet]";
+    "usage: kestrel odometry --plugin NAME (--scans DIR | --pcap FILE --metadata FILE) --out POSES.txt\n"
+    "                        [--params FILE] [key=value ...] [--imu FILE] [--deskewed-out DIR] [--period S]\n"
+    "                        [--timing FILE.csv] [--quiet]\n"
+    "  a capture's IMU is used unless --imu gives another";
 
 // The plugin's deskewed points (base_link at the scan's end) back in the
 // LiDAR frame of the input, all at the reference time.
@@ -46,7 +49,7 @@ Scan deskewed_copy(const Scan& scan, const std::vector<Vec3f>& base_points, cons
 int cmd_odometry(const Args& in) {
   Args args = in;
   const std::string plugin = take_option(args, "--plugin");
-  const std::string scans_dir = take_option(args, "--scans");
+  const ScanSourceOptions input = take_scan_source_options(args);
   const std::string out = take_option(args, "--out");
   const std::string params_file = take_option(args, "--params");
   const std::string deskew_dir = take_option(args, "--deskewed-out");
@@ -54,15 +57,16 @@ int cmd_odometry(const Args& in) {
   const std::string timing_file = take_option(args, "--timing");
   const std::string imu_file = take_option(args, "--imu");
   const bool quiet = take_flag(args, "--quiet");
-  if (plugin.empty() || scans_dir.empty() || out.empty()) throw std::invalid_argument(kUsage);
+  if (plugin.empty() || !input.given() || out.empty()) throw std::invalid_argument(kUsage);
   for (const std::string& a : args)
     if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'\n" + kUsage);
   std::optional<double> period;
   if (!period_text.empty()) period = std::stod(period_text);
 
   // Everything that can be checked is checked before the first scan.
-  const scanio::ScanSequence seq(scans_dir, period);
-  const std::vector<ImuSample> imu = imu_file.empty() ? std::vector<ImuSample>() : scanio::read_imu_file(imu_file);
+  const std::unique_ptr<scanio::ScanSource> source = open_scan_source(input, period);
+  scanio::ScanSource& seq = *source;
+  const std::vector<ImuSample> imu = imu_file.empty() ? seq.imu() : scanio::read_imu_file(imu_file);
   PluginRegistry reg;
   const PluginInfo& info = reg.find("odometry", plugin);
   if (info.flags & kNeedsGroundTruth)
@@ -73,7 +77,7 @@ int cmd_odometry(const Args& in) {
   std::optional<scanio::SequenceWriter> deskewed;
   if (!deskew_dir.empty()) {
     namespace fs = std::filesystem;
-    if (fs::weakly_canonical(deskew_dir) == fs::weakly_canonical(scans_dir))
+    if (fs::weakly_canonical(deskew_dir) == fs::weakly_canonical(input.input()))
       throw std::invalid_argument("--deskewed-out must not be the input folder");
     deskewed.emplace(deskew_dir, seq.format(), seq.meta());
   }
@@ -95,8 +99,7 @@ int cmd_odometry(const Args& in) {
   int degenerate = 0;
   Progress progress(seq.size(), quiet);
   if (!quiet)
-    std::fprintf(stderr, "kestrel odometry: %s over %zu .%s scans in %s\n", plugin.c_str(), seq.size(),
-                 scanio::to_string(seq.format()), scans_dir.c_str());
+    std::fprintf(stderr, "kestrel odometry: %s over %s\n", plugin.c_str(), seq.describe().c_str());
   size_t next_imu = 0;
   for (size_t i = 0; i < seq.size(); ++i) {
     const Scan scan = seq.read(i);
@@ -106,7 +109,9 @@ int cmd_odometry(const Args& in) {
       try {
         odo->on_imu(imu[next_imu]);
       } catch (const std::invalid_argument& e) {
-        throw std::runtime_error("IMU file '" + imu_file + "', sample " + std::to_string(next_imu + 1) + ": " + e.what());
+        throw std::runtime_error((imu_file.empty() ? seq.imu_label(next_imu)
+                                                   : "IMU file '" + imu_file + "', sample " + std::to_string(next_imu + 1)) +
+                                 ": " + e.what());
       }
     }
     const auto w0 = std::chrono::steady_clock::now();
@@ -115,7 +120,7 @@ int cmd_odometry(const Args& in) {
     try {
       est = odo->on_scan(scan);
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error("scan file '" + seq.path(i) + "': " + e.what());
+      throw std::runtime_error(seq.label(i) + ": " + e.what());
     }
     cpu_ms_list.push_back(cpu_ms() - c0);
     wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
@@ -135,8 +140,7 @@ int cmd_odometry(const Args& in) {
       if (points.size() != scan.points.size())
         throw std::runtime_error("odometry plugin '" + plugin + "' gave " + std::to_string(points.size()) +
                                  " deskewed points for a scan of " + std::to_string(scan.points.size()));
-      deskewed->write(deskewed_copy(scan, points, T_lidar_base),
-                      std::filesystem::path(seq.path(i)).filename().string());
+      deskewed->write(deskewed_copy(scan, points, T_lidar_base), seq.output_name(i));
     }
     progress.update(i + 1, wall_ms.back(), percentile(wall_ms, 0.5));
   }

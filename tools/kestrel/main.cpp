@@ -48,13 +48,16 @@ void usage(std::ostream& os) {
         "  report DIR              plots and an HTML page of a recorded flight\n"
         "  docs                    print the configuration reference (docs/configuration.md)\n"
         "  odometry --plugin NAME --scans DIR --out POSES [--imu FILE] [--deskewed-out DIR] [key=value ...]\n"
-        "                          run an odometry plugin over a scan sequence (docs/offline-tools.md)\n"
+        "                          run an odometry plugin over a scan sequence (docs/offline-tools.md);\n"
+        "                          --pcap FILE --metadata FILE for an Ouster capture instead of --scans\n"
         "  register TARGET SOURCE --plugin NAME [--initial x y z qx qy qz qw] [--aligned-out FILE] [key=value ...]\n"
         "                          register two scans with an odometry plugin, print T_target_source\n"
         "  eval-poses REFERENCE ESTIMATE [--plot OUT.png]   ATE, RPE and drift of a trajectory\n"
         "  export-sequence RECORDING --out DIR [--format pcd|ply|bin]   a flight's sweeps as a scan sequence\n"
+        "  export-sequence --pcap FILE --metadata FILE --out DIR   an Ouster capture's sweeps and IMU likewise\n"
         "  map --plugin NAME --scans DIR (--poses POSES | --odometry NAME) [--out DIR] [key=value ...]\n"
-        "                          run a mapping plugin over a scan sequence: PCD, PLY, .bt (docs/offline-tools.md)\n";
+        "                          run a mapping plugin over a scan sequence: PCD, PLY, .bt (docs/offline-tools.md);\n"
+        "                          --pcap FILE --metadata FILE for an Ouster capture instead of --scans\n";
 }
 
 // The usage lines of one command (its line and the indented lines under it),

@@ -21,7 +21,7 @@ std::vector<Pose> interpolated(const std::string& file, const std::vector<Stampe
     const std::optional<Pose> p = odom::interpolate_pose(track, scans.end[i]);
     if (!p)
       throw std::invalid_argument("pose file '" + file + "' covers [" + seconds(track.front().t) + ", " +
-                                  seconds(track.back().t) + "] s but scan '" + scans.files[i] + "' ends at " +
+                                  seconds(track.back().t) + "] s but " + scans.files[i] + " ends at " +
                                   seconds(scans.end[i]) + " s: the time stamps do not cover the scans");
     out.push_back(*p);
   }

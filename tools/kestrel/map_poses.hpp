@@ -13,7 +13,7 @@ namespace kestrel::cli {
 /// pose refers to (the sweep's end, as odometry estimates and
 /// export-sequence's groundtruth.txt do).
 struct ScanTimes {
-  std::vector<std::string> files;
+  std::vector<std::string> files;  ///< what a message names each scan by (ScanSource::label)
   std::vector<double> end;
 };
 

@@ -13,7 +13,7 @@ target_include_directories(kestrel_odom_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(kestrel_odom_eval PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_odom_eval)
 
-set(_scanio_sources scans/scan_file.cpp scans/bin_format.cpp scans/sequence.cpp
+set(_scanio_sources scans/scan_file.cpp scans/bin_format.cpp scans/sequence.cpp scans/scan_source.cpp
   scans/imu_file.cpp)
 set(_scanio_pcl OFF)
 if(KESTREL_WITH_PCL)

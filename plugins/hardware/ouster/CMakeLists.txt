@@ -35,3 +35,28 @@ kestrel_add_gtest(ouster_test SOURCES test/test_packets.cpp test/test_metadata.c
 if(TARGET ouster_test)
   add_dependencies(ouster_test kestrel_hardware_ouster)
 endif()
+
+# kestrel odometry / map / export-sequence --pcap through the CLI, on a
+# capture of a sensor flown through the odometry tests' box world: those
+# targets are defined after this folder, so the test is declared at the end
+# of the top-level CMakeLists.
+function(kestrel_ouster_cli_test)
+  set(dir ${KESTREL_OUSTER_DIR})
+  if(NOT TARGET kestrel OR NOT TARGET kestrel_odom_synth OR NOT TARGET kestrel_odometry_mars)
+    message(STATUS "ouster_cli_test skipped: needs the kestrel CLI and the mars odometry")
+    return()
+  endif()
+  kestrel_add_gtest(ouster_cli_test SOURCES ${dir}/test/test_cli.cpp
+    LIBS kestrel_ouster_testsupport kestrel_odom_synth kestrel_scanio kestrel_odom_eval)
+  target_include_directories(ouster_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/scanio/test)
+  target_compile_definitions(ouster_cli_test PRIVATE KESTREL_CLI="$<TARGET_FILE:kestrel>")
+  add_dependencies(ouster_cli_test kestrel kestrel_odometry_mars)
+  foreach(_p kestrel_mapping_voxel_window)
+    if(TARGET ${_p})
+      add_dependencies(ouster_cli_test ${_p})
+    endif()
+  endforeach()
+endfunction()
+# (A deferred call expands its arguments late: the folder goes through the cache.)
+set(KESTREL_OUSTER_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "plugins/hardware/ouster")
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL kestrel_ouster_cli_test)

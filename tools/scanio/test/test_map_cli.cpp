@@ -177,7 +177,7 @@ TEST(MapCli, EveryBadInputStopsBeforeAnyScanIsMapped) {
   std::ofstream(dir + "/params.yaml") << "mapping:\n  plugin: voxel_window\n  params:\n    window_scans: 0\n";
   std::vector<Case> cases = {
       {"--poses " + dir + "/short.tum",
-       "covers [0.025000, 0.475000] s but scan '" + seq.dir + "/000004.pcd' ends at 0.500000 s: the time stamps do "
+       "covers [0.025000, 0.475000] s but scan file '" + seq.dir + "/000004.pcd' ends at 0.500000 s: the time stamps do "
        "not cover the scans"},
       {"--poses " + dir + "/missing.tum", "missing.tum' cannot be opened"},
       {"--poses " + dir + "/bad.tum", "bad.tum' line 2: expected"},
