@@ -31,7 +31,7 @@ target_link_libraries(kestrel_ouster_testsupport PUBLIC Kestrel::framework PRIVA
 kestrel_warnings(kestrel_ouster_testsupport)
 
 kestrel_add_gtest(ouster_test SOURCES test/test_packets.cpp test/test_metadata.cpp test/test_projection.cpp
-  test/test_sweeps.cpp test/test_pcap.cpp LIBS kestrel_ouster kestrel_ouster_testsupport)
+  test/test_sweeps.cpp test/test_pcap.cpp test/test_udp.cpp LIBS kestrel_ouster kestrel_ouster_testsupport)
 if(TARGET ouster_test)
   add_dependencies(ouster_test kestrel_hardware_ouster)
 endif()
