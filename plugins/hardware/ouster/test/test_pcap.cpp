@@ -11,6 +11,7 @@
 #include "kestrel/testing/load_plugin.hpp"
 #include "ouster_source.hpp"
 #include "pcap_reader.hpp"
+#include "plugin_context.hpp"
 #include "synthetic_ouster.hpp"
 
 using namespace kestrel;
@@ -19,19 +20,6 @@ using namespace kestrel::ouster::testing;
 namespace fs = std::filesystem;
 
 namespace {
-class FakeContext : public Context {
- public:
-  std::vector<std::string> logs;
-  double now() const override { return 0.0; }
-  void log(LogLevel, const std::string& m) override { logs.push_back(m); }
-  uint64_t seed() const override { return 1; }
-  bool simulated() const override { return false; }
-  const GroundTruthSource* ground_truth() const override { return nullptr; }
-  std::string resolve_path(const std::string& p) const override { return p; }
-  std::string world_file() const override { return ""; }
-  Iso3 lidar_extrinsic() const override { return Iso3::Identity(); }
-};
-
 struct Sink : SensorSink {
   double t_end = 0;
   std::vector<ScanPtr> scans;
@@ -93,7 +81,7 @@ OusterSourceConfig pcap_config(const std::string& pcap, const std::string& metad
 TEST(OusterPcap, ThePluginDeliversEverySweepAndImuSampleOnTheFlightClock) {
   for (WireProfile profile : {WireProfile::Legacy, WireProfile::Rng19}) {
     const Capture cap("plugin_" + std::to_string(int(profile)), profile);
-    FakeContext ctx;
+    PluginContext ctx;
     auto loaded = kestrel::testing::load_plugin<Hardware>("hardware", "ouster");
     Params p = Params::defaults(*loaded.info.schema);
     p.set("metadata", cap.metadata);

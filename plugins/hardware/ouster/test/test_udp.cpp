@@ -12,6 +12,7 @@
 #include "box_scene.hpp"
 #include "kestrel/slots/hardware.hpp"
 #include "kestrel/testing/load_plugin.hpp"
+#include "plugin_context.hpp"
 #include "synthetic_ouster.hpp"
 
 using namespace kestrel;
@@ -19,18 +20,6 @@ using namespace kestrel::ouster::testing;
 namespace fs = std::filesystem;
 
 namespace {
-class QuietContext : public Context {
- public:
-  double now() const override { return 0.0; }
-  void log(LogLevel, const std::string&) override {}
-  uint64_t seed() const override { return 1; }
-  bool simulated() const override { return false; }
-  const GroundTruthSource* ground_truth() const override { return nullptr; }
-  std::string resolve_path(const std::string& p) const override { return p; }
-  std::string world_file() const override { return ""; }
-  Iso3 lidar_extrinsic() const override { return Iso3::Identity(); }
-};
-
 struct Collect : SensorSink {
   std::vector<ScanPtr> scans;
   std::vector<ImuSample> imu;
@@ -77,7 +66,7 @@ TEST(OusterUdp, ThePluginTurnsLivePacketsIntoSweepsOnTheFlightClock) {
   Params p = Params::defaults(*loaded.info.schema);
   p.set("metadata", metadata);
   p.set("bind_address", std::string("127.0.0.1"));
-  QuietContext ctx;
+  PluginContext ctx;
   Hardware& hw = *loaded.instance;
   hw.configure(p, ctx);  // source udp, the metadata's ports
 
