@@ -1,6 +1,7 @@
 // A ScanSource as a scan sequence (see export_scan_source.hpp).
 #include "export_scan_source.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 

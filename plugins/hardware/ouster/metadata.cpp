@@ -131,6 +131,9 @@ SensorInfo parse_metadata(const std::string& text, const std::string& source) {
   std::istringstream ms(m);
   if (!(ms >> w >> x >> r) || x != 'x' || w <= 0 || r <= 0)
     f.fail("lidar_mode " + mode.dump() + " is not of the form COLUMNSxRATE (e.g. \"1024x10\")");
+  // Ouster's modes are 512 to 2048 columns at 10 or 20 Hz; the bounds keep a
+  // garbled file from sizing tables by it.
+  if (w > 4096 || r > 100) f.fail("lidar_mode '" + m + "' is beyond any Ouster sensor's (at most 4096x100)");
   s.rate_hz = r;
 
   const std::string fmt = root.contains("data_format") ? "data_format" : "lidar_data_format";
@@ -174,6 +177,8 @@ SensorInfo parse_metadata(const std::string& text, const std::string& source) {
   s.imu_to_sensor = f.transform("imu_to_sensor_transform", "imu_intrinsics", false);
   s.udp_port_lidar = f.integer("udp_port_lidar", "config_params", 7502, false);
   s.udp_port_imu = f.integer("udp_port_imu", "config_params", 7503, false);
+  for (const int port : {s.udp_port_lidar, s.udp_port_imu})
+    if (port < 1 || port > 65535) f.fail("UDP port " + std::to_string(port) + " is not a port number");
   return s;
 }
 

@@ -18,7 +18,8 @@ namespace {
 std::vector<uint16_t> ports_of(const OusterSourceConfig& c, const SensorInfo& s) {
   const uint16_t lidar = lidar_port_of(c, s), imu = imu_port_of(c, s);
   if (c.imu && lidar == imu)
-    throw std::runtime_error("the Ouster lidar and IMU ports are both " + std::to_string(lidar));
+    throw std::runtime_error("the Ouster lidar and IMU ports are both " + std::to_string(lidar) + " (metadata '" +
+                             s.source + "' and the configured ports)");
   return c.imu ? std::vector<uint16_t>{lidar, imu} : std::vector<uint16_t>{lidar};
 }
 

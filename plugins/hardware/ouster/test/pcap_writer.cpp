@@ -3,6 +3,7 @@
 
 #include <pcap/pcap.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -26,8 +27,8 @@ uint16_t checksum(const uint8_t* p, size_t n) {
 }
 }  // namespace
 
-PcapWriter::PcapWriter(const std::string& path, size_t mtu) : mtu_(mtu) {
-  pcap_ = pcap_open_dead(DLT_EN10MB, 65535);
+PcapWriter::PcapWriter(const std::string& path, size_t mtu, size_t snaplen) : mtu_(mtu), snaplen_(snaplen) {
+  pcap_ = pcap_open_dead(DLT_EN10MB, int(snaplen));
   dump_ = pcap_dump_open(pcap_, path.c_str());
   if (!dump_) throw std::runtime_error("cannot write pcap '" + path + "': " + pcap_geterr(pcap_));
 }
@@ -45,7 +46,8 @@ void PcapWriter::frame(const std::vector<uint8_t>& bytes, double t) {
   pcap_pkthdr h{};
   h.ts.tv_sec = long(std::floor(t));
   h.ts.tv_usec = long((t - std::floor(t)) * 1e6);
-  h.caplen = h.len = uint32_t(bytes.size());
+  h.len = uint32_t(bytes.size());
+  h.caplen = uint32_t(std::min(bytes.size(), snaplen_));
   pcap_dump(reinterpret_cast<u_char*>(dump_), &h, bytes.data());
   ++frames_;
 }

@@ -13,8 +13,9 @@ namespace kestrel::ouster::testing {
 
 class PcapWriter {
  public:
-  /// mtu: the IP packet size above which a datagram is fragmented (0: never).
-  explicit PcapWriter(const std::string& path, size_t mtu = 1500);
+  /// mtu: the IP packet size above which a datagram is fragmented (0: never);
+  /// snaplen: frames longer than this are captured cut to it, as tcpdump -s does.
+  explicit PcapWriter(const std::string& path, size_t mtu = 1500, size_t snaplen = 65535);
   ~PcapWriter();
   PcapWriter(const PcapWriter&) = delete;
   PcapWriter& operator=(const PcapWriter&) = delete;
@@ -29,7 +30,7 @@ class PcapWriter {
   void frame(const std::vector<uint8_t>& bytes, double t);
   pcap* pcap_ = nullptr;
   pcap_dumper* dump_ = nullptr;
-  size_t mtu_;
+  size_t mtu_, snaplen_;
   uint16_t ip_id_ = 1;
   size_t frames_ = 0;
 };

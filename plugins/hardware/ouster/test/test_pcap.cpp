@@ -11,6 +11,7 @@
 #include "kestrel/testing/load_plugin.hpp"
 #include "ouster_source.hpp"
 #include "pcap_reader.hpp"
+#include "pcap_writer.hpp"
 #include "plugin_context.hpp"
 #include "synthetic_ouster.hpp"
 
@@ -145,6 +146,18 @@ TEST(OusterPcap, ATruncatedCaptureStopsNamingTheFileAndRecord) {
   EXPECT_NE(m.find("pcap '" + cap.pcap + "', record "), std::string::npos) << m;
   EXPECT_NE(m.find("truncated"), std::string::npos) << m;
   EXPECT_GE(scans.size(), 1u) << "what came before the cut was read";
+}
+
+TEST(OusterPcap, AFrameCutByTheSnapLengthIsAnErrorNotAShortPacket) {
+  const Capture cap("snaplen");
+  const std::string cut = cap.dir + "/cut.pcap";
+  {
+    PcapWriter w(cut, 1500, 256);
+    w.udp(7502, std::vector<uint8_t>(6400, 0), 1.7e9);
+  }
+  std::vector<Scan> scans;
+  const std::string m = error_reading(pcap_config(cut, cap.metadata), &scans);
+  EXPECT_NE(m.find("pcap '" + cut + "', record 1: the frame was cut to 256 of its 1514 bytes"), std::string::npos) << m;
 }
 
 TEST(OusterPcap, CaptureAndMetadataThatDisagreeOrAreMissingAreNamed) {
