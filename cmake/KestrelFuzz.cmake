@@ -6,11 +6,11 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 # The fuzzers need the parser libraries, not the flight stack: no tests,
-# benchmarks or plugins but the replay plugin's folder (its recording reader
-# is a target). These shadow the cache options for this build only.
+# benchmarks or plugins but the replay and ouster plugins' folders (their readers
+# are targets). These shadow the cache options for this build only.
 set(KESTREL_BUILD_TESTS OFF)
 set(KESTREL_BUILD_BENCH OFF)
-set(KESTREL_ONLY_PLUGINS "hardware/replay")
+set(KESTREL_ONLY_PLUGINS "hardware/replay;hardware/ouster")
 
 # Every library is instrumented for coverage (fuzzer-no-link) and checked by
 # AddressSanitizer and UBSan; only the fuzz executables link libFuzzer's

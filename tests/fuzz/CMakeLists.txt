@@ -25,6 +25,9 @@ kestrel_add_fuzzer(mesh LIBS kestrel_sim)
 kestrel_add_fuzzer(recording LIBS kestrel_replay_core)
 kestrel_add_fuzzer(foxglove LIBS kestrel_client_protocol)
 kestrel_add_fuzzer(kitti_bin LIBS kestrel_scanio)
+if(TARGET kestrel_ouster)  # libpcap-dev present
+  kestrel_add_fuzzer(ouster LIBS kestrel_ouster)
+endif()
 
 # PCL's readers are not instrumented (Debian's build); the targets still
 # catch their crashes, hangs and allocations, and silence its per-input
