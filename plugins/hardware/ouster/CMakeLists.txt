@@ -42,6 +42,12 @@ endif()
 # of the top-level CMakeLists.
 function(kestrel_ouster_cli_test)
   set(dir ${KESTREL_OUSTER_DIR})
+  if(TARGET kestrel)  # issue 26's "kestrel plugins lists ouster", as the user runs it
+    add_test(NAME ouster_listed_by_kestrel_plugins COMMAND kestrel plugins)
+    set_tests_properties(ouster_listed_by_kestrel_plugins PROPERTIES
+      ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}"
+      PASS_REGULAR_EXPRESSION "\n  ouster +1\\.0\\.0 +An Ouster LiDAR")
+  endif()
   if(NOT TARGET kestrel OR NOT TARGET kestrel_odom_synth OR NOT TARGET kestrel_odometry_mars)
     message(STATUS "ouster_cli_test skipped: needs the kestrel CLI and the mars odometry")
     return()
