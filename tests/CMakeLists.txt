@@ -4,6 +4,7 @@ add_subdirectory(broken)
 add_subdirectory(faults)
 add_subdirectory(missions)
 add_subdirectory(real_data)
+add_subdirectory(compare)
 
 set(_fw_libs Kestrel::framework yaml-cpp)
 kestrel_add_gtest(framework_params_test SOURCES framework/params_test.cpp framework/trajectory_test.cpp framework/mixed_pixels_test.cpp

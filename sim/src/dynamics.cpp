@@ -1,4 +1,5 @@
 #include "kestrel/sim/dynamics.hpp"
+#include "kestrel/portable_random.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -66,7 +67,7 @@ Vec3 WindModel::step(double dt, std::mt19937_64& rng) {
   if (config_.gust_sigma > 0) {
     const double phi = std::exp(-dt / config_.gust_tau);
     const double k = config_.gust_sigma * std::sqrt(1.0 - phi * phi);
-    std::normal_distribution<double> n(0.0, 1.0);
+    PortableNormal n(0.0, 1.0);
     const double gx = n(rng), gy = n(rng), gz = n(rng);
     gust_ = phi * gust_ + k * Vec3(gx, gy, 0.5 * gz);
   }

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "kestrel/sim/imu.hpp"
+#include "kestrel/portable_random.hpp"
 
 namespace kestrel::sim {
 
@@ -41,7 +42,7 @@ std::optional<GnssFix> GnssModel::measure(const World& world, const TruthState& 
   const double sigma = config_.sigma_open + config_.sigma_blocked * (1.0 - sky);
   const double phi = std::exp(-dt / config_.error_tau);
   const double k = std::sqrt(1.0 - phi * phi);
-  std::normal_distribution<double> n(0.0, 1.0);
+  PortableNormal n(0.0, 1.0);
   const double ex = n(rng), ey = n(rng), ez = n(rng);
   error_ = phi * error_ + k * sigma * Vec3(ex, ey, config_.vertical_factor * ez);
   if (sky < config_.min_sky) return std::nullopt;  // indoors or deep in a canyon: no fix

@@ -1,4 +1,5 @@
 #include "kestrel/sim/imu.hpp"
+#include "kestrel/portable_random.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -10,7 +11,7 @@ namespace kestrel::sim {
 namespace {
 
 Vec3 gaussian3(Rng& rng, double sigma) {
-  std::normal_distribution<double> n(0.0, 1.0);
+  PortableNormal n(0.0, 1.0);
   const double x = n(rng), y = n(rng), z = n(rng);  // fixed draw order
   return sigma * Vec3(x, y, z);
 }
@@ -37,7 +38,7 @@ ImuModel::ImuModel(const ImuConfig& config, Rng& rng) : config_(config), filter_
   attitude_error_ = gaussian3(rng, config_.attitude_noise);
   // Drawn only when used: without vibration the random stream is what it always was.
   if (config_.vibration_accel > 0 || config_.vibration_gyro > 0)
-    vibration_phase_ = std::uniform_real_distribution<double>(0.0, 2 * M_PI)(rng) * Vec3(1.0, 1.7, 2.3);
+    vibration_phase_ = portable_uniform(rng, 0.0, 2 * M_PI) * Vec3(1.0, 1.7, 2.3);
 }
 
 ImuSample ImuModel::measure(const TruthState& truth, Rng& rng) {
@@ -50,7 +51,7 @@ ImuSample ImuModel::measure(const TruthState& truth, Rng& rng) {
   gyro_bias_ += gaussian3(rng, config_.gyro_bias_walk * sq);
   const double phi = std::exp(-dt / config_.attitude_noise_tau);
   attitude_error_ = phi * attitude_error_ + gaussian3(rng, config_.attitude_noise * std::sqrt(1.0 - phi * phi));
-  yaw_drift_ += std::normal_distribution<double>(0.0, config_.yaw_drift_walk * sq)(rng);
+  yaw_drift_ += PortableNormal(0.0, config_.yaw_drift_walk * sq)(rng);
 
   const Quat q = truth.pose.orientation.normalized();
   ImuSample s;

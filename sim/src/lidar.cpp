@@ -1,4 +1,5 @@
 #include "kestrel/sim/lidar.hpp"
+#include "kestrel/portable_random.hpp"
 
 #include "geometry.hpp"
 
@@ -102,7 +103,7 @@ LidarModel::LidarModel(const LidarConfig& config) : config_(config) {
   if (config_.airframe_returns) airframe_range_.assign(size_t(R) * C, 0.0f);
   // Intrinsic calibration error: each beam's true direction, drawn once for this sensor.
   Rng calibration(config_.calibration_seed);
-  std::normal_distribution<double> offset(0.0, config_.calibration_error);
+  PortableNormal offset(0.0, config_.calibration_error);
   if (config_.calibration_error > 0) cast_dirs_.resize(size_t(R) * C);
   for (int c = 0; c < C; ++c) {
     const double az = azimuth(c);

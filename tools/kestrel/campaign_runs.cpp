@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "campaign.hpp"
+#include "kestrel/portable_random.hpp"
 #include "kestrel/sim/world_generator.hpp"
 #include "kestrel/sim/world_io.hpp"
 
@@ -40,8 +41,10 @@ std::string vec(const Vec3& v) { return "[" + num(v.x()) + ", " + num(v.y()) + "
 // The run's config: the mission (or the pipeline plus a generated world and
 // its mission) with this run's seed and randomised hardware.
 std::string run_config(const CampaignConfig& c, const CampaignWorld& w, uint64_t seed, const std::string& dir) {
-  std::mt19937_64 rng(seed * 7919 + std::hash<std::string>{}(w.name));
-  auto draw = [&](const Range& r) { return std::uniform_real_distribution<double>(r.lo, r.hi)(rng); };
+  // Portable draws (kestrel/portable_random.hpp): the same seed and world name
+  // give the same config on every node, whatever its standard library.
+  std::mt19937_64 rng(seed * 7919 + fnv1a64(w.name));
+  auto draw = [&](const Range& r) { return portable_uniform(rng, r.lo, r.hi); };
   std::ostringstream y;
   y << "# Campaign " << c.name << ", world " << w.name << ", seed " << seed << " (written by kestrel campaign)\n";
   const std::string base = w.mission.empty() ? c.pipeline : w.mission;

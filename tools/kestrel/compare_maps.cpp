@@ -6,6 +6,7 @@
 
 #include "kestrel/sim/world.hpp"
 #include "kestrel/sim/world_generator.hpp"
+#include "kestrel/portable_random.hpp"
 
 namespace kestrel::cli {
 namespace {
@@ -17,8 +18,8 @@ sim::WorldSpec city(const Vec3& size, double density, uint64_t seed) {
   w.name = "city";
   w.bounds = Box{Vec3(0, 0, -0.5), Vec3(size.x(), size.y(), size.z())};
   w.start.position = Vec3(size.x() / 2, size.y() / 2, 0);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
+  std::mt19937_64 rng(seed);  // portable draws: the same city with any standard library
+  auto u = [](std::mt19937_64& g) { return portable_uniform(g, 0.0, 1.0); };
   const double target_area = density * size.x() * size.y();
   double area = 0;
   for (int tries = 0; area < target_area && tries < 10000; ++tries) {

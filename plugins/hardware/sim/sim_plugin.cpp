@@ -12,6 +12,7 @@
 #include "kestrel/sim/simulator.hpp"
 #include "kestrel/sim/world_io.hpp"
 #include "kestrel/slots/hardware.hpp"
+#include "kestrel/portable_random.hpp"
 
 namespace {
 
@@ -263,7 +264,7 @@ SimConfig to_config(const Params& p, uint64_t seed) {
 Iso3 mount_error(const Iso3& truth, double metres, double radians, uint64_t seed) {
   if (metres == 0.0 && radians == 0.0) return truth;
   sim::Rng rng(seed ^ 0x3C6EF372FE94F82Bull);
-  std::normal_distribution<double> n(0.0, 1.0);
+  PortableNormal n(0.0, 1.0);
   Vec3 shift(n(rng), n(rng), n(rng)), axis(n(rng), n(rng), n(rng));
   Iso3 reported = truth;
   reported.translation() += metres * shift.normalized();

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "kestrel/portable_random.hpp"
 #include "kestrel/sim/world_spec.hpp"
 
 namespace kestrel::sim::gen {
@@ -17,7 +18,9 @@ constexpr double kRoofClearance = 1.0;
 // The paper's planner keeps d_min = 1 m from every obstacle (plus a voxel).
 constexpr double kPlannerClearance = 1.25;
 
-inline double uni(Rng& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+// Portable (kestrel/portable_random.hpp): a seed is the same world with any
+// standard library; with libstdc++ the same as std::uniform_real_distribution.
+inline double uni(Rng& rng, double a, double b) { return portable_uniform(rng, a, b); }
 
 inline Pose ground_pose(double x, double y, double z, double yaw) {
   Pose p;

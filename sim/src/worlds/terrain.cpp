@@ -1,4 +1,5 @@
 #include "terrain.hpp"
+#include "kestrel/portable_random.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +48,7 @@ void add_waves(HeightField* h, Rng& rng, double amplitude, double roughness) {
   }
   // A sum of n unit sines has variance n / 2: scaled to the wanted 1-sigma.
   const double a = amplitude * std::sqrt(2.0 / kWaves);
-  std::normal_distribution<double> n(0.0, roughness);
+  PortableNormal n(0.0, roughness);
   for (int iy = 0; iy < h->ny; ++iy)
     for (int ix = 0; ix < h->nx; ++ix) {
       const double x = h->x0 + ix * h->cell, y = h->y0 + iy * h->cell;

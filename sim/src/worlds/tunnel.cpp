@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "generators.hpp"
+#include "kestrel/portable_random.hpp"
 #include "mesh_builder.hpp"
 
 namespace kestrel::sim::gen {
@@ -44,7 +45,7 @@ WorldSpec tunnel(Rng& rng, const GeneratorParams& p) {
   w.poses["goal"] = ground_pose(L - 8, 0, 1.5, 0);
 
   const std::vector<Eigen::Vector2d> section = horseshoe(W, H);
-  std::normal_distribution<double> rough(0.0, kLiningRoughness);
+  PortableNormal rough(0.0, kLiningRoughness);
   // The lining: rings every kRingStep, each vertex pushed along its outward
   // normal by the roughness; neighbouring rings joined by quads.
   const int rings = int(std::ceil(L / kRingStep)) + 1;
