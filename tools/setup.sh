@@ -10,6 +10,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev zlib1g-dev
   clang libclang-rt-14-dev  # the fuzz targets (tools/fuzz.sh): libFuzzer and the sanitizers' runtimes
+  ompl-demos  # ompl_benchmark_statistics reads kestrel compare's OMPL benchmark logs (docs/comparisons.md)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -12,7 +12,7 @@ namespace kestrel {
 const ParamSchema& compare_protocol_schema() {
   static const ParamSchema s = ParamSchema()
       .add_string("name", "compare", "name for tables and plots")
-      .add_vector("seeds", {1}, "", std::nullopt, 0, 1e9, "seeds: random goals and planner randomness")
+      .add_vector("seeds", {1}, "", std::nullopt, 0, 1e9, "seeds: random goals, planner randomness; each mission is flown at every seed")
       .add_double("replan_ahead", 1.0, "s", 0.05, 10, "replan from the state this far ahead on the current trajectory (ICRA protocol)")
       .add_double("budget", 1.0, "s", 0.001, 60, "time budget of each plan")
       .add_enum("charge", "wall", {"wall", "fixed"},

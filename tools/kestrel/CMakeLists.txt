@@ -1,6 +1,7 @@
 # What the offline commands share with the tests that check them: plugin
-# parameters, the offline Context, two scans registered with any plugin.
-add_library(kestrel_offline STATIC offline_support.cpp scan_pair.cpp)
+# parameters, the offline Context, two scans registered with any plugin; the
+# compare's statistics and OMPL's benchmark log format.
+add_library(kestrel_offline STATIC offline_support.cpp scan_pair.cpp compare_stats.cpp ompl_benchmark_log.cpp)
 target_include_directories(kestrel_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kestrel_offline PUBLIC Kestrel::framework PRIVATE yaml-cpp)
 target_compile_definitions(kestrel_offline PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -19,6 +20,8 @@ add_executable(kestrel
   cmd_compare.cpp
   compare_maps.cpp
   compare_runner.cpp
+  compare_statistics.cpp
+  compare_ompl_log.cpp
   cmd_campaign.cpp
   campaign_config.cpp
   campaign_runs.cpp
@@ -33,7 +36,7 @@ add_executable(kestrel
   offline_progress.cpp
 )
 target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
-target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" KESTREL_VERSION="${PROJECT_VERSION}"
   KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py
   ${CMAKE_SOURCE_DIR}/tools/report/plot_trajectories.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kestrel COMPONENT runtime)

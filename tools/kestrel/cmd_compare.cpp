@@ -1,19 +1,25 @@
 // `kestrel compare CONFIG --out DIR`: planners x planning problems x seeds
-// (and, optionally, full simulated missions per planner). A table on the
-// terminal, compare.csv and compare.json, and box plots.
+// (and, optionally, full simulated missions per planner and seed). Tables on
+// the terminal, compare.csv, compare.json and compare_statistics.csv, OMPL
+// benchmark logs (ompl/<problem>.log), and box plots. docs/comparisons.md.
 #include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <chrono>
 #include <random>
+#include <sstream>
 
 #include "commands.hpp"
 #include "compare_maps.hpp"
+#include "compare_ompl_log.hpp"
 #include "compare_runner.hpp"
+#include "compare_statistics.hpp"
 #include "kestrel/compare_config.hpp"
 #include "kestrel/executive.hpp"
+#include "kestrel/portable_random.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,9 +49,9 @@ Vec3 vec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
 
 // Random free positions at a height: the ICRA protocol's goals.
 std::vector<Vec3> random_free(const ProblemMap& m, int n, double height, double clearance, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> ux(m.bounds.min.x() + 1, m.bounds.max.x() - 1),
-      uy(m.bounds.min.y() + 1, m.bounds.max.y() - 1);
+  std::mt19937_64 rng(seed);  // portable draws: the same goals with any standard library
+  auto ux = [&](std::mt19937_64& g) { return portable_uniform(g, m.bounds.min.x() + 1, m.bounds.max.x() - 1); };
+  auto uy = [&](std::mt19937_64& g) { return portable_uniform(g, m.bounds.min.y() + 1, m.bounds.max.y() - 1); };
   std::vector<Vec3> out;
   for (int tries = 0; static_cast<int>(out.size()) < n && tries < 100000; ++tries) {
     const Vec3 p(ux(rng), uy(rng), height);
@@ -54,12 +60,7 @@ std::vector<Vec3> random_free(const ProblemMap& m, int n, double height, double 
   return out;
 }
 
-struct Row {
-  std::string planner, problem;
-  uint64_t seed;
-  int goal;
-  TaskResult r;
-};
+using Row = CompareTask;
 
 Json aggregate(const std::vector<Row>& rows, const std::string& planner) {
   std::vector<double> all_times, max_times, durations, costs, expansions;
@@ -142,8 +143,11 @@ int cmd_compare(const Args& in) {
   ps.goal_tolerance = cfg.protocol.get_double("goal_tolerance");
 
   std::vector<Row> rows;
+  std::vector<CompareProblemInfo> infos;
   for (const auto& prob : cfg.problems) {
     const std::string pname = prob.params.get_string("name");
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string started = iso8601_utc_now();
     const ProblemMap map = build_problem_map(prob.params, 1);
     std::cerr << "problem " << pname << ": " << map.description << "\n";
     for (uint64_t seed : cfg.seeds) {
@@ -170,53 +174,78 @@ int cmd_compare(const Args& in) {
         std::cerr << "\n";
       }
     }
+    infos.push_back({pname, map.description, started,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
   }
   Json result = {{"name", cfg.name}, {"config", cfg.file}};
   Json agg = Json::array();
   for (const auto& v : cfg.planners) agg.push_back(aggregate(rows, v.label));
   result["planners"] = agg;
+  std::vector<std::string> labels;
+  for (const auto& v : cfg.planners) labels.push_back(v.label);
+  result["statistics"] = compare_statistics(rows, labels);
+  std::ofstream(out + "/compare_statistics.csv") << [&] {
+    std::ostringstream os;
+    write_statistics_csv(result["statistics"], os);
+    return os.str();
+  }();
+  // OMPL's benchmark log, one experiment per problem (ompl_benchmark_statistics, Planner Arena).
+  const std::vector<std::string> ompl_logs =
+      cfg.problems.empty() ? std::vector<std::string>{} : write_compare_ompl_logs(out + "/ompl", cfg, ps, infos, rows);
   std::ofstream csv(out + "/compare.csv");
   csv << "planner,problem,seed,goal,success,plans,max_plan_time_ms,mean_expansions,duration_s,control_cost,"
-         "min_clearance_m,max_speed,failure\n";
+         "min_clearance_m,max_speed,failure,status,plan_time_total_ms,plan_cpu_total_ms,max_plan_cpu_ms,path_length_m\n";
   Json jrows = Json::array();
   for (const auto& r : rows) {
     csv << r.planner << "," << r.problem << "," << r.seed << "," << r.goal << "," << r.r.success << "," << r.r.plans
         << "," << r.r.max_plan_time_s * 1e3 << "," << r.r.expansions / std::max(1, r.r.plans) << "," << r.r.duration_s
         << "," << r.r.control_cost << "," << r.r.min_clearance_m << "," << r.r.max_speed << ",\"" << r.r.failure
-        << "\"\n";
-    Json times = Json::array();
+        << "\"," << (r.r.success ? "reached" : to_string(r.r.last_status)) << "," << 1e3 * r.r.total_plan_time_s() << ","
+        << 1e3 * r.r.total_plan_cpu_s() << "," << 1e3 * r.r.max_plan_cpu_s() << "," << r.r.path_length_m
+        << "\n";
+    Json times = Json::array(), cpu = Json::array();
     for (double t : r.r.plan_times_s) times.push_back(t * 1e3);
+    for (double t : r.r.plan_cpu_times_s) cpu.push_back(t * 1e3);
     jrows.push_back({{"planner", r.planner}, {"problem", r.problem}, {"seed", r.seed}, {"goal", r.goal},
-                     {"success", r.r.success}, {"plan_times_ms", times}, {"duration_s", r.r.duration_s},
-                     {"failure", r.r.failure}});
+                     {"success", r.r.success}, {"plan_times_ms", times}, {"plan_cpu_ms", cpu},
+                     {"duration_s", r.r.duration_s}, {"control_cost", r.r.control_cost},
+                     {"path_length_m", r.r.path_length_m}, {"failure", r.r.failure}});
   }
   result["tasks"] = jrows;
-  // Full missions, once per planner.
+  // Full missions, per planner and seed (the seed draws the sensor noise and wind).
   Json missions = Json::array();
+  const std::vector<uint64_t> mission_seeds = cfg.seeds.empty() ? std::vector<uint64_t>{1} : cfg.seeds;
   for (const auto& mfile : cfg.missions) {
     for (const auto& v : cfg.planners) {
-      PipelineConfig pc = load_pipeline(mfile, reg);
-      pc.slots["planning"] = v.slot;
-      RunOptions o;
-      o.progress = false;
-      o.seed = cfg.seeds.empty() ? 1 : cfg.seeds.front();
-      o.out_dir = out + "/missions/" + v.label + "/" + fs::path(mfile).stem().string();
-      const RunResult r = run_pipeline(pc, reg, o);
-      std::cerr << "mission " << fs::path(mfile).stem().string() << " with " << v.label << ": "
-                << (r.success ? "success" : "FAILED " + r.failure) << "\n";
-      missions.push_back({{"planner", v.label}, {"mission", pc.mission.name}, {"success", r.success},
-                          {"mission_time_s", r.summary["mission_time_s"]}, {"collisions", r.summary["collisions"]},
-                          {"plan_time_ms", r.summary["plan_time_ms"]}, {"min_clearance_m", r.summary["min_clearance_m"]},
-                          {"max_tracking_error_m", r.summary["max_tracking_error_m"]}});
+      for (const uint64_t seed : mission_seeds) {
+        PipelineConfig pc = load_pipeline(mfile, reg);
+        pc.slots["planning"] = v.slot;
+        RunOptions o;
+        o.progress = false;
+        o.seed = seed;
+        o.out_dir = out + "/missions/" + v.label + "/" + fs::path(mfile).stem().string() + "/" + std::to_string(seed);
+        const RunResult r = run_pipeline(pc, reg, o);
+        std::cerr << "mission " << fs::path(mfile).stem().string() << " with " << v.label << " seed " << seed << ": "
+                  << (r.success ? "success" : "FAILED " + r.failure) << "\n";
+        missions.push_back({{"planner", v.label}, {"mission", pc.mission.name}, {"seed", seed}, {"success", r.success},
+                            {"mission_time_s", r.summary["mission_time_s"]}, {"collisions", r.summary["collisions"]},
+                            {"plan_time_ms", r.summary["plan_time_ms"]}, {"min_clearance_m", r.summary["min_clearance_m"]},
+                            {"max_tracking_error_m", r.summary["max_tracking_error_m"]}});
+      }
     }
   }
   result["missions"] = missions;
+  result["statistics"]["missions"] = mission_statistics(missions, labels);
   std::ofstream(out + "/compare.json") << result.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
   print_table(agg, std::cout);
+  print_statistics(result["statistics"], std::cout);
   for (const auto& m : missions)
-    std::cout << "  mission " << m["mission"].get<std::string>() << " / " << m["planner"].get<std::string>() << ": "
-              << (m["success"].get<bool>() ? "success" : "FAILED") << ", " << m["mission_time_s"].dump() << " s\n";
-  std::cout << "  results in " << out << "/compare.csv, compare.json\n";
+    std::cout << "  mission " << m["mission"].get<std::string>() << " / " << m["planner"].get<std::string>() << " seed "
+              << m["seed"] << ": " << (m["success"].get<bool>() ? "success" : "FAILED") << ", "
+              << m["mission_time_s"].dump() << " s\n";
+  std::cout << "  results in " << out << "/compare.csv, compare.json, compare_statistics.csv";
+  if (!ompl_logs.empty()) std::cout << ", ompl/*.log (OMPL benchmark logs)";
+  std::cout << "\n";
   if (plots) {
     const std::string script = report_script();
     const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";

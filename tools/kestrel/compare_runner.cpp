@@ -1,8 +1,18 @@
 #include "compare_runner.hpp"
 
+#include <time.h>
+
 #include <chrono>
+#include <cmath>
 
 namespace kestrel::cli {
+namespace {
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
 
 TaskResult run_task(Planner& planner, const ObstacleMapPtr& map, const Box& bounds, const Vec3& start,
                     const Vec3& goal, const ProtocolSettings& s) {
@@ -21,6 +31,7 @@ TaskResult run_task(Planner& planner, const ObstacleMapPtr& map, const Box& boun
     rq.time_budget = s.budget;
     rq.deterministic = s.fixed_charge;
     const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = process_cpu_s();
     PlanResult res;
     try {
       res = planner.plan(rq);
@@ -29,7 +40,9 @@ TaskResult run_task(Planner& planner, const ObstacleMapPtr& map, const Box& boun
       res.reason = e.what();
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    r.plan_cpu_times_s.push_back(process_cpu_s() - c0);
     ++r.plans;
+    r.last_status = res.status;
     r.plan_times_s.push_back(dt);
     r.max_plan_time_s = std::max(r.max_plan_time_s, dt);
     r.expansions += res.stats.expansions;
@@ -55,6 +68,10 @@ TaskResult run_task(Planner& planner, const ObstacleMapPtr& map, const Box& boun
   r.min_clearance_m = std::numeric_limits<double>::infinity();
   for (const auto& seg : flown.segments()) {
     r.control_cost += seg.u.squaredNorm() * seg.duration;
+    // Path length: the chord sum at 5 cm-ish steps, both segment ends included.
+    const int steps = std::max(1, static_cast<int>(std::ceil(seg.duration / 0.05)));
+    for (int i = 1; i <= steps; ++i)
+      r.path_length_m += (seg.at(seg.duration * i / steps).p - seg.at(seg.duration * (i - 1) / steps).p).norm();
     for (double u = 0; u <= seg.duration; u += 0.05) {
       const KinematicState k = seg.at(u);
       r.min_clearance_m = std::min(r.min_clearance_m, map->distance(k.p));

@@ -1,7 +1,7 @@
 #pragma once
 // `kestrel compare` configuration: planners (label -> planning slot section)
 // x planning problems (start and goals in a map) x seeds, plus optional full
-// missions flown once per planner. Validated like a pipeline: every error as
+// missions flown per planner and seed. Validated like a pipeline: every error as
 // FILE:LINE:COL with a suggestion.
 #include <map>
 #include <string>
