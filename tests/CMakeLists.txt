@@ -44,3 +44,14 @@ if(KESTREL_BUILD_TESTS)
       -DWORK_DIR=${CMAKE_BINARY_DIR}/tests/oot -P ${CMAKE_CURRENT_SOURCE_DIR}/oot/run_oot_test.cmake)
   set_tests_properties(framework_out_of_tree_plugin PROPERTIES TIMEOUT 600)
 endif()
+
+# Campaign shards as an array job on a real single-node Slurm (munged,
+# slurmctld and slurmd started and stopped by the test), merged, against the
+# one-machine run. Serial: it flies 8 short flights on every core.
+if(KESTREL_BUILD_TESTS AND TARGET kestrel_planning_lattice AND TARGET kestrel_mapping_voxel_window)
+  add_test(NAME framework_campaign_slurm
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/campaign_slurm.sh $<TARGET_FILE:kestrel> ${CMAKE_SOURCE_DIR}
+      ${CMAKE_BINARY_DIR}/tests/campaign_slurm)
+  set_tests_properties(framework_campaign_slurm PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+    ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+endif()

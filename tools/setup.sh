@@ -11,6 +11,7 @@ packages=(
   libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev zlib1g-dev
   clang libclang-rt-14-dev  # the fuzz targets (tools/fuzz.sh): libFuzzer and the sanitizers' runtimes
   ompl-demos  # ompl_benchmark_statistics reads kestrel compare's OMPL benchmark logs (docs/comparisons.md)
+  slurm-wlm munge  # the single-node Slurm that tests/campaign_slurm.sh brings up (docs/campaigns.md)
 )
 missing=()
 for p in "${packages[@]}"; do
