@@ -4,11 +4,11 @@
 // benchmark logs (ompl/<problem>.log), and box plots. docs/comparisons.md.
 #include <sys/wait.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <chrono>
 #include <random>
 #include <sstream>
 
