@@ -46,6 +46,7 @@ LandingSpotConfig landing_spot_config(const Params& supervisor) {
   LandingSpotConfig c;
   c.search_radius = supervisor.get_double("landing_search_radius");
   c.clearance = supervisor.get_double("landing_clearance");
+  c.relocate_timeout = supervisor.get_double("landing_relocate_timeout");
   return c;
 }
 

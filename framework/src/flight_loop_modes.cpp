@@ -219,7 +219,7 @@ void FlightLoop::stop_following(double t) {
 Vec3 FlightLoop::landing_waypoint(double t) {
   const Vec3 from(hold_p_.x(), hold_p_.y(), std::max(state_.position.z(), hold_p_.z()));
   std::string note;
-  const Vec3 wp = approach_.waypoint(*map_, from, state_.position, initial_.position.z(), &note);
+  const Vec3 wp = approach_.waypoint(*map_, from, state_.position, initial_.position.z(), &note, t);
   if (!note.empty()) {
     if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"}, {"msg", note}});
     observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "supervisor", note); });

@@ -68,6 +68,9 @@ const ParamSchema& supervisor_schema() {
       .add_double("landing_search_radius", 5.0, "m", 0, 50,
                   "a landing whose column holds a mapped obstacle (a roof, rubble) first moves at its altitude "
                   "to the nearest clear column within this distance (landing_spot.hpp; 0: straight down)")
+      .add_double("landing_relocate_timeout", 20.0, "s", 0, 600,
+                  "a landing not over its clear column after this long comes down where the vehicle is: one "
+                  "that cannot get there (wind, a closed way) must not hover until its battery is gone (0: no limit)")
       .add_double("landing_clearance", 0.5, "m", 0.1, 5,
                   "the landing column and the way to it keep this far from every mapped obstacle")
       .add_vector("geofence_min", {-1e4, -1e4, -1}, "m", 3, std::nullopt, std::nullopt, "geofence lower corner (map)")

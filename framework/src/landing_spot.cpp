@@ -48,11 +48,12 @@ std::optional<Vec3> find_landing_spot(const ObstacleMap& map, const Vec3& p, dou
 }
 
 Vec3 LandingApproach::waypoint(const ObstacleMap& map, const Vec3& from, const Vec3& at, double ground_z,
-                               std::string* note) {
+                               std::string* note, double now) {
   if (!spot_) {
     const std::optional<Vec3> spot = find_landing_spot(map, from, ground_z, cfg_);
     spot_ = spot ? *spot : from;
     relocating_ = true;
+    relocating_since_ = now;
     const double moved = (spot_->head<2>() - from.head<2>()).norm();
     if (note && (moved > 0 || !spot)) {
       std::ostringstream msg;
@@ -63,6 +64,17 @@ Vec3 LandingApproach::waypoint(const ObstacleMap& map, const Vec3& from, const V
     }
   }
   if (relocating_ && (at.head<2>() - spot_->head<2>()).norm() <= kOverSpot) relocating_ = false;
+  if (relocating_ && cfg_.relocate_timeout > 0 && now - relocating_since_ > cfg_.relocate_timeout) {
+    relocating_ = false;
+    if (note) {
+      std::ostringstream msg;
+      msg << std::fixed << std::setprecision(2) << "landing: not over the clear spot (" << spot_->x() << ", "
+          << spot_->y() << ") after " << cfg_.relocate_timeout << " s: coming down where the vehicle is (" << at.x()
+          << ", " << at.y() << ")";
+      *note = msg.str();
+    }
+    spot_ = at;
+  }
   return relocating_ ? *spot_ : Vec3(spot_->x(), spot_->y(), ground_z);
 }
 

@@ -6,6 +6,7 @@
 // newest map and, when something is mapped in it, moves at its altitude to
 // the nearest spot whose column is clear, along a clear straight line.
 // Unknown space counts as clear, as it does for the planner.
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -17,6 +18,10 @@ struct LandingSpotConfig {
   double clearance = 0.5;      ///< m between the column (and the way there) and any obstacle centre
   double search_radius = 5.0;  ///< m, horizontally; 0: always straight down
   double step = 0.5;           ///< m between candidate rings
+  /// s the move to the spot may take: a vehicle that cannot get there (a
+  /// wind it cannot beat, a way the map closed) comes down where it is
+  /// rather than hover until its battery is gone. 0: no limit.
+  double relocate_timeout = 20.0;
 };
 
 /// Is the column from p down to ground_z + clearance (the floor's own voxels
@@ -39,12 +44,16 @@ class LandingApproach {
   /// The landing's waypoint. Its first call of a landing chooses the spot once
   /// (find_landing_spot from `from`, or `from` itself when no column is clear) and,
   /// when the spot is not straight below `from`, returns the reason in `note`.
-  /// `at`: where the vehicle is now.
-  Vec3 waypoint(const ObstacleMap& map, const Vec3& from, const Vec3& at, double ground_z, std::string* note);
+  /// `at`: where the vehicle is now; `now`: the flight clock (NaN: no
+  /// relocation timeout). Past relocate_timeout the descent starts where the
+  /// vehicle is, with the reason in `note`.
+  Vec3 waypoint(const ObstacleMap& map, const Vec3& from, const Vec3& at, double ground_z, std::string* note,
+                double now = std::numeric_limits<double>::quiet_NaN());
   /// Not landing (any more): the next landing looks again.
   void forget() {
     spot_.reset();
     relocating_ = false;
+    relocating_since_ = std::numeric_limits<double>::quiet_NaN();
   }
   /// On the way to the spot, not yet descending.
   bool relocating() const { return relocating_; }
@@ -54,6 +63,7 @@ class LandingApproach {
   LandingSpotConfig cfg_;
   std::optional<Vec3> spot_;  ///< where this landing comes down (and its altitude until over it)
   bool relocating_ = false;
+  double relocating_since_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace kestrel

@@ -102,6 +102,34 @@ TEST(LandingApproach, RelocatesThenDescendsAndNeverGoesBack) {
   EXPECT_TRUE(a.relocating());
 }
 
+// A vehicle that cannot reach the clear spot (wind, a closed way) comes down
+// where it is once relocate_timeout has passed, and says so; before that it
+// keeps trying, and without a clock it never gives up.
+TEST(LandingApproach, AMoveThatNeverArrivesGivesUpAndDescendsWhereItIs) {
+  const ObstacleMapPtr map = floor_with({{Vec3(-1.25, -1.25, 0.125), Vec3(1.25, 1.25, 2.375)}});
+  LandingSpotConfig cfg;
+  cfg.relocate_timeout = 20.0;
+  LandingApproach a{cfg};
+  const Vec3 from(0, 0, 3.5), stuck(0.4, 0.1, 3.5);  // blown back, never within 0.3 m of the spot
+  std::string note;
+  const Vec3 spot = a.waypoint(*map, from, from, kGround, &note, 100.0);
+  ASSERT_TRUE(a.relocating());
+  note.clear();
+  EXPECT_EQ(a.waypoint(*map, from, stuck, kGround, &note, 119.0), spot);
+  EXPECT_TRUE(a.relocating());
+  EXPECT_TRUE(note.empty());
+  EXPECT_EQ(a.waypoint(*map, from, stuck, kGround, &note, 120.5), Vec3(stuck.x(), stuck.y(), kGround));
+  EXPECT_FALSE(a.relocating());
+  EXPECT_NE(note.find("after 20.00 s: coming down where the vehicle is (0.40, 0.10)"), std::string::npos) << note;
+  // Blown on while descending: it stays on its way down where it gave up.
+  EXPECT_EQ(a.waypoint(*map, from, stuck + Vec3(1, 0, -1), kGround, &note, 125.0), Vec3(stuck.x(), stuck.y(), kGround));
+
+  LandingApproach no_clock{cfg};
+  no_clock.waypoint(*map, from, from, kGround, &note);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(no_clock.waypoint(*map, from, stuck, kGround, &note), spot);
+  EXPECT_TRUE(no_clock.relocating());
+}
+
 TEST(LandingApproach, OverClearGroundItDescendsAtOnceWithoutANote) {
   const ObstacleMapPtr map = floor_with({});
   LandingApproach a{LandingSpotConfig{}};
