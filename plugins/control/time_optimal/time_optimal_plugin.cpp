@@ -82,6 +82,12 @@ class TimeOptimalPlugin final : public Controller {
     AttitudeCommand cmd;
     cmd.t = t;
     if (!mpc_) return cmd;  // not configured: level hover (step never throws)
+    if (!std::isfinite(t)) {  // the slot's contract: a non-finite input, a level hover
+      cmd.t = 0.0;
+      note_hover("non-finite time");
+      mpc_->reset();
+      return cmd;
+    }
     if (!state.valid || !all_finite(state.orientation)) {
       note_hover("invalid vehicle state");
       mpc_->reset();

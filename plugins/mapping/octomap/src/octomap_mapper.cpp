@@ -22,7 +22,7 @@ void OctoMapConfig::validate() const {
   auto fail = [](const std::string& msg) { throw std::invalid_argument("octomap config: " + msg); };
   if (!(resolution >= 0.01 && resolution <= 10.0)) fail("resolution must be in [0.01, 10] m, got " + std::to_string(resolution));
   if (!(max_range > 0.0 && std::isfinite(max_range))) fail("max_range must be positive, got " + std::to_string(max_range));
-  if (!extent.allFinite() || (extent.array() < resolution).any()) fail("extent must be at least one voxel, got " + fmt(extent));
+  if (!extent.allFinite() || (extent.array() < resolution).any()) fail("extent (map_extent) must be at least one voxel (resolution), got " + fmt(extent));
   if (!in_unit_interval(prob_hit) || prob_hit <= 0.5) fail("prob_hit must be in (0.5, 1), got " + std::to_string(prob_hit));
   if (!in_unit_interval(prob_miss) || prob_miss >= 0.5) fail("prob_miss must be in (0, 0.5), got " + std::to_string(prob_miss));
   if (!in_unit_interval(clamp_min) || !in_unit_interval(clamp_max) || clamp_min >= clamp_max)

@@ -67,14 +67,14 @@ void VoxelWindowConfig::validate() const {
     fail("window_scans must be in [1, " + std::to_string(kMaxWindowScans) + "], got " + std::to_string(window_scans));
   if (!(max_range > 0.0 && std::isfinite(max_range))) fail("max_range must be positive, got " + std::to_string(max_range));
   if (!extent.allFinite() || (extent.array() < resolution).any())
-    fail("extent must be at least one voxel per axis, got " + fmt(extent));
+    fail("extent (map_extent) must be at least one voxel (resolution) per axis, got " + fmt(extent));
   int total_bits = 0;
   for (int a = 0; a < 3; ++a) {
     const int b = bits_for(extent[a], resolution);
-    if (b > 14) fail("extent " + fmt(extent) + " needs more than 16384 voxels along an axis");
+    if (b > 14) fail("extent (map_extent) " + fmt(extent) + " needs more than 16384 voxels of resolution " + std::to_string(resolution) + " m along an axis");
     total_bits += b;
   }
-  if (total_bits > 27) fail("extent " + fmt(extent) + " at " + std::to_string(resolution) + " m needs more than 2^27 voxels");
+  if (total_bits > 27) fail("extent (map_extent) " + fmt(extent) + " at resolution " + std::to_string(resolution) + " m needs more than 2^27 voxels");
   if (min_hits < 1 || min_hits > window_scans)
     fail("min_hits must be in [1, window_scans = " + std::to_string(window_scans) + "], got " + std::to_string(min_hits));
   if (!(occupied_ratio > 0.0 && occupied_ratio <= 1.0))
