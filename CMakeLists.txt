@@ -42,6 +42,9 @@ set(KESTREL_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/kestrel/plugins)
 # plugin and tool tests, added before tests/, use them too.
 set(KESTREL_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/plugins)
 set(KESTREL_BROKEN_DIR ${CMAKE_BINARY_DIR}/tests/broken)
+# Real LiDAR data beside the repository (../shared/real-lidar, not shipped):
+# the conformance suite's real-scan cases skip with a message without it.
+set(KESTREL_REAL_LIDAR_DIR ${CMAKE_SOURCE_DIR}/../shared/real-lidar)
 include(GNUInstallDirs)
 set(KESTREL_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/kestrel/plugins)
 

@@ -5,6 +5,11 @@ include(CMakePackageConfigHelpers)
 install(TARGETS kestrel_framework EXPORT KestrelTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The conformance suite and its runner (framework/testing), for out-of-tree plugins' tests.
+install(TARGETS kestrel_testing EXPORT KestrelTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+if(TARGET kestrel_conformance)
+  install(TARGETS kestrel_conformance EXPORT KestrelTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT dev)
+endif()
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/framework/include/kestrel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 install(EXPORT KestrelTargets NAMESPACE Kestrel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Kestrel COMPONENT dev)
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/KestrelConfig.cmake.in

@@ -18,8 +18,13 @@ function(kestrel_add_plugin name slot)
     kestrel_warnings(${target})
   endif()
   if(KESTREL_PLUGIN_INSTALL_DIR AND NOT KP_NO_INSTALL)
-    # Installed plugins find libkestrel_framework two folders up (lib/kestrel/plugins -> lib).
-    set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
+    # Installed plugins find libkestrel_framework two folders up (lib/kestrel/plugins -> lib),
+    # or, out of the tree, in the Kestrel installation they were built against.
+    set(rpath "$ORIGIN/../..")
+    if(KESTREL_FRAMEWORK_LIBDIR)
+      list(APPEND rpath ${KESTREL_FRAMEWORK_LIBDIR})
+    endif()
+    set_target_properties(${target} PROPERTIES INSTALL_RPATH "${rpath}")
     install(TARGETS ${target} LIBRARY DESTINATION ${KESTREL_PLUGIN_INSTALL_DIR} COMPONENT plugins)
   endif()
 endfunction()
@@ -51,4 +56,43 @@ function(kestrel_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
     PROPERTIES ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+endfunction()
+
+# kestrel_add_conformance_test(PLUGIN SLOT [WORLD file] [PARAMS key=yaml...] [QUICK])
+# Runs the slot's conformance suite (kestrel/testing/conformance.hpp) on the
+# plugin built here as the CTest test conformance_<slot>_<plugin>: one
+# GoogleTest case per contract point, each failure naming its point. WORLD
+# is what Context::world_file() returns (the simulator needs one), PARAMS are
+# values for keys the plugin cannot run without (YAML, as in a config), QUICK
+# leaves out the cases that read data files.
+function(kestrel_add_conformance_test plugin slot)
+  cmake_parse_arguments(KC "QUICK" "WORLD" "PARAMS" ${ARGN})
+  if(NOT TARGET Kestrel::conformance)
+    if(NOT KESTREL_FRAMEWORK_LIBDIR)  # in the tree: tests are off
+      return()
+    endif()
+    message(FATAL_ERROR "kestrel_add_conformance_test: this Kestrel installation has no kestrel-conformance runner "
+      "(it was built without GoogleTest)")
+  endif()
+  set(target kestrel_${slot}_${plugin})
+  if(TARGET ${target})
+    set(where $<TARGET_FILE:${target}>)  # exactly the library built here, not a copy elsewhere
+  else()
+    set(where ${KESTREL_PLUGIN_OUTPUT_DIR})
+  endif()
+  set(args --plugin ${plugin} --slot ${slot} --path ${where})
+  if(KC_WORLD)
+    list(APPEND args --world ${KC_WORLD})
+  endif()
+  foreach(p IN LISTS KC_PARAMS)
+    list(APPEND args --param ${p})
+  endforeach()
+  if(KC_QUICK)
+    list(APPEND args --quick)
+  endif()
+  if(KESTREL_REAL_LIDAR_DIR)
+    list(APPEND args --real-lidar ${KESTREL_REAL_LIDAR_DIR})
+  endif()
+  add_test(NAME conformance_${slot}_${plugin} COMMAND Kestrel::conformance ${args})
+  set_tests_properties(conformance_${slot}_${plugin} PROPERTIES LABELS conformance TIMEOUT 900)
 endfunction()

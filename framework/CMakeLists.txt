@@ -56,3 +56,4 @@ target_compile_definitions(kestrel_framework PRIVATE
 add_library(kestrel_declared_size STATIC src/declared_size.cpp)
 target_include_directories(kestrel_declared_size PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 kestrel_warnings(kestrel_declared_size)
+add_subdirectory(testing)

@@ -19,6 +19,11 @@ constexpr uint32_t kAbiVersion = 5;  // 2: Mapping::write_native, PlanRequest::d
 
 /// Base of every slot interface. Lifecycle: configure -> activate -> (work) ...
 /// -> deactivate. A configure that throws aborts bring-up: nothing flies half-configured.
+/// The conformance suite (kestrel/testing/conformance.hpp) checks what every
+/// plugin must do, and what each slot's must.
+/// configure() takes each parameter at either end of its declared range; a
+/// value that clashes with another parameter (a constraint a range cannot
+/// say) is refused by std::invalid_argument naming the keys.
 class KESTREL_API Plugin {
  public:
   virtual ~Plugin();
@@ -26,10 +31,14 @@ class KESTREL_API Plugin {
   /// Reads validated parameters; may throw std::exception with a clear message.
   virtual void configure(const Params& params, Context& ctx) = 0;
   /// Called once all slots are configured, just before the first step.
+  /// Idempotent: a second call does nothing more.
   virtual void activate() {}
-  /// Called once at the end of a run (also after a failsafe).
+  /// Called once at the end of a run (also after a failsafe, and after a
+  /// bring-up that failed before activate()). Idempotent.
   virtual void deactivate() {}
-  /// Per-module figures for summary.json (e.g. median insert time).
+  /// Per-module figures for summary.json (e.g. median insert time): a JSON
+  /// object, at any time after configure(), that is written and read back
+  /// unchanged (no NaN or infinity: leave a figure out until it exists).
   virtual Json report() const { return Json::object(); }
 };
 

@@ -10,6 +10,8 @@ kestrel_warnings(kestrel_time_optimal_core)
 target_compile_options(kestrel_time_optimal_core PRIVATE -fno-math-errno)
 
 kestrel_add_plugin(time_optimal control SOURCES time_optimal_plugin.cpp LIBS kestrel_time_optimal_core)
+# The slot's contract (framework/testing): the test conformance_control_time_optimal.
+kestrel_add_conformance_test(time_optimal control)
 
 kestrel_add_gtest(time_optimal_test
   SOURCES test/reference_solver.cpp test/axis_solver_test.cpp test/random_profiles_test.cpp

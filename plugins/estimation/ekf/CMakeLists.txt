@@ -16,6 +16,8 @@ target_link_libraries(kestrel_ekf_core PUBLIC kestrel_estimation_common)
 kestrel_warnings(kestrel_ekf_core)
 
 kestrel_add_plugin(ekf estimation SOURCES ekf_plugin.cpp LIBS kestrel_ekf_core)
+# The slot's contract (framework/testing): the test conformance_estimation_ekf.
+kestrel_add_conformance_test(ekf estimation)
 
 if(KESTREL_BUILD_TESTS)
   # Synthetic flights and sensors for every estimator's tests (no filter in it).

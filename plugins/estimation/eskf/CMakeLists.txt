@@ -6,6 +6,8 @@ target_link_libraries(kestrel_eskf_core PUBLIC kestrel_estimation_common Eigen3:
 kestrel_warnings(kestrel_eskf_core)
 
 kestrel_add_plugin(eskf estimation SOURCES eskf_plugin.cpp LIBS kestrel_eskf_core)
+# The slot's contract (framework/testing): the test conformance_estimation_eskf.
+kestrel_add_conformance_test(eskf estimation)
 
 # Tests fly the estimators' synthetic flights (plugins/estimation/ekf/test) with the simulator's IMU model.
 if(TARGET kestrel_estimation_simdata)

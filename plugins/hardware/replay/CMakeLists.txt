@@ -3,6 +3,8 @@ target_link_libraries(kestrel_replay_core PUBLIC Kestrel::framework)
 target_include_directories(kestrel_replay_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 kestrel_warnings(kestrel_replay_core)
 kestrel_add_plugin(replay hardware SOURCES replay_plugin.cpp LIBS kestrel_replay_core)
+# The slot's contract (framework/testing): the test conformance_hardware_replay.
+kestrel_add_conformance_test(replay hardware)
 kestrel_add_gtest(replay_test SOURCES test/replay_test.cpp LIBS kestrel_replay_core)
 if(TARGET replay_test)
   add_dependencies(replay_test kestrel kestrel_hardware_replay kestrel_hardware_testbed kestrel_odometry_truth_echo

@@ -5,6 +5,8 @@ if(NOT TARGET kestrel_sim)
   return()
 endif()
 kestrel_add_plugin(sim hardware SOURCES sim_plugin.cpp LIBS kestrel_sim)
+# The slot's contract (framework/testing): the test conformance_hardware_sim.
+kestrel_add_conformance_test(sim hardware WORLD ${CMAKE_SOURCE_DIR}/configs/worlds/control_test.yaml)
 
 kestrel_add_gtest(sim_hardware_test SOURCES test/sim_hardware_test.cpp LIBS Kestrel::framework)
 if(TARGET sim_hardware_test)

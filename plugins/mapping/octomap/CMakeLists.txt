@@ -17,6 +17,8 @@ target_link_libraries(kestrel_octomap_core PUBLIC Eigen3::Eigen PRIVATE ${OCTOMA
 kestrel_warnings(kestrel_octomap_core)
 
 kestrel_add_plugin(octomap mapping SOURCES octomap_plugin.cpp LIBS kestrel_octomap_core)
+# The slot's contract (framework/testing): the test conformance_mapping_octomap.
+kestrel_add_conformance_test(octomap mapping)
 
 kestrel_add_gtest(octomap_test
   SOURCES test/octomap_test.cpp

@@ -10,6 +10,8 @@ target_link_libraries(kestrel_voxel_window_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_voxel_window_core)
 
 kestrel_add_plugin(voxel_window mapping SOURCES voxel_window_plugin.cpp LIBS kestrel_voxel_window_core)
+# The slot's contract (framework/testing): the test conformance_mapping_voxel_window.
+kestrel_add_conformance_test(voxel_window mapping)
 
 # Synthetic LiDAR scans of box worlds, shared by the tests and bench_mapping.
 add_library(kestrel_mapping_synthetic INTERFACE)

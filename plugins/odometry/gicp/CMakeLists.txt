@@ -22,6 +22,8 @@ kestrel_warnings(kestrel_gicp_core)
 set_source_files_properties(core/scan_matcher.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 
 kestrel_add_plugin(gicp odometry SOURCES gicp_plugin.cpp LIBS kestrel_gicp_core)
+# The slot's contract (framework/testing): the test conformance_odometry_gicp.
+kestrel_add_conformance_test(gicp odometry)
 
 kestrel_add_gtest(gicp_test SOURCES test/test_gicp_odometry.cpp
   LIBS kestrel_gicp_core kestrel_odom_synth kestrel_odom_eval)

@@ -9,6 +9,8 @@ target_link_libraries(kestrel_ground_truth_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_ground_truth_core)
 
 kestrel_add_plugin(ground_truth odometry SOURCES ground_truth_plugin.cpp LIBS kestrel_ground_truth_core)
+# The slot's contract (framework/testing): the test conformance_odometry_ground_truth.
+kestrel_add_conformance_test(ground_truth odometry)
 
 kestrel_add_gtest(ground_truth_core_test SOURCES test/truth_corruptor_test.cpp LIBS kestrel_ground_truth_core)
 # The plugin against the real simulator's truth, when the simulator is built.

@@ -39,6 +39,8 @@ target_link_libraries(kestrel_mars_core PUBLIC kestrel_odom_common Kestrel::fram
 kestrel_warnings(kestrel_mars_core)
 
 kestrel_add_plugin(mars odometry SOURCES mars_plugin.cpp LIBS kestrel_mars_core)
+# The slot's contract (framework/testing): the test conformance_odometry_mars.
+kestrel_add_conformance_test(mars odometry)
 
 # Both odometry plugins through the plugin ABI (gicp is skipped when not built).
 kestrel_add_gtest(odometry_plugins_test SOURCES test/test_odometry_plugins.cpp

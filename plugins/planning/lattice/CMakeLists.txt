@@ -18,6 +18,8 @@ target_link_libraries(kestrel_lattice_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_lattice_core)
 
 kestrel_add_plugin(lattice planning SOURCES lattice_plugin.cpp LIBS kestrel_lattice_core)
+# The slot's contract (framework/testing): the test conformance_planning_lattice.
+kestrel_add_conformance_test(lattice planning)
 
 kestrel_add_gtest(lattice_test
   SOURCES test/heuristic_test.cpp test/clearance_heuristic_test.cpp test/primitive_test.cpp test/planner_test.cpp

@@ -22,6 +22,8 @@ target_link_libraries(kestrel_ompl_core PUBLIC ${OMPL_LIBRARIES} Eigen3::Eigen)
 kestrel_warnings(kestrel_ompl_core)
 
 kestrel_add_plugin(ompl planning SOURCES ompl_plugin.cpp LIBS kestrel_ompl_core)
+# The slot's contract (framework/testing): the test conformance_planning_ompl.
+kestrel_add_conformance_test(ompl planning)
 
 set(_planning_test_support ${CMAKE_CURRENT_SOURCE_DIR}/../lattice/test)
 kestrel_add_gtest(ompl_test SOURCES test/ompl_test.cpp LIBS kestrel_ompl_core Kestrel::framework)

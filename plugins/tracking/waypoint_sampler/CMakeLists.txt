@@ -7,6 +7,8 @@ target_link_libraries(kestrel_waypoint_sampler_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_waypoint_sampler_core)
 
 kestrel_add_plugin(waypoint_sampler tracking SOURCES waypoint_sampler_plugin.cpp LIBS kestrel_waypoint_sampler_core)
+# The slot's contract (framework/testing): the test conformance_tracking_waypoint_sampler.
+kestrel_add_conformance_test(waypoint_sampler tracking)
 
 kestrel_add_gtest(waypoint_sampler_test SOURCES test/waypoint_sampler_test.cpp LIBS kestrel_waypoint_sampler_core)
 # The plugin as the executive sees it: loaded through the framework's loader, configured with its

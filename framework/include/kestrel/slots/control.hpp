@@ -8,7 +8,10 @@ namespace kestrel {
 class KESTREL_API Controller : public Plugin {
  public:
   ~Controller() override;
-  /// One control step. Never throws; a non-finite input yields a level hover command.
+  /// One control step. Never throws; a non-finite input (state, goal or t)
+  /// yields a level hover command (all zero). Commands stay within the limits
+  /// the plugin declares under the conventional keys `yaw_rate_max` and
+  /// `max_tilt`; at rest at its goal the vehicle is commanded a level hover.
   virtual AttitudeCommand step(const VehicleState& state, const Waypoint& goal, double t) = 0;
   /// The controller's own prediction of where it goes (for logs), optional.
   virtual Json debug() const { return Json::object(); }

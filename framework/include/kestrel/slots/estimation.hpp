@@ -16,9 +16,12 @@ class KESTREL_API Estimation : public Plugin {
   ~Estimation() override;
   /// IMU sample (orientation and specific force). Bad samples are rejected and counted.
   virtual void on_imu(const ImuSample& imu) = 0;
-  /// LiDAR odometry, possibly late: applied at odom.t.
+  /// LiDAR odometry, possibly late: applied at odom.t (so health().last_odometry_t
+  /// is its stamp), not rejected for being older than the newest IMU sample.
+  /// NaN in its pose or covariance: rejected and counted.
   virtual void on_odometry(const OdometryEstimate& odom) = 0;
-  /// The state predicted to time t (t >= the last input's time).
+  /// The state predicted to time t (t >= the last input's time). A vehicle
+  /// at rest is estimated at rest.
   virtual VehicleState state(double t) = 0;
   virtual EstimatorHealth health() const { return {}; }
 };

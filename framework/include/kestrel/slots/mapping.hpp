@@ -11,7 +11,12 @@ class KESTREL_API Mapping : public Plugin {
   /// Integrates one registered scan. Throws std::invalid_argument for a
   /// non-finite origin or an empty scan, leaving the map unchanged.
   virtual void insert(const RegisteredScan& scan) = 0;
-  /// The current obstacles as an immutable, thread-safe snapshot.
+  /// The current obstacles as an immutable, thread-safe snapshot: it never
+  /// changes once taken, its stamp() is the newest inserted scan's, and it
+  /// may be queried on several threads at once while insert() goes on (the
+  /// flight loop calls insert() and obstacles() on one thread, planning
+  /// queries on another). An obstacle that later scans see through (their
+  /// rays end beyond it) leaves the map.
   virtual ObstacleMapPtr obstacles() const = 0;
   /// Occupied and free voxel counts (for reports and tools).
   virtual void counts(size_t* occupied, size_t* free) const { *occupied = obstacles()->centres().size(); *free = 0; }

@@ -16,6 +16,9 @@ class KESTREL_API Odometry : public Plugin {
   /// point times, no points, or a stamp older than the previous scan's, and
   /// for NaN coordinates unless the plugin drops them as missing returns
   /// (a real sensor's organised cloud has them; `mars` drops and counts them).
+  /// A sweep too sparse to register (a single point) is refused the same way,
+  /// or gives nullopt, or an estimate flagged `degenerate`. Estimates are
+  /// finite, and the same scene seen again gives no motion.
   virtual std::optional<OdometryEstimate> on_scan(const Scan& scan) = 0;
   /// Optional: the next sweep while it is being fired, so that a plugin can
   /// start on its first part (MARS builds the finished segments' surfels)

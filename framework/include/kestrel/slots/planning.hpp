@@ -51,7 +51,16 @@ class KESTREL_API Planner : public Plugin {
  public:
   ~Planner() override;
   /// Plans from request.start to request.goal. Must return within about
-  /// request.time_budget; never throws for a bad request (returns a status).
+  /// request.time_budget (the conformance suite allows 1.5x in CPU time);
+  /// never throws for a bad request (returns a status):
+  /// - NaN in the start: InvalidStart; in the goal: InvalidGoal (NaN is outside any bounds).
+  /// - A start inside an obstacle: InvalidStart, another unusable status, or a
+  ///   trajectory that leaves it without going deeper.
+  /// - An empty map: a usable trajectory.
+  /// A usable trajectory starts at request.start_time with the start's
+  /// position and velocity, is continuous in both, ends at rest, stays inside
+  /// request.bounds and keeps the plugin's clearance: by convention its
+  /// parameter `d_min`, distance() to the map's obstacles.
   virtual PlanResult plan(const PlanRequest& request) = 0;
 };
 

@@ -26,7 +26,9 @@ class KESTREL_API Tracker : public Plugin {
   /// Replaces the trajectory. The waypoint time continues where it is if the
   /// new trajectory contains it (a replan splices onto the kept prefix).
   virtual void set_trajectory(const Trajectory& trajectory, double yaw) = 0;
-  /// One tracking step at time t for the current vehicle state.
+  /// One tracking step at time t for the current vehicle state. Idle without
+  /// a trajectory; otherwise the waypoint is the trajectory's point at
+  /// trajectory_time, also for a non-finite state (no exception).
   virtual TrackingOutput step(const VehicleState& state, double t) = 0;
   /// Forgets the trajectory (on hold / land).
   virtual void clear() = 0;
