@@ -15,6 +15,7 @@ add_library(kestrel_testing SHARED
   src/cases_tracking.cpp
   src/cases_control.cpp
   src/scenes.cpp
+  src/isolated_case.cpp
 )
 add_library(Kestrel::testing ALIAS kestrel_testing)
 # The config reader's own validation (framework/src/config_validate.hpp) admits the suite's values.

@@ -14,6 +14,7 @@ add_executable(kestrel
   run_telemetry.cpp
   cmd_validate.cpp
   cmd_plugins.cpp
+  cmd_plugins_check.cpp
   cmd_docs.cpp
   cmd_report.cpp
   cmd_compare.cpp
@@ -32,7 +33,7 @@ add_executable(kestrel
   map_writers.cpp
   offline_progress.cpp
 )
-target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
+target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework Kestrel::testing kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
 target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py

@@ -8,6 +8,8 @@ namespace kestrel::cli {
 
 int cmd_plugins(const Args& in) {
   Args args = in;
+  const std::string check = take_option(args, "--check");
+  if (!check.empty()) return check_plugin(check, args);
   const bool json = take_flag(args, "--json");
   std::vector<std::string> extra;
   for (std::string p = take_option(args, "--path"); !p.empty(); p = take_option(args, "--path")) extra.push_back(p);

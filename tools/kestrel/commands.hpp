@@ -14,6 +14,8 @@ using Args = std::vector<std::string>;
 int cmd_run(const Args& args);
 int cmd_validate(const Args& args);
 int cmd_plugins(const Args& args);
+/// `plugins --check NAME`: the conformance suite's cases, a line per contract point; 0 if none broke.
+int check_plugin(const std::string& name, Args args);
 int cmd_docs(const Args& args);
 int cmd_report(const Args& args);
 int cmd_compare(const Args& args);

@@ -42,6 +42,8 @@ void usage(std::ostream& os) {
         "                          take operator goals; a live simulated flight runs at real time unless --pace\n"
         "  validate CONFIG         check a pipeline against every plugin's schema\n"
         "  plugins [--json]        list the plugins found, with their parameter schemas\n"
+        "  plugins --check NAME    run the plugin's slot's conformance cases, a pass/FAIL line per contract point\n"
+        "          [--slot S] [--path P] [--param KEY=VALUE] [--world F] [--all] [--real-lidar DIR]\n"
         "  compare CONFIG --out DIR   planners x problems x seeds (and missions): table, csv, json, plots\n"
         "  campaign CONFIG --out DIR [--seeds N] [--jobs J] [--shard i/n]   many seeds and worlds (docs/campaigns.md)\n"
         "  campaign --merge DIR... --out DIR   merge the shards of a campaign\n"

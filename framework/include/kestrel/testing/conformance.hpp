@@ -135,4 +135,8 @@ std::vector<ConformanceCase> conformance_cases(const std::string& slot);
 /// the contract says never throws, or any other, is that point's failure.
 CaseResult run_case(const ConformanceCase& c, ConformanceSubject& subject);
 
+/// The same in a child process, so that a plugin that crashes (a signal) or
+/// hangs (past `timeout_s`, then killed) fails that point and no other.
+CaseResult run_case_isolated(const ConformanceCase& c, ConformanceSubject& subject, double timeout_s = 300.0);
+
 }  // namespace kestrel::testing
