@@ -16,3 +16,15 @@ foreach(spec
   set_target_properties(kestrel_${slot}_${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KESTREL_TEST_PLUGIN_DIR})
   # Not installed: test plugins only.
 endforeach()
+
+# A planner that breaks the planning contract on purpose (careless_planning.cpp),
+# in a folder of its own, and the test that the conformance suite fails it on
+# exactly the points it breaks, through both of its front ends.
+kestrel_add_plugin(careless planning SOURCES careless_planning.cpp NO_INSTALL)
+set_target_properties(kestrel_planning_careless PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/contract_breakers)
+if(TARGET kestrel_conformance AND TARGET kestrel)
+  add_test(NAME conformance_fails_careless_planner
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:kestrel_conformance> -DKESTREL=$<TARGET_FILE:kestrel>
+      -DPLUGIN=$<TARGET_FILE:kestrel_planning_careless> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_careless_conformance.cmake)
+  set_tests_properties(conformance_fails_careless_planner PROPERTIES LABELS conformance TIMEOUT 600)
+endif()

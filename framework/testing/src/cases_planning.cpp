@@ -1,6 +1,7 @@
 // The planning slot's cases (kestrel/slots/planning.hpp): bad requests give
 // their PlanStatus and never an exception, the time budget holds, the
 // fixed-charge mode repeats itself, a usable trajectory is one to fly.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -17,13 +18,14 @@ namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The doorway problem: through a 3 m door in a wall, inside a finite geofence.
+// The doorway problem: through a 3 m door in a wall (the straight line hits
+// the wall), inside a finite geofence.
 PlanRequest doorway_request() {
   PlanRequest r;
   r.start_time = 1.0;
   r.start.p = Vec3(-6, -4, 1.5);
   r.start.v = Vec3(0.2, 0.1, 0.0);
-  r.goal = Vec3(6, 4, 1.5);
+  r.goal = Vec3(6, -4, 1.5);
   r.map = scenes::wall_with_door();
   r.bounds = Box{Vec3(-9, -9, 0.5), Vec3(9, 9, 5.0)};
   r.time_budget = 2.0;
@@ -32,10 +34,15 @@ PlanRequest doorway_request() {
 }
 
 // The clearance the plugin promises: its `d_min` parameter, the slot's
-// convention for it (planning.hpp); 0 when it declares none.
-double d_min_of(ConformanceSubject& s, const Params& p) {
+// convention for it (planning.hpp). Without one, at least a voxel's
+// half-diagonal from every obstacle centre: clear of every occupied voxel
+// (a point inside one is closer to its centre than that).
+double d_min_of(ConformanceSubject& s, const Params& p, const ObstacleMap& map) {
   const ParamSpec* spec = s.schema().find("d_min");
-  return spec && (spec->type == ParamType::Double || spec->type == ParamType::Int) ? p.get_double("d_min") : 0.0;
+  const double half_voxel = 0.5 * std::sqrt(3.0) * map.resolution();
+  return spec && (spec->type == ParamType::Double || spec->type == ParamType::Int)
+             ? std::max(p.get_double("d_min"), half_voxel)
+             : half_voxel;
 }
 
 // Plans, turning an exception into the failure the contract forbids.
@@ -53,7 +60,7 @@ PlanResult usable_doorway_plan(ConformanceSubject& s, double* d_min, PlanRequest
   const Params p = s.params();
   auto planner = s.make<Planner>(p);
   *req = doorway_request();
-  *d_min = d_min_of(s, p);
+  *d_min = d_min_of(s, p, *req->map);
   const PlanResult r = plan_no_throw(*planner, *req, "the doorway problem");
   require(usable(r.status), "the doorway problem (an open door 3 m wide) was not solved: " + outcome(r));
   require(!r.trajectory.empty(), "a usable status with an empty trajectory");
@@ -95,7 +102,7 @@ std::string goal_in_obstacle(ConformanceSubject& s) {
 
 std::string goal_outside_bounds(ConformanceSubject& s) {
   PlanRequest r = doorway_request();
-  r.goal = Vec3(6, 4, 7.0);  // above the geofence's top at 5 m
+  r.goal = Vec3(6, -4, 7.0);  // above the geofence's top at 5 m
   return expect_status(s, r, PlanStatus::InvalidGoal, "a goal outside the bounds");
 }
 

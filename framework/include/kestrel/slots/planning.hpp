@@ -60,7 +60,9 @@ class KESTREL_API Planner : public Plugin {
   /// A usable trajectory starts at request.start_time with the start's
   /// position and velocity, is continuous in both, ends at rest, stays inside
   /// request.bounds and keeps the plugin's clearance: by convention its
-  /// parameter `d_min`, distance() to the map's obstacles.
+  /// parameter `d_min`, distance() to the map's obstacles (without one, a
+  /// voxel's half-diagonal, sqrt(3)/2 of the map's resolution: clear of every
+  /// occupied voxel).
   virtual PlanResult plan(const PlanRequest& request) = 0;
 };
 
