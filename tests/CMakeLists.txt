@@ -36,10 +36,12 @@ foreach(t framework_params_test framework_loader_test framework_config_test fram
   endif()
 endforeach()
 
-# The out-of-tree example plugin, built against the installed package.
+# The out-of-tree example plugin, built against the installed package, its
+# conformance suite run, installed and flown (with the framework's test plugins).
 if(KESTREL_BUILD_TESTS)
   add_test(NAME framework_out_of_tree_plugin
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
-      -DWORK_DIR=${CMAKE_BINARY_DIR}/tests/oot -P ${CMAKE_CURRENT_SOURCE_DIR}/oot/run_oot_test.cmake)
+      -DWORK_DIR=${CMAKE_BINARY_DIR}/tests/oot -DCTEST=${CMAKE_CTEST_COMMAND} -DTEST_PLUGINS=${KESTREL_TEST_PLUGIN_DIR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/oot/run_oot_test.cmake)
   set_tests_properties(framework_out_of_tree_plugin PROPERTIES TIMEOUT 600)
 endif()

@@ -20,7 +20,12 @@ class LevelHover final : public kestrel::Controller {
   kestrel::AttitudeCommand step(const kestrel::VehicleState& s, const kestrel::Waypoint& w, double t) override {
     kestrel::AttitudeCommand cmd;
     cmd.t = t;
-    if (!s.position.allFinite() || !w.position.allFinite()) return cmd;  // level hover
+    // The slot's contract: a non-finite input gives a level hover (all zero).
+    if (!std::isfinite(t) || !s.position.allFinite() || !s.velocity.allFinite() || !kestrel::all_finite(s.orientation) ||
+        !w.position.allFinite() || !std::isfinite(w.yaw)) {
+      cmd.t = std::isfinite(t) ? t : 0.0;
+      return cmd;
+    }
     const kestrel::Vec3 a = kp_ * (w.position - s.position) - kd_ * s.velocity;
     const double yaw = s.yaw(), c = std::cos(yaw), sn = std::sin(yaw);
     cmd.pitch = std::clamp(std::atan2(c * a.x() + sn * a.y(), 9.81), -max_tilt_, max_tilt_);
