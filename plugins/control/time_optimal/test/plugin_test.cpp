@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "kestrel/testing/load_plugin.hpp"
 #include "kestrel/testing/recording_context.hpp"
-#include "kestrel/loader.hpp"
 #include "kestrel/slots/control.hpp"
 
 namespace kestrel {
@@ -15,11 +15,10 @@ namespace {
 // The shared test context (kestrel/testing/recording_context.hpp).
 using StubContext = kestrel::testing::RecordingContext;
 
-const PluginInfo& info(const PluginRegistry& r) { return r.find("control", "time_optimal"); }
+testing::LoadedPlugin<Controller> load() { return testing::load_plugin<Controller>("control", "time_optimal"); }
 
 TEST(TimeOptimalPlugin, DescriptorAndSchema) {
-  PluginRegistry reg({KESTREL_PLUGIN_DIR}, false);
-  const PluginInfo& pi = info(reg);
+  const PluginInfo pi = load().info;
   EXPECT_EQ(pi.slot, "control");
   ASSERT_NE(pi.schema, nullptr);
   ASSERT_GE(pi.schema->specs().size(), 20u);
@@ -35,10 +34,9 @@ TEST(TimeOptimalPlugin, DescriptorAndSchema) {
 }
 
 TEST(TimeOptimalPlugin, FliesTowardsTheWaypointAndHoversOnBadInput) {
-  PluginRegistry reg({KESTREL_PLUGIN_DIR}, false);
-  auto ctl = reg.create<Controller>("control", "time_optimal");
+  const auto [ctl, pi] = load();
   StubContext ctx;
-  ctl->configure(Params::defaults(*info(reg).schema), ctx);
+  ctl->configure(Params::defaults(*pi.schema), ctx);
   ctl->activate();
   VehicleState st;
   st.valid = true;
@@ -62,10 +60,9 @@ TEST(TimeOptimalPlugin, FliesTowardsTheWaypointAndHoversOnBadInput) {
 }
 
 TEST(TimeOptimalPlugin, InvalidLimitsFailConfigure) {
-  PluginRegistry reg({KESTREL_PLUGIN_DIR}, false);
-  auto ctl = reg.create<Controller>("control", "time_optimal");
+  const auto [ctl, pi] = load();
   StubContext ctx;
-  Params p = Params::defaults(*info(reg).schema);
+  Params p = Params::defaults(*pi.schema);
   p.set("xy_j_min", 0.5);  // the validator would refuse it; the core must too
   EXPECT_THROW(ctl->configure(p, ctx), std::invalid_argument);
 }

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "kestrel/testing/load_plugin.hpp"
 #include "kestrel/testing/recording_context.hpp"
-#include "kestrel/loader.hpp"
 #include "kestrel/slots/mapping.hpp"
 #include "synthetic_lidar.hpp"
 
@@ -25,9 +25,9 @@ using TestContext = kestrel::testing::RecordingContext;
 class MappingPlugin : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    registry_ = std::make_unique<PluginRegistry>(std::vector<std::string>{KESTREL_PLUGIN_DIR});
-    info_ = &registry_->find("mapping", GetParam());
-    map_ = registry_->create<Mapping>("mapping", GetParam());
+    // Through the loader, over this build's plugin folder alone.
+    info_ = &kestrel::testing::build_plugins().find("mapping", GetParam());
+    map_ = kestrel::testing::load_plugin<Mapping>("mapping", GetParam()).instance;
     map_->configure(Params::defaults(*info_->schema), ctx_);
   }
   RegisteredScan hall_scan(const Vec3& o, uint32_t seed) const {
@@ -40,7 +40,6 @@ class MappingPlugin : public ::testing::TestWithParam<std::string> {
     s.points = mapping::synth::scan(mapping::synth::make_hall(), lidar, mapping::synth::pose_at(o), seed);
     return s;
   }
-  std::unique_ptr<PluginRegistry> registry_;
   const PluginInfo* info_ = nullptr;
   std::shared_ptr<Mapping> map_;
   TestContext ctx_;
@@ -89,7 +88,7 @@ TEST_P(MappingPlugin, TheSelfFilterKeepsTheAirframesReturnsOutOfTheMap) {
   const auto nearest_with = [&](double radius) {
     Params p = Params::defaults(*info_->schema);
     p.set("self_filter_radius", radius);
-    auto m = registry_->create<Mapping>("mapping", GetParam());
+    auto m = kestrel::testing::load_plugin<Mapping>("mapping", GetParam()).instance;
     m->configure(p, ctx_);
     for (uint32_t k = 1; k <= 5; ++k) {
       RegisteredScan s = hall_scan(o, k);
