@@ -67,11 +67,9 @@ endif()
 
 # A short flight with it as the controller, found on plugin_paths.
 file(MAKE_DIRECTORY ${WORK_DIR}/flight)
-file(WRITE ${WORK_DIR}/flight/hop.yaml "name: oot_hop\nplugin_paths: [${oot_prefix}/lib/kestrel/plugins, ${TEST_PLUGINS}]\n"
-  "hardware: {plugin: testbed}\nodometry: {plugin: truth_echo, latency: 0.02}\nmapping: {plugin: point_map}\n"
-  "estimation: {plugin: passthrough}\nplanning: {plugin: straight_line, latency: 0.1}\ntracking: {plugin: follow}\n"
-  "control: {plugin: level_hover, params: {kp: 1.2}}\n"
-  "mission:\n  name: oot_hop\n  tasks:\n    - {type: takeoff}\n    - {type: goto, position: [3, 1, 1.5]}\n    - {type: land}\n")
+include(${SOURCE_DIR}/tests/plugins/hop_pipeline.cmake)
+kestrel_write_hop_pipeline(${WORK_DIR}/flight/hop.yaml "${oot_prefix}/lib/kestrel/plugins, ${TEST_PLUGINS}"
+  "{plugin: level_hover, params: {kp: 1.2}}")
 run("flying with the installed plugin" ${prefix}/bin/kestrel run ${WORK_DIR}/flight/hop.yaml --quiet --no-report
   --out ${WORK_DIR}/flight/out)
 file(READ ${WORK_DIR}/flight/out/summary.json summary)
