@@ -24,15 +24,17 @@ export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 # Kestrel's own code: the flight loop's slot workers, its watchdog and the
 # recorder (a real flight: Executive.*, FaultScenarioHang), the plugins' pool
 # and the Context contract, the live console's server and the MCAP log's
-# worker (the node clients of tests/js and AsyncObserver) and MARS's workers.
+# worker (the node clients of tests/js and AsyncObserver), MARS's workers and
+# the map's snapshots queried on two threads while the mapping thread inserts
+# (the conformance suite on voxel_window, mapping.concurrent.*).
 # The flights (the node clients' and FaultScenarioHang's) load the paper
 # pipeline's plugins: they are built too (a clean clone has none; found by
 # running the subset there).
-tsan_targets=(kestrel framework_executive_test framework_slot_worker_test telemetry_test mars_test
+tsan_targets=(kestrel kestrel_conformance framework_executive_test framework_slot_worker_test telemetry_test mars_test
   odometry_plugins_test fault_scenarios_test kestrel_hardware_sim kestrel_odometry_mars kestrel_odometry_ground_truth
   kestrel_mapping_voxel_window kestrel_estimation_eskf kestrel_planning_lattice kestrel_tracking_waypoint_sampler
   kestrel_control_time_optimal)
-tsan_tests='^(Executive\.|SlotWorker\.|WorkerPool\.|LoopWatchdog\.|ContextThreads\.|AsyncObserver\.|telemetry_js_|MarsOdometry\.|All/OdometryPlugins\.|FaultScenarioHang\.)'
+tsan_tests='^(Executive\.|SlotWorker\.|WorkerPool\.|LoopWatchdog\.|ContextThreads\.|AsyncObserver\.|telemetry_js_|MarsOdometry\.|All/OdometryPlugins\.|FaultScenarioHang\.|conformance_mapping_voxel_window$)'
 # Six of MARS's tests are left out of CI (317 s under TSan, a third of the
 # subset's time): longer sequences through the same worker pool and sweep
 # stream that the kept ones run (EstimatesDoNotDependOnTheNumberOfWorkers,
@@ -50,7 +52,9 @@ asan_targets=(framework_params_test framework_loader_test framework_config_test 
   framework_recorder_test framework_executive_test framework_slot_worker_test telemetry_test mars_test
   mavlink_codec_test mavlink_probe)
 asan_tests='.'
-asan_skip='_NOT_BUILT$|^framework_|^missions_|^telemetry_js_|_flight_test$'
+# The conformance suite's tests (conformance_*) run on plugins this subset
+# does not build: left out with the flights.
+asan_skip='_NOT_BUILT$|^framework_|^missions_|^telemetry_js_|_flight_test$|^conformance_'
 
 # A test may take 900 s (a flight under TSan runs 5-15 times slower than in build/).
 out=out/sanitize

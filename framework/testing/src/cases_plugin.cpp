@@ -1,6 +1,7 @@
 // The cases every plugin runs, whatever its slot (kestrel/plugin.hpp,
 // kestrel/params.hpp): its descriptor and schema, its parameters at their
 // limits and beyond them, the lifecycle, the report.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <regex>

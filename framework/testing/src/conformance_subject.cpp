@@ -32,7 +32,14 @@ const PluginInfo& find_any_slot(const PluginRegistry& reg, const std::string& na
                         "): name the slot");
     if (!found) found = &p;
   }
-  if (!found) return reg.find("planning", name);  // throws, listing what there is
+  if (!found) {
+    std::string have, paths;
+    for (const auto& p : reg.plugins()) have += (have.empty() ? "" : ", ") + p.slot + "/" + p.name;
+    for (const auto& p : reg.search_paths()) paths += (paths.empty() ? "" : ", ") + p;
+    for (const auto& pr : reg.problems()) have += "; could not use " + pr.library + ": " + pr.message;
+    throw PluginError("no plugin called '" + name + "' in any slot (found: " + (have.empty() ? "none" : have) +
+                      "; searched: " + paths + ")");
+  }
   return reg.find(found->slot, name);
 }
 
