@@ -15,6 +15,7 @@ add_executable(kestrel
   run_telemetry.cpp
   cmd_validate.cpp
   cmd_plugins.cpp
+  cmd_plugins_check.cpp
   cmd_docs.cpp
   cmd_report.cpp
   cmd_compare.cpp
@@ -38,7 +39,7 @@ add_executable(kestrel
   pcap_scan_source.cpp
   export_scan_source.cpp
 )
-target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
+target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework Kestrel::testing kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
 # --pcap FILE --metadata FILE: the Ouster input (plugins/hardware/ouster, built when libpcap is found).
 if(TARGET kestrel_ouster)
   target_link_libraries(kestrel PRIVATE kestrel_ouster)
