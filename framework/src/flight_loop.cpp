@@ -543,7 +543,30 @@ void FlightLoop::enter_realtime() {
                  "running at normal priority\n";
 }
 
+void FlightLoop::wait_for_flight_controller() {
+  // What arrives before the flight clock starts is not the flight's.
+  class Discard final : public SensorSink {
+    void on_scan(ScanPtr) override {}
+    void on_imu(const ImuSample&) override {}
+  } discard;
+  bool said = false;
+  for (;;) {
+    try {
+      p_.hardware->advance(0.0, discard);
+    } catch (const std::exception& e) {
+      std::cerr << "kestrel: hardware plugin failed while waiting for its flight controller: " << e.what() << "\n";
+      return;  // the loop's own hardware-error path takes it from here
+    }
+    const FlightControllerStatus s = p_.hardware->flight_controller();
+    if (!s.reported || s.connected || !s.error.empty() || pending_stop_signal() != 0) return;
+    if (!said) std::cerr << "kestrel: waiting for the flight controller (" << s.phase << ")\n";
+    said = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 RunResult FlightLoop::run() {
+  wait_for_flight_controller();  // before the clock starts: the supervisor's timeouts count from there
   wall0_ = Clock::now();
   last_ctrl_wall_ = wall0_;
   if (opts_.realtime) enter_realtime();

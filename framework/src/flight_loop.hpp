@@ -74,6 +74,8 @@ class FlightLoop : public SensorSink {
   void fire(double t, FlightEvent e, const std::string& cause);
   /// The supervisor's new events: logged and recorded ("failsafe"), and fired as flight events.
   void follow_supervisor(double t);
+  /// A vehicle's hardware: advance(0) until its flight controller is heard from (or fails).
+  void wait_for_flight_controller();
   /// --realtime: locked memory, a pre-faulted stack, SCHED_FIFO for this thread.
   void enter_realtime();
   /// After each advance(): the flight controller's status (a vehicle's

@@ -38,3 +38,7 @@ if(KESTREL_BUILD_TESTS)
       "KESTREL=$<TARGET_FILE:kestrel>;KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR};KESTREL_TEST_PLUGIN_DIR=${KESTREL_TEST_PLUGIN_DIR}")
   endif()
 endif()
+
+# The hardware slot's conformance cases (issue 28) on an ephemeral port: no
+# autopilot is needed to configure, activate or report.
+kestrel_add_conformance_test(mavlink hardware PARAMS connection=udp://127.0.0.1:0)

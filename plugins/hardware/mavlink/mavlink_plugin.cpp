@@ -96,34 +96,36 @@ class MavlinkHardware final : public Hardware {
                               .toRotationMatrix();
   }
 
-  /// Waits for the autopilot's first heartbeat (the executive has not started
-  /// flying yet) and asks it for the telemetry the slots need.
-  void activate() override {
-    std::lock_guard<std::mutex> l(m_);
-    const int64_t deadline = host_ns() + static_cast<int64_t>(connect_timeout_ * 1e9);
-    while (!hb_.seen) {
-      const int64_t now = host_ns();
-      if (now > deadline)
-        throw std::runtime_error("no HEARTBEAT from an autopilot on " + url_ + " within " +
-                                 std::to_string(static_cast<int>(connect_timeout_)) +
-                                 " s (connection, autopilot running, its MAVLink port and baud rate?)");
-      send_heartbeat(now);  // udpout: an autopilot that waits to be spoken to
-      drain(now);
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    for (const auto& [id, hz] : rates_) request_interval(id, hz);
-    ctx_->log(LogLevel::Info, std::string("mavlink: ") + dialect_->name() + " autopilot " + std::to_string(target_sys_) +
-                                  " on " + url_ + " in " + dialect_->mode_name(hb_.custom_mode) +
-                                  (hb_.armed ? ", armed" : ", disarmed"));
-  }
+  // Nothing to do: the link is open (configure) and the autopilot is looked
+  // for from the first advance(). The executive waits in standby until the
+  // hand-over, and ends the flight on the ground when no autopilot beats
+  // within connect_timeout (flight_controller().error).
+  void activate() override {}
+  void deactivate() override {}
 
   void advance(double t_end, SensorSink& sink) override {
     std::lock_guard<std::mutex> l(m_);
     const int64_t now = host_ns();
     // The flight clock starts at the first step: flight t = host - epoch.
-    if (!epoch_) epoch_ = now - static_cast<int64_t>(t_end * 1e9);
+    // While it stands at 0 (the executive waiting for the autopilot) its zero is now.
+    if (!epoch_ || t_end <= 0) epoch_ = now - static_cast<int64_t>(t_end * 1e9);
     drain(now);
-    if (now - last_heartbeat_sent_ > 1'000'000'000) send_heartbeat(now);
+    if (!hb_.seen) {
+      send_heartbeat_every_second(now);  // udpout: an autopilot that waits to be spoken to
+      if (now - *epoch_ > static_cast<int64_t>(connect_timeout_ * 1e9) && no_autopilot_.empty())
+        no_autopilot_ = "no HEARTBEAT from an autopilot on " + url_ + " within " +
+                        std::to_string(static_cast<int>(connect_timeout_)) +
+                        " s (connection, autopilot running, its MAVLink port and baud rate?)";
+      return;
+    }
+    if (!streams_asked_) {
+      for (const auto& [id, hz] : rates_) request_interval(id, hz);
+      streams_asked_ = true;
+      ctx_->log(LogLevel::Info, std::string("mavlink: ") + dialect_->name() + " autopilot " +
+                                    std::to_string(target_sys_) + " on " + url_ + " in " +
+                                    dialect_->mode_name(hb_.custom_mode) + (hb_.armed ? ", armed" : ", disarmed"));
+    }
+    send_heartbeat_every_second(now);
     if (now - last_timesync_sent_ > 1'000'000'000) {
       Timesync ts;
       ts.ts1 = now;
@@ -196,7 +198,10 @@ class MavlinkHardware final : public Hardware {
     std::lock_guard<std::mutex> l(m_);
     FlightControllerStatus s;
     s.reported = true;
-    s.link_ok = link_ok_;
+    s.connected = hb_.seen;
+    s.error = no_autopilot_;
+    s.phase = "looking for the autopilot";
+    s.link_ok = link_ok_ || !hb_.seen;  // lost only once it was there: before, connect_timeout rules
     s.armed = hb_.armed;
     s.mode = dialect_ ? dialect_->mode_name(hb_.custom_mode) : "";
     if (hs_) {
@@ -206,7 +211,7 @@ class MavlinkHardware final : public Hardware {
       if (hs_->phase() == Handshake::Phase::Failed) s.error = hs_->reason();
       if (s.yielded) s.reason = hs_->reason();
     }
-    if (!link_ok_)
+    if (!s.link_ok)
       s.reason = "no HEARTBEAT from the autopilot for " + std::to_string(heartbeat_timeout_).substr(0, 4) + " s on " + url_;
     s.battery_voltage = telemetry_.battery_voltage();
     s.battery_remaining = telemetry_.battery_remaining();
@@ -252,6 +257,9 @@ class MavlinkHardware final : public Hardware {
     h.system_status = kMavStateActive;
     send(h);
     last_heartbeat_sent_ = now;
+  }
+  void send_heartbeat_every_second(int64_t now) {
+    if (now - last_heartbeat_sent_ > 1'000'000'000) send_heartbeat(now);
   }
   void request_interval(uint32_t id, double hz) {
     CommandLong c;
@@ -391,6 +399,8 @@ class MavlinkHardware final : public Hardware {
   size_t setpoints_ = 0, imu_delivered_ = 0, imu_late_ = 0;
   bool failsafe_ = false;
   std::string failsafe_why_;
+  bool streams_asked_ = false;  ///< the telemetry asked for, at the first heartbeat
+  std::string no_autopilot_;    ///< set once connect_timeout passed without a heartbeat
 };
 
 ParamSchema schema() {
@@ -401,7 +411,8 @@ ParamSchema schema() {
       .add_int("system_id", 1, "", 1, 255, "Kestrel's MAVLink system id (the vehicle's)")
       .add_int("component_id", 191, "", 1, 255, "Kestrel's component id (191: MAV_COMP_ID_ONBOARD_COMPUTER)")
       .add_int("target_system", 0, "", 0, 255, "the autopilot's system id; 0: the first autopilot that beats")
-      .add_double("connect_timeout", 10.0, "s", 0.1, 600, "wait this long for the autopilot's first heartbeat")
+      .add_double("connect_timeout", 10.0, "s", 0.1, 600,
+                  "wait this long for the autopilot's first heartbeat (the executive stands by; then the flight ends on the ground)")
       .add_double("heartbeat_timeout", 1.5, "s", 0.2, 30, "no autopilot heartbeat for this long: the link is lost")
       .add_double("offboard_preroll", 1.0, "s", 0.0, 10, "setpoints streamed before asking for the guided mode (PX4 needs them)")
       .add_double("command_retry", 0.5, "s", 0.05, 10, "repeat an unanswered mode or arming command this often")

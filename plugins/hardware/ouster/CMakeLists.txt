@@ -18,6 +18,10 @@ target_include_directories(kestrel_ouster SYSTEM PRIVATE ${KESTREL_PCAP_INCLUDE}
 target_link_libraries(kestrel_ouster PUBLIC Kestrel::framework PRIVATE ${KESTREL_PCAP_LIBRARY})
 kestrel_warnings(kestrel_ouster)
 kestrel_add_plugin(ouster hardware SOURCES ouster_plugin.cpp LIBS kestrel_ouster)
+# The hardware slot's conformance cases (issue 28), on a 16-beam sensor's metadata and
+# ports no other test listens on.
+kestrel_add_conformance_test(ouster hardware PARAMS metadata=${CMAKE_CURRENT_SOURCE_DIR}/test/conformance_metadata.json
+  lidar_port=27502 imu_port=27503)
 
 if(NOT KESTREL_BUILD_TESTS)
   return()

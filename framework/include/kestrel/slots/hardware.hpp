@@ -25,6 +25,7 @@ class SensorSink {
 /// it always did.
 struct FlightControllerStatus {
   bool reported = false;     ///< the hardware has a flight controller that reports
+  bool connected = false;    ///< it has been heard from (before: the executive waits, its flight clock not started)
   bool link_ok = true;       ///< its heartbeats arrive
   bool in_control = false;   ///< the executive's commands fly the vehicle (guided mode, armed)
   bool armed = false;
@@ -59,6 +60,8 @@ class KESTREL_API Hardware : public Plugin {
   /// start; the executive composes the two.
   virtual Pose initial_pose() const { return Pose(); }
   /// The flight controller's state, read by the loop after each advance().
+  /// Before the flight clock starts the executive calls advance(0) (its
+  /// samples discarded) until the status is `connected` or has an `error`.
   /// The executive starts the mission once `in_control`, commands armed
   /// before that to ask for it, yields for good on `yielded`, lands on a
   /// lost link or a low battery and ends the flight on `error`.

@@ -147,7 +147,7 @@ std::pair<std::string, int> host_port(const std::string& rest, const std::string
   } catch (const std::exception&) {
     port = 0;
   }
-  if (port <= 0 || port > 65535) throw std::invalid_argument("mavlink connection '" + url + "': bad port");
+  if (port < 0 || port > 65535) throw std::invalid_argument("mavlink connection '" + url + "': bad port");
   return {rest.substr(0, colon), port};
 }
 
@@ -161,6 +161,7 @@ std::unique_ptr<Link> open_link(const std::string& url) {
   }
   if (starts("udpout://")) {
     auto [host, port] = host_port(url.substr(9), url);
+    if (port == 0) throw std::invalid_argument("mavlink connection '" + url + "': bad port (0: where to?)");
     return std::make_unique<UdpLink>(url, host, port, false);
   }
   if (starts("serial://")) {

@@ -1,7 +1,7 @@
 #pragma once
 // The byte link to an autopilot, named by a connection URL as MAVSDK and
 // QGroundControl name theirs:
-//   udp://[HOST]:PORT        listen on PORT (HOST: the local address, default
+//   udp://[HOST]:PORT        listen on PORT (0: any free port; HOST: the local address, default
 //                            all); reply to whoever sent the last datagram
 //                            (PX4's offboard port 14540, ArduPilot's 14550)
 //   udpout://HOST:PORT       send to HOST:PORT from an ephemeral port first

@@ -204,6 +204,7 @@ TEST(MavlinkLink, UdpLoopbackBothWaysAndClearErrors) {
   };
   EXPECT_NE(message("tcp://x:1").find("unknown scheme"), std::string::npos);
   EXPECT_NE(message("udp://:99999").find("bad port"), std::string::npos);
+  EXPECT_NE(message("udpout://127.0.0.1:0").find("bad port"), std::string::npos);
   EXPECT_NE(message("udp://127.0.0.1:24711").find("cannot listen"), std::string::npos);
   EXPECT_NE(message("serial:///dev/kestrel-no-such-tty").find("cannot open"), std::string::npos);
 }
