@@ -1,5 +1,7 @@
 #include "kestrel/telemetry/mcap_writer.hpp"
 
+#include "kestrel/telemetry/mcap_format.hpp"
+
 #include <lz4frame.h>
 #include <zlib.h>
 #include <zstd.h>
@@ -11,11 +13,7 @@
 namespace kestrel::telemetry {
 namespace {
 
-constexpr char kMagic[] = "\x89MCAP0\r\n";  // 8 bytes
-enum Op : uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B, kSummaryOffset = 0x0E, kDataEnd = 0x0F
-};
+using namespace kestrel::mcap;  // kMagic and the opcodes
 
 // Little-endian serialization of the spec's field types.
 template <class T>
