@@ -4,3 +4,6 @@ add_subdirectory(scanio)
 if(NOT KESTREL_FUZZ)
   add_subdirectory(kestrel)
 endif()
+# Recordings made with ROS (ROS 1 bags, ROS 2 MCAP) as sensor input, for the
+# kestrel command and the replay plugin.
+add_subdirectory(recordings)

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml
   libwebsocketpp-dev libboost-dev libzstd-dev liblz4-dev zlib1g-dev
+  librosbag-dev libsensor-msgs-dev  # ROS 1 bags for the offline tools and replay (tools/recordings)
   clang libclang-rt-14-dev  # the fuzz targets (tools/fuzz.sh): libFuzzer and the sanitizers' runtimes
 )
 missing=()
