@@ -31,8 +31,12 @@ add_executable(kestrel
   map_poses.cpp
   map_writers.cpp
   offline_progress.cpp
+  scan_feed.cpp
+  recording_feed.cpp
+  export_recording.cpp
 )
-target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
+target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio
+  kestrel_recordings yaml-cpp)
 target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py

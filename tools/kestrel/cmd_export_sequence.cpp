@@ -1,7 +1,8 @@
 // `kestrel export-sequence RECORDING --out DIR`: a flight recording's sweeps
 // (scans.bin, with per-point times) as a scan sequence of PCD, PLY or .bin
 // files, plus the simulator's truth as groundtruth.txt (TUM, base_link in
-// map, at each scan's end: the time odometry estimates refer to).
+// map, at each scan's end: the time odometry estimates refer to). With
+// --bag FILE, a ROS 1 bag's or an MCAP file's sweeps instead (export_recording.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "export_recording.hpp"
 #include "recording_stream.hpp"
 #include "sequence.hpp"
 #include "tum_io.hpp"
@@ -18,7 +20,9 @@ namespace kestrel::cli {
 
 namespace {
 constexpr const char* kUsage =
-    "usage: kestrel export-sequence RECORDING_DIR --out DIR [--format pcd|ply|bin] [--start S] [--duration S]";
+    "usage: kestrel export-sequence (RECORDING_DIR | --bag FILE --lidar-topic T [--imu-topic T]\n"
+    "                               [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S] [--period S])\n"
+    "                               --out DIR [--format pcd|ply|bin] [--start S] [--duration S]";
 
 struct FlightLog {
   Iso3 lidar_extrinsic = Iso3::Identity();
@@ -97,6 +101,14 @@ int cmd_export_sequence(const Args& in) {
   const scanio::ScanFormat format = scanio::parse_format(take_option(args, "--format", "pcd"));
   const double start = std::stod(take_option(args, "--start", "0"));
   const double duration = std::stod(take_option(args, "--duration", "1e9"));
+  const std::string period_text = take_option(args, "--period");
+  std::optional<double> period;
+  if (!period_text.empty()) period = std::stod(period_text);
+  if (const std::optional<RecordingInput> recording = take_recording_input(args, period)) {
+    if (!args.empty() || out.empty()) throw std::invalid_argument(kUsage);
+    return export_recording(*recording, out, format, start, duration);
+  }
+  if (period) throw std::invalid_argument("--period goes with --bag (a flight recording's sweeps carry their period)");
   if (args.size() != 1 || out.empty()) throw std::invalid_argument(kUsage);
   const std::string& rec = args[0];
 

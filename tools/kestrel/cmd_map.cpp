@@ -1,5 +1,5 @@
 // `kestrel map`: runs a mapping plugin over a scan sequence (the formats of
-// tools/scanio) registered by poses from a file or from an odometry plugin
+// tools/scanio) or a recording (a ROS 1 bag or an MCAP file) registered by poses from a file or from an odometry plugin
 // run alongside, and writes the map for the tools LiDAR users already have
 // (PCD, PLY, OctoMap's .bt) with a summary.
 #include <chrono>
@@ -17,7 +17,7 @@
 #include "map_writers.hpp"
 #include "offline_progress.hpp"
 #include "offline_support.hpp"
-#include "sequence.hpp"
+#include "scan_feed.hpp"
 #include "tum_io.hpp"
 
 namespace kestrel::cli {
@@ -26,20 +26,23 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: kestrel map --plugin NAME --scans DIR (--poses POSES | --odometry NAME [--odometry-params FILE])\n"
+    "usage: kestrel map --plugin NAME (--scans DIR | --bag FILE --lidar-topic T [--imu-topic T]\n"
+    "                   [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S])\n"
+    "                   (--poses POSES | --odometry NAME [--odometry-params FILE])\n"
     "                   [--out DIR] [--params FILE] [--period S] [--quiet] [key=value ...]";
 
 // Every scan is read once before any is mapped: an unreadable file or a pose
 // file that does not reach a scan stops the run before it has half a map.
-ScanTimes check_scans(const scanio::ScanSequence& seq) {
+ScanTimes check_scans(ScanFeed& feed) {
   ScanTimes t;
-  for (size_t i = 0; i < seq.size(); ++i) {
-    const Scan s = seq.read(i);  // throws naming the file
-    if (s.points.empty())
-      throw std::runtime_error("scan file '" + seq.path(i) + "' has no points: a mapping plugin cannot insert it");
-    t.files.push_back(seq.path(i));
+  Scan s;
+  std::vector<ImuSample> imu;
+  while (feed.next(&s, &imu)) {  // throws naming the file
+    if (s.points.empty()) throw std::runtime_error(feed.where() + " has no points: a mapping plugin cannot insert it");
+    t.files.push_back(feed.label());
     t.end.push_back(s.end_time());
   }
+  if (t.end.empty()) throw std::runtime_error(feed.describe() + " holds no scan");
   return t;
 }
 
@@ -87,26 +90,30 @@ int cmd_map(const Args& in) {
   const std::string params_file = take_option(args, "--params");
   const std::string period_text = take_option(args, "--period");
   const bool quiet = take_flag(args, "--quiet");
-  if (plugin.empty() || scans_dir.empty()) throw std::invalid_argument(kUsage);
+  std::optional<double> period;
+  if (!period_text.empty()) period = std::stod(period_text);
+  const std::optional<RecordingInput> recording = take_recording_input(args, period);
+  if (plugin.empty() || scans_dir.empty() == !recording) throw std::invalid_argument(kUsage);
   if (poses_file.empty() == odometry.empty())
     throw std::invalid_argument(std::string("give the poses either as --poses FILE or as --odometry NAME\n") + kUsage);
   if (!odometry_params.empty() && odometry.empty()) throw std::invalid_argument("--odometry-params needs --odometry");
   for (const std::string& a : args)
     if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'\n" + kUsage);
-  std::optional<double> period;
-  if (!period_text.empty()) period = std::stod(period_text);
+  // The input is read twice: once to check it all, once to map it.
+  auto open_feed = [&] {
+    return recording ? open_recording_feed(*recording) : open_sequence_feed(scans_dir, period, "");
+  };
 
   // Everything that can be checked is checked before the first scan is mapped.
-  const scanio::ScanSequence seq(scans_dir, period);
+  std::unique_ptr<ScanFeed> feed = open_feed();
   PluginRegistry reg;
   const PluginInfo& info = reg.find("mapping", plugin);
   const Params params = plugin_params(*info.schema, "mapping", plugin, params_file, args);
-  const Iso3 T_base_lidar = seq.meta().lidar_extrinsic;
+  const Iso3 T_base_lidar = feed->meta().lidar_extrinsic;
   std::optional<OnlineOdometry> odo;
   if (!odometry.empty()) odo = make_odometry(reg, odometry, odometry_params, T_base_lidar);
-  if (!quiet) std::fprintf(stderr, "kestrel map: checking %zu .%s scans in %s\n", seq.size(),
-                           scanio::to_string(seq.format()), scans_dir.c_str());
-  const ScanTimes times = check_scans(seq);
+  if (!quiet) std::fprintf(stderr, "kestrel map: checking %s\n", feed->describe().c_str());
+  const ScanTimes times = check_scans(*feed);
   std::vector<Pose> poses;
   MapRun run;
   if (!poses_file.empty()) {
@@ -124,16 +131,19 @@ int cmd_map(const Args& in) {
   if (odo) odo->plugin->activate();
 
   run.plugin = plugin;
-  run.scans_dir = scans_dir;
-  run.scans_in_sequence = seq.size();
-  Progress progress(seq.size(), quiet, /*log_lines=*/false);
-  for (size_t i = 0; i < seq.size(); ++i) {
-    const Scan scan = seq.read(i);
+  run.scans_dir = recording ? recording->file : scans_dir;
+  run.scans_in_sequence = times.end.size();
+  Progress progress(times.end.size(), quiet, /*log_lines=*/false);
+  feed = open_feed();
+  Scan scan;
+  std::vector<ImuSample> imu;
+  for (size_t i = 0; i < times.end.size() && feed->next(&scan, &imu); ++i) {
     ctx.t = scan.end_time();
     std::optional<Pose> T_map_base;
     try {
       if (odo) {
         odo->ctx->t = ctx.t;
+        for (const ImuSample& sample : imu) odo->plugin->on_imu(sample);
         if (const std::optional<OdometryEstimate> est = odo->plugin->on_scan(scan)) {
           T_map_base = est->pose;
           odo->track.push_back({est->t, est->pose});
@@ -152,7 +162,7 @@ int cmd_map(const Args& in) {
         ++run.scans_without_pose;  // an odometry that is still initialising
       }
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error("scan file '" + seq.path(i) + "': " + e.what());
+      throw std::runtime_error(feed->where() + ": " + e.what());
     }
     progress.update(i + 1, run.insert_ms.empty() ? 0.0 : run.insert_ms.back(), percentile(run.insert_ms, 0.5));
   }

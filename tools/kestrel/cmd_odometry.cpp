@@ -1,6 +1,7 @@
 // `kestrel odometry`: runs an odometry plugin over a scan sequence (the
-// formats of tools/scanio), writes its poses as TUM and, on request, every
-// scan motion-compensated by the plugin's trajectory.
+// formats of tools/scanio) or a recording (a ROS 1 bag or an MCAP file),
+// writes its poses as TUM and, on request, every scan motion-compensated by
+// the plugin's trajectory.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,16 +16,16 @@
 #include "kestrel/slots/odometry.hpp"
 #include "offline_progress.hpp"
 #include "offline_support.hpp"
-#include "imu_file.hpp"
-#include "sequence.hpp"
+#include "scan_feed.hpp"
 #include "tum_io.hpp"
 
 namespace kestrel::cli {
 
 namespace {
 constexpr const char* kUsage =
-    "usage: kestrel odometry --plugin NAME --scans DIR --out POSES.txt [--params FILE] [key=value ...]\n"
-    "                        [--imu FILE] [--deskewed-out DIR] [--period S] [--timing FILE.csv] [--quiet]";
+    "usage: kestrel odometry --plugin NAME (--scans DIR [--imu FILE] | --bag FILE --lidar-topic T [--imu-topic T]\n"
+    "                        [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S]) --out POSES.txt\n"
+    "                        [--params FILE] [key=value ...] [--deskewed-out DIR] [--period S] [--timing FILE.csv] [--quiet]";
 
 // The plugin's deskewed points (base_link at the scan's end) back in the
 // LiDAR frame of the input, all at the reference time.
@@ -54,15 +55,17 @@ int cmd_odometry(const Args& in) {
   const std::string timing_file = take_option(args, "--timing");
   const std::string imu_file = take_option(args, "--imu");
   const bool quiet = take_flag(args, "--quiet");
-  if (plugin.empty() || scans_dir.empty() || out.empty()) throw std::invalid_argument(kUsage);
-  for (const std::string& a : args)
-    if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'\n" + kUsage);
   std::optional<double> period;
   if (!period_text.empty()) period = std::stod(period_text);
+  const std::optional<RecordingInput> recording = take_recording_input(args, period);
+  if (plugin.empty() || scans_dir.empty() == !recording || out.empty()) throw std::invalid_argument(kUsage);
+  if (recording && !imu_file.empty()) throw std::invalid_argument("--imu goes with --scans; a recording's IMU is --imu-topic");
+  for (const std::string& a : args)
+    if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'\n" + kUsage);
 
   // Everything that can be checked is checked before the first scan.
-  const scanio::ScanSequence seq(scans_dir, period);
-  const std::vector<ImuSample> imu = imu_file.empty() ? std::vector<ImuSample>() : scanio::read_imu_file(imu_file);
+  const std::unique_ptr<ScanFeed> feed =
+      recording ? open_recording_feed(*recording) : open_sequence_feed(scans_dir, period, imu_file);
   PluginRegistry reg;
   const PluginInfo& info = reg.find("odometry", plugin);
   if (info.flags & kNeedsGroundTruth)
@@ -73,16 +76,16 @@ int cmd_odometry(const Args& in) {
   std::optional<scanio::SequenceWriter> deskewed;
   if (!deskew_dir.empty()) {
     namespace fs = std::filesystem;
-    if (fs::weakly_canonical(deskew_dir) == fs::weakly_canonical(scans_dir))
+    if (!scans_dir.empty() && fs::weakly_canonical(deskew_dir) == fs::weakly_canonical(scans_dir))
       throw std::invalid_argument("--deskewed-out must not be the input folder");
-    deskewed.emplace(deskew_dir, seq.format(), seq.meta());
+    deskewed.emplace(deskew_dir, feed->format(), feed->meta());
   }
 
   std::shared_ptr<Odometry> odo = reg.create<Odometry>("odometry", plugin);
-  OfflineContext ctx(plugin, seq.meta().lidar_extrinsic);
+  OfflineContext ctx(plugin, feed->meta().lidar_extrinsic);
   odo->configure(params, ctx);
   odo->activate();
-  const Iso3 T_lidar_base = seq.meta().lidar_extrinsic.inverse();
+  const Iso3 T_lidar_base = feed->meta().lidar_extrinsic.inverse();
 
   std::vector<StampedPose> poses;
   std::vector<double> wall_ms, cpu_ms_list;
@@ -93,20 +96,20 @@ int cmd_odometry(const Args& in) {
     timing << "scan,stamp,wall_ms,cpu_ms,degenerate\n";
   }
   int degenerate = 0;
-  Progress progress(seq.size(), quiet);
-  if (!quiet)
-    std::fprintf(stderr, "kestrel odometry: %s over %zu .%s scans in %s\n", plugin.c_str(), seq.size(),
-                 scanio::to_string(seq.format()), scans_dir.c_str());
+  Progress progress(feed->size_hint(), quiet);
+  if (!quiet) std::fprintf(stderr, "kestrel odometry: %s over %s\n", plugin.c_str(), feed->describe().c_str());
   size_t next_imu = 0;
-  for (size_t i = 0; i < seq.size(); ++i) {
-    const Scan scan = seq.read(i);
+  Scan scan;
+  std::vector<ImuSample> imu;
+  for (size_t i = 0; feed->next(&scan, &imu); ++i) {
     ctx.t = scan.end_time();
     // Every IMU sample up to the sweep's end first, as the flight loop hands them over.
-    for (; next_imu < imu.size() && imu[next_imu].t <= scan.end_time(); ++next_imu) {
+    for (const ImuSample& sample : imu) {
       try {
-        odo->on_imu(imu[next_imu]);
+        odo->on_imu(sample);
+        ++next_imu;
       } catch (const std::invalid_argument& e) {
-        throw std::runtime_error("IMU file '" + imu_file + "', sample " + std::to_string(next_imu + 1) + ": " + e.what());
+        throw std::runtime_error(feed->imu_where() + ", sample " + std::to_string(next_imu + 1) + ": " + e.what());
       }
     }
     const auto w0 = std::chrono::steady_clock::now();
@@ -115,7 +118,7 @@ int cmd_odometry(const Args& in) {
     try {
       est = odo->on_scan(scan);
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error("scan file '" + seq.path(i) + "': " + e.what());
+      throw std::runtime_error(feed->where() + ": " + e.what());
     }
     cpu_ms_list.push_back(cpu_ms() - c0);
     wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
@@ -135,8 +138,7 @@ int cmd_odometry(const Args& in) {
       if (points.size() != scan.points.size())
         throw std::runtime_error("odometry plugin '" + plugin + "' gave " + std::to_string(points.size()) +
                                  " deskewed points for a scan of " + std::to_string(scan.points.size()));
-      deskewed->write(deskewed_copy(scan, points, T_lidar_base),
-                      std::filesystem::path(seq.path(i)).filename().string());
+      deskewed->write(deskewed_copy(scan, points, T_lidar_base), feed->file_name());
     }
     progress.update(i + 1, wall_ms.back(), percentile(wall_ms, 0.5));
   }
@@ -144,12 +146,12 @@ int cmd_odometry(const Args& in) {
   odom::write_tum(out, poses);
   if (deskewed) deskewed->finish();
 
-  std::printf("odometry %s: %zu scans, %zu poses -> %s\n", plugin.c_str(), seq.size(), poses.size(), out.c_str());
+  std::printf("odometry %s: %zu scans, %zu poses -> %s\n", plugin.c_str(), wall_ms.size(), poses.size(), out.c_str());
   std::printf("  time per scan: median %.1f ms, p95 %.1f ms, max %.1f ms (wall); median %.1f ms CPU\n",
               percentile(wall_ms, 0.5), percentile(wall_ms, 0.95), percentile(wall_ms, 1.0),
               percentile(cpu_ms_list, 0.5));
   std::printf("  degenerate scans: %d\n", degenerate);
-  if (!imu.empty()) std::printf("  IMU samples used: %zu of %zu\n", next_imu, imu.size());
+  if (feed->imu_count() > 0) std::printf("  IMU samples used: %zu of %zu\n", next_imu, feed->imu_count());
   if (ctx.suppressed() > 0) std::printf("  (%d further plugin messages not shown)\n", ctx.suppressed());
   if (deskewed) std::printf("  deskewed scans in %s\n", deskew_dir.c_str());
   std::printf("  plugin report: %s\n", odo->report().dump().c_str());

@@ -49,6 +49,8 @@ void usage(std::ostream& os) {
         "  docs                    print the configuration reference (docs/configuration.md)\n"
         "  odometry --plugin NAME --scans DIR --out POSES [--imu FILE] [--deskewed-out DIR] [key=value ...]\n"
         "                          run an odometry plugin over a scan sequence (docs/offline-tools.md)\n"
+        "  odometry|map|export-sequence ... --bag FILE --lidar-topic T [--imu-topic T]\n"
+        "                          the same on a ROS 1 bag or a ROS 2 MCAP recording\n"
         "  register TARGET SOURCE --plugin NAME [--initial x y z qx qy qz qw] [--aligned-out FILE] [key=value ...]\n"
         "                          register two scans with an odometry plugin, print T_target_source\n"
         "  eval-poses REFERENCE ESTIMATE [--plot OUT.png]   ATE, RPE and drift of a trajectory\n"

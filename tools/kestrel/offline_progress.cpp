@@ -22,10 +22,15 @@ double cpu_ms() {
 }
 
 Progress::Progress(size_t total, bool quiet, bool log_lines)
-    : total_(std::max<size_t>(total, 1)), quiet_(quiet), tty_(isatty(2) != 0), log_lines_(log_lines) {}
+    : total_(total), quiet_(quiet), tty_(isatty(2) != 0), log_lines_(log_lines) {}
 
 void Progress::update(size_t done, double ms, double median_ms) {
   if (quiet_) return;
+  if (total_ == 0) {  // a recording: the count is known at its end
+    if (tty_) std::fprintf(stderr, "\r  scan %zu  %6.1f ms  median %6.1f ms ", done, ms, median_ms);
+    else if (log_lines_ && done % 100 == 0) std::fprintf(stderr, "  scan %zu  median %.1f ms per scan\n", done, median_ms);
+    return;
+  }
   const int pct = static_cast<int>(100 * done / total_);
   if (tty_) {
     char bar[21];

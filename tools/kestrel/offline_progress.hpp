@@ -16,6 +16,7 @@ double cpu_ms();
 /// per 10 % if `log_lines`, else nothing (a log file does not want \r lines).
 class Progress {
  public:
+  /// `total` 0: not known (a recording's scans): the line counts without a bar.
   Progress(size_t total, bool quiet, bool log_lines = true);
   /// Scan `done` of the total took `ms`; `median_ms` so far.
   void update(size_t done, double ms, double median_ms);

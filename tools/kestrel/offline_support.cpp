@@ -25,18 +25,6 @@ std::string names(const ParamSchema& s) {
   return out;
 }
 
-double number(const std::string& text, const std::string& where) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) throw std::invalid_argument(where + ": '" + text + "' is not a number");
-  return v;
-}
-
 void check_range(const ParamSpec& s, double v, const std::string& where) {
   if ((s.min && v < *s.min) || (s.max && v > *s.max)) {
     std::ostringstream os;
@@ -94,6 +82,18 @@ std::string scalar_text(const YAML::Node& n) {
   return out;
 }
 }  // namespace
+
+double number(const std::string& text, const std::string& where) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw std::invalid_argument(where + ": '" + text + "' is not a number");
+  return v;
+}
 
 Params plugin_params(const ParamSchema& schema, const std::string& slot, const std::string& plugin,
                      const std::string& file, const std::vector<std::string>& overrides) {

@@ -10,6 +10,9 @@
 
 namespace kestrel::cli {
 
+/// `text` as a number, all of it. Throws std::invalid_argument "WHERE: 'text' is not a number".
+double number(const std::string& text, const std::string& where);
+
 /// The schema's defaults, overridden by `file` (YAML: a map of parameters, or
 /// a pipeline config whose `<slot>: params:` section is used) and then by
 /// "key=value" words. Values are typed and range-checked as the schema says.
