@@ -1,13 +1,19 @@
-add_library(kestrel_replay_core STATIC recording_reader.cpp)
-target_link_libraries(kestrel_replay_core PUBLIC Kestrel::framework)
+add_library(kestrel_replay_core STATIC recording_reader.cpp bag_replay.cpp)
+set_target_properties(kestrel_replay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# kestrel_recordings: ROS 1 bags and MCAP (tools/recordings).
+target_link_libraries(kestrel_replay_core PUBLIC Kestrel::framework kestrel_recordings)
 target_include_directories(kestrel_replay_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 kestrel_warnings(kestrel_replay_core)
 kestrel_add_plugin(replay hardware SOURCES replay_plugin.cpp LIBS kestrel_replay_core)
-kestrel_add_gtest(replay_test SOURCES test/replay_test.cpp LIBS kestrel_replay_core)
+kestrel_add_gtest(replay_test SOURCES test/replay_test.cpp test/replay_bag_test.cpp
+  LIBS kestrel_replay_core kestrel_recordings_testing nlohmann_json::nlohmann_json)
 if(TARGET replay_test)
   add_dependencies(replay_test kestrel kestrel_hardware_replay kestrel_hardware_testbed kestrel_odometry_truth_echo
     kestrel_mapping_point_map kestrel_estimation_passthrough kestrel_planning_straight_line kestrel_tracking_follow
     kestrel_control_pd)
+  if(TARGET kestrel_odometry_mars)
+    add_dependencies(replay_test kestrel_odometry_mars)
+  endif()
   target_compile_definitions(replay_test PRIVATE KESTREL_TEST_PLUGIN_DIR="${KESTREL_TEST_PLUGIN_DIR}"
     KESTREL_CLI="$<TARGET_FILE:kestrel>")
 endif()

@@ -8,16 +8,13 @@
 
 #include "kestrel/recorder.hpp"
 #include "recording_reader.hpp"
+#include "replay_test_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-std::string tmpdir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("kestrel-replay-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
+using kestrel::replay::testing::run;
+using kestrel::replay::testing::tmpdir;
 
 std::string pipeline(const std::string& hw) {
   return std::string("seed: 5\nplugin_paths: [") + KESTREL_TEST_PLUGIN_DIR + "]\n" + hw +
@@ -26,11 +23,6 @@ std::string pipeline(const std::string& hw) {
          "tracking: {plugin: follow}\ncontrol: {plugin: pd}\nrecorder: {scan_decimation: 1}\n"
          "mission:\n  max_time: 30\n  tasks:\n    - {type: takeoff}\n    - {type: goto, position: [2, 0, 1.5]}\n"
          "    - {type: land}\n";
-}
-
-int run(const std::string& cfg, const std::string& out) {
-  const std::string cmd = std::string(KESTREL_CLI) + " run " + cfg + " --quiet --out " + out + " > " + out + ".log 2>&1";
-  return std::system(cmd.c_str());
 }
 
 // Records a flight once for all tests.
