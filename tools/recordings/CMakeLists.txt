@@ -1,7 +1,7 @@
 # tools/recordings: recordings made with ROS as sensor input (a ROS 1 bag
 # through librosbag, a ROS 2 MCAP file through our own reader and CDR
-# decoder), for the offline commands and the replay plugin (so it is built
-# position-independent: the plugin links it).
+# decoder), for the offline commands and the replay plugin (which links it
+# into its shared module: the project builds position-independent code).
 set(_rec_sources sensor_source.cpp ordered_source.cpp point_cloud.cpp azimuth_times.cpp imu_message.cpp
   mcap_reader.cpp mcap_source.cpp cdr_reader.cpp ros2_messages.cpp)
 
@@ -49,7 +49,6 @@ find_library(LZ4_LIBRARY lz4 REQUIRED)
 find_package(ZLIB REQUIRED)
 
 add_library(kestrel_recordings STATIC ${_rec_sources})
-set_target_properties(kestrel_recordings PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(kestrel_recordings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Only the MCAP framing constants of the telemetry library, not the library.
 target_include_directories(kestrel_recordings PRIVATE ${PROJECT_SOURCE_DIR}/telemetry/include)

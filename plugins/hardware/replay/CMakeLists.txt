@@ -1,10 +1,13 @@
-add_library(kestrel_replay_core STATIC recording_reader.cpp bag_replay.cpp)
-set_target_properties(kestrel_replay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# kestrel_recordings: ROS 1 bags and MCAP (tools/recordings).
-target_link_libraries(kestrel_replay_core PUBLIC Kestrel::framework kestrel_recordings)
+add_library(kestrel_replay_core STATIC recording_reader.cpp)
+target_link_libraries(kestrel_replay_core PUBLIC Kestrel::framework)
+# Recordings made with ROS (tools/recordings: ROS 1 bags, MCAP), apart from
+# the flight-recording reader, which the fuzz build takes alone.
+add_library(kestrel_replay_bag STATIC bag_replay.cpp)
+target_link_libraries(kestrel_replay_bag PUBLIC Kestrel::framework kestrel_recordings)
 target_include_directories(kestrel_replay_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 kestrel_warnings(kestrel_replay_core)
-kestrel_add_plugin(replay hardware SOURCES replay_plugin.cpp LIBS kestrel_replay_core)
+kestrel_warnings(kestrel_replay_bag)
+kestrel_add_plugin(replay hardware SOURCES replay_plugin.cpp LIBS kestrel_replay_core kestrel_replay_bag)
 kestrel_add_gtest(replay_test SOURCES test/replay_test.cpp test/replay_bag_test.cpp
   LIBS kestrel_replay_core kestrel_recordings_testing nlohmann_json::nlohmann_json)
 if(TARGET replay_test)

@@ -226,6 +226,21 @@ TEST_P(RecordingFiles, MissingTopicNamesTheFileAndListsTheTopics) {
   EXPECT_NE(err.find(std::string(kImu) + " (sensor_msgs/"), std::string::npos) << err;
 }
 
+TEST_P(RecordingFiles, ATopicOfAnotherTypeIsAnError) {
+  const std::string path = make(RecordingSpec());
+  recordings::SourceOptions o;
+  o.lidar_topic = kImu;  // swapped
+  o.imu_topic = kLidar;
+  try {
+    recordings::open_sensor_source(path, o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("topic '" + std::string(kImu) + "' carries sensor_msgs/"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("not sensor_msgs/"), std::string::npos) << e.what();
+  }
+}
+
 TEST_P(RecordingFiles, UnknownPointLayoutNamesTheFileAndTopic) {
   RecordingSpec s;
   s.drop_z = true;
