@@ -49,14 +49,15 @@ void usage(std::ostream& os) {
         "  docs                    print the configuration reference (docs/configuration.md)\n"
         "  odometry --plugin NAME --scans DIR --out POSES [--imu FILE] [--deskewed-out DIR] [key=value ...]\n"
         "                          run an odometry plugin over a scan sequence (docs/offline-tools.md)\n"
-        "  odometry|map|export-sequence ... --bag FILE --lidar-topic T [--imu-topic T]\n"
-        "                          the same on a ROS 1 bag or a ROS 2 MCAP recording\n"
+        "                          or on a ROS 1 bag / ROS 2 MCAP: --bag FILE --lidar-topic T [--imu-topic T]\n"
         "  register TARGET SOURCE --plugin NAME [--initial x y z qx qy qz qw] [--aligned-out FILE] [key=value ...]\n"
         "                          register two scans with an odometry plugin, print T_target_source\n"
         "  eval-poses REFERENCE ESTIMATE [--plot OUT.png]   ATE, RPE and drift of a trajectory\n"
         "  export-sequence RECORDING --out DIR [--format pcd|ply|bin]   a flight's sweeps as a scan sequence\n"
+        "                          or a ROS 1 bag's / MCAP file's: --bag FILE --lidar-topic T [--imu-topic T]\n"
         "  map --plugin NAME --scans DIR (--poses POSES | --odometry NAME) [--out DIR] [key=value ...]\n"
-        "                          run a mapping plugin over a scan sequence: PCD, PLY, .bt (docs/offline-tools.md)\n";
+        "                          run a mapping plugin over a scan sequence: PCD, PLY, .bt (docs/offline-tools.md)\n"
+        "                          or on a ROS 1 bag / ROS 2 MCAP: --bag FILE --lidar-topic T [--imu-topic T]\n";
 }
 
 // The usage lines of one command (its line and the indented lines under it),
