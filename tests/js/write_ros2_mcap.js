@@ -3,7 +3,9 @@
 // and sensor_msgs/msg/Imu. The messages come from a JSON file that a C++
 // test wrote (tools/recordings/test): the scene is made there, the encoding
 // here, independently of Kestrel's reader.
-//   node write_ros2_mcap.js MESSAGES.json OUT.mcap [none|lz4]
+//   node write_ros2_mcap.js MESSAGES.json OUT.mcap [none|lz4|bz2]
+// (bz2: chunks labelled with a compression Kestrel's reader lacks, their
+// records left as they are, for the test of its error).
 "use strict";
 const fs = require("node:fs");
 const { McapWriter } = require("@mcap/core");
@@ -113,7 +115,7 @@ const SCHEMAS = {
 
 async function main() {
   const [input, output, compression = "none"] = process.argv.slice(2);
-  if (!input || !output) throw new Error("usage: node write_ros2_mcap.js MESSAGES.json OUT.mcap [none|lz4]");
+  if (!input || !output) throw new Error("usage: node write_ros2_mcap.js MESSAGES.json OUT.mcap [none|lz4|bz2]");
   const spec = JSON.parse(fs.readFileSync(input, "utf8"));
   const fd = fs.openSync(output, "w");
   let position = 0n;
@@ -126,7 +128,8 @@ async function main() {
   };
   const options = { writable, chunkSize: 256 * 1024 };
   if (compression === "lz4") options.compressChunk = (data) => ({ compression: "lz4", compressedData: lz4.compress(data) });
-  else if (compression !== "none") throw new Error(`compression '${compression}': this writer has none and lz4`);
+  else if (compression === "bz2") options.compressChunk = (data) => ({ compression: "bz2", compressedData: data });
+  else if (compression !== "none") throw new Error(`compression '${compression}': this writer has none, lz4 and bz2`);
   const writer = new McapWriter(options);
   await writer.start({ profile: "ros2", library: "kestrel tests/js write_ros2_mcap.js" });
   const channels = {};

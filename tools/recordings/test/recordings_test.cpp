@@ -104,6 +104,18 @@ TEST(RecordingPointLayouts, EachDriversTimeFieldGivesThePointTimes) {
   }
 }
 
+TEST(RecordingPointLayouts, NegativeTimesBeforeAnEndStampCountFromTheSweepsStart) {
+  RecordingSpec s;
+  s.layout = TimeLayout::VelodyneTime;
+  s.scans = 1;
+  s.stamp_at_end = true;
+  const SyntheticRecording rec = make_recording(s);
+  const recordings::CloudConversion c = recordings::cloud_to_scan(rec.clouds[0].msg, 0.1);
+  EXPECT_NEAR(c.scan.stamp, s.t0, 1e-6);  // the header says t0 + 0.1
+  for (size_t i = 0; i < rec.clouds[0].times.size(); ++i)
+    ASSERT_NEAR(c.scan.points[i].time, rec.clouds[0].times[i], 1e-6) << "point " << i;
+}
+
 TEST(RecordingPointLayouts, AzimuthFallbackFollowsEitherSenseOfRotation) {
   for (bool clockwise : {false, true})
     for (bool organised : {false, true}) {
@@ -310,6 +322,16 @@ TEST(McapReader, ReadsTheZstdChunksOfKestrelsOwnWriter) {
   const recordings::McapDefinitions defs = r.all_definitions();  // from the summary
   ASSERT_EQ(defs.channels.size(), 1u);
   EXPECT_EQ(defs.channels.begin()->second.topic, "/numbers");
+}
+
+TEST(McapReader, AChunkCompressionItLacksIsNamed) {
+  RecordingSpec s;
+  s.scans = 2;
+  const std::string path = test_dir("bz2") + "/rec.mcap";
+  ASSERT_EQ(kestrel::testing::write_ros2_mcap(path, make_recording(s), kLidar, kImu, "bz2"), "");
+  const std::string err = read_error(path);
+  EXPECT_NE(err.find("MCAP file '" + path + "', byte "), std::string::npos) << err;
+  EXPECT_NE(err.find("chunk compression 'bz2' is not supported (only none, zstd and lz4)"), std::string::npos) << err;
 }
 
 TEST(McapReader, AFileThatIsNoRecordingSaysSo) {

@@ -79,7 +79,7 @@ double value(const std::string& name, const RecordingSpec& s, const Vec3& p, dou
   if (name == "intensity") return 10 + ring;
   if (name == "ring" || name == "line") return ring;
   if (name == "t") return tau * 1e9;
-  if (name == "time") return tau;
+  if (name == "time") return s.stamp_at_end ? tau - s.period : tau;
   if (name == "timestamp")  // Hesai: s since the epoch; Livox: ns
     return s.layout == TimeLayout::LivoxTimestampNs ? std::round((stamp + tau) * 1e9) : stamp + tau;
   return 0;  // tag, reflectivity
@@ -106,6 +106,7 @@ SyntheticRecording make_recording(const RecordingSpec& spec) {
     CloudRecord c;
     const double start = spec.t0 + k * spec.period + shift;
     c.stamp = k == spec.backwards_at ? start - spec.period - 0.5 : start;
+    if (spec.stamp_at_end) c.stamp += spec.period;
     c.received = start + spec.period + 0.01;
     const size_t n = static_cast<size_t>(spec.columns) * spec.rings;
     c.data.assign(n * layout.step, 0);

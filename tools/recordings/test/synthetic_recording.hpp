@@ -27,6 +27,7 @@ struct RecordingSpec {
   bool clockwise = false;               ///< the head's sense of rotation seen from above
   bool organised = false;               ///< Ouster's rows of beams, else Velodyne's column order
   bool drop_z = false;                  ///< a layout without z: unreadable
+  bool stamp_at_end = false;            ///< the header stamps the sweep's end (Velodyne's time then < 0)
   int backwards_at = -1;                ///< this cloud's stamp 0.5 s before the previous one's
   int jump_at = -1;                     ///< this cloud and the later ones 5 s late
   int columns = 360, rings = 16;
