@@ -15,8 +15,9 @@ find_path(KESTREL_CLASS_LOADER_INCLUDE_DIR class_loader/class_loader.hpp PATH_SU
 find_path(KESTREL_RCPPUTILS_INCLUDE_DIR rcpputils/shared_library.hpp PATH_SUFFIXES rcpputils)
 find_path(KESTREL_RCUTILS_INCLUDE_DIR rcutils/types.h PATH_SUFFIXES rcutils)
 find_path(KESTREL_AMENT_INDEX_INCLUDE_DIR ament_index_cpp/get_package_prefix.hpp PATH_SUFFIXES ament_index_cpp)
+option(KESTREL_WITH_ROSBAG "Read ROS 1 bags through librosbag where it is found" ON)
 set(_rosbag_libs "")
-set(_rosbag_found ON)
+set(_rosbag_found ${KESTREL_WITH_ROSBAG})
 foreach(_lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge)
   find_library(KESTREL_ROSBAG_LIB_${_lib} ${_lib})
   if(KESTREL_ROSBAG_LIB_${_lib})
@@ -37,8 +38,8 @@ set(KESTREL_HAVE_ROSBAG ${_rosbag_found} CACHE INTERNAL "librosbag found: ROS 1 
 if(_rosbag_found)
   list(APPEND _rec_sources ros1_bag_source.cpp)
 else()
-  message(STATUS "tools/recordings: librosbag-dev or libsensor-msgs-dev not found: ROS 1 bags are not read "
-    "(tools/setup.sh installs them); MCAP files are")
+  message(STATUS "tools/recordings: librosbag-dev or libsensor-msgs-dev not found (or KESTREL_WITH_ROSBAG off): "
+    "ROS 1 bags are not read (tools/setup.sh installs them); MCAP files are")
   list(APPEND _rec_sources ros1_bag_missing.cpp)
 endif()
 
