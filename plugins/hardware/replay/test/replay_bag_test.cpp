@@ -1,5 +1,6 @@
-// Replay flies the executive on a recording made with ROS: a ROS 1 bag of a
-// LiDAR moving through a synthetic room (written with librosbag's writer).
+// Replay flies the executive on a recording made with ROS: a ROS 1 bag
+// (written with librosbag's writer) or an MCAP file (with @mcap/core) of a
+// LiDAR moving through a synthetic room.
 // The odometry runs on its sweeps, the estimator gets its IMU, the planner
 // plans and the controller commands, and the commands go nowhere.
 #include <gtest/gtest.h>
@@ -21,20 +22,12 @@ using kestrel::replay::testing::tmpdir;
 
 bool built(const std::string& file) { return fs::exists(std::string(KESTREL_PLUGIN_DIR) + "/" + file); }
 
-}  // namespace
 
-TEST(ReplayBag, FliesTheExecutiveOnARos1Bag) {
-#ifndef KESTREL_TEST_ROSBAG
-  GTEST_SKIP() << "built without librosbag";
-#endif
-  if (!built("libkestrel_odometry_mars.so")) GTEST_SKIP() << "mars not built";
-  const std::string d = tmpdir("bag-fly");
-  kestrel::testing::RecordingSpec spec;
-  spec.scans = 40;
-  ASSERT_TRUE(kestrel::testing::write_ros1_bag(d + "/flight.bag", kestrel::testing::make_recording(spec), "/points", "/imu"));
+// Flies the pipeline on `file` (in `d`), checks that every slot ran on its data.
+void fly_on(const std::string& d, const std::string& file, const std::string& source) {
   std::ofstream(d + "/p.yaml")
       << "seed: 5\nplugin_paths: [" << KESTREL_TEST_PLUGIN_DIR << ", " << KESTREL_PLUGIN_DIR << "]\n"
-      << "hardware: {plugin: replay, params: {bag: flight.bag, lidar_topic: /points, imu_topic: /imu,"
+      << "hardware: {plugin: replay, params: {bag: " << file << ", lidar_topic: /points, imu_topic: /imu,"
          " lidar_extrinsic: [0, 0, 0, 1, 0, 0, 0]}}\n"
          "odometry: {plugin: mars}\nmapping: {plugin: point_map}\nestimation: {plugin: passthrough}\n"
          "planning: {plugin: straight_line, latency: 0.1}\ntracking: {plugin: follow}\ncontrol: {plugin: pd}\n"
@@ -47,8 +40,8 @@ TEST(ReplayBag, FliesTheExecutiveOnARos1Bag) {
   const nlohmann::json& hw = s["modules"]["hardware"];
   EXPECT_EQ(hw.value("scans_replayed", 0), 40) << hw.dump();
   EXPECT_GT(hw.value("imu_replayed", 0), 700) << hw.dump();
-  EXPECT_NE(hw.value("source", "").find("ROS 1 bag"), std::string::npos) << hw.dump();
-  // Every slot ran on the bag's data.
+  EXPECT_NE(hw.value("source", "").find(source), std::string::npos) << hw.dump();
+  // Every slot ran on the recording's data.
   std::map<std::string, int> channels;
   std::ifstream log(d + "/out/flight.jsonl");
   for (std::string line; std::getline(log, line);) {
@@ -60,6 +53,30 @@ TEST(ReplayBag, FliesTheExecutiveOnARos1Bag) {
   EXPECT_GT(channels["plan"], 0);
   EXPECT_GT(channels["command"], 0);
   EXPECT_EQ(channels["truth"], 0);  // a real recording has none
+}
+
+kestrel::testing::SyntheticRecording recording() {
+  kestrel::testing::RecordingSpec spec;
+  spec.scans = 40;
+  return kestrel::testing::make_recording(spec);
+}
+}  // namespace
+
+TEST(ReplayBag, FliesTheExecutiveOnARos1Bag) {
+#ifndef KESTREL_TEST_ROSBAG
+  GTEST_SKIP() << "built without librosbag";
+#endif
+  if (!built("libkestrel_odometry_mars.so")) GTEST_SKIP() << "mars not built";
+  const std::string d = tmpdir("bag-fly");
+  ASSERT_TRUE(kestrel::testing::write_ros1_bag(d + "/flight.bag", recording(), "/points", "/imu"));
+  fly_on(d, "flight.bag", "ROS 1 bag");
+}
+
+TEST(ReplayBag, FliesTheExecutiveOnAnMcapFile) {
+  if (!built("libkestrel_odometry_mars.so")) GTEST_SKIP() << "mars not built";
+  const std::string d = tmpdir("mcap-fly");
+  ASSERT_EQ(kestrel::testing::write_ros2_mcap(d + "/flight.mcap", recording(), "/points", "/imu", "lz4"), "");
+  fly_on(d, "flight.mcap", "MCAP file");
 }
 
 TEST(ReplayBag, BagAndRecordingTogetherAreAnError) {
