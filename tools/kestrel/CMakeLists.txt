@@ -1,6 +1,7 @@
 # What the offline commands share with the tests that check them: plugin
-# parameters, the offline Context, two scans registered with any plugin.
-add_library(kestrel_offline STATIC offline_support.cpp scan_pair.cpp)
+# parameters, the offline Context, two scans registered with any plugin; the
+# compare's statistics and OMPL's benchmark log format.
+add_library(kestrel_offline STATIC offline_support.cpp scan_pair.cpp compare_stats.cpp ompl_benchmark_log.cpp)
 target_include_directories(kestrel_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kestrel_offline PUBLIC Kestrel::framework PRIVATE yaml-cpp)
 target_compile_definitions(kestrel_offline PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -19,6 +20,8 @@ add_executable(kestrel
   cmd_compare.cpp
   compare_maps.cpp
   compare_runner.cpp
+  compare_statistics.cpp
+  compare_ompl_log.cpp
   cmd_campaign.cpp
   campaign_config.cpp
   campaign_runs.cpp
@@ -31,13 +34,20 @@ add_executable(kestrel
   map_poses.cpp
   map_writers.cpp
   offline_progress.cpp
-  scan_feed.cpp
+  scan_input.cpp
+  folder_feed.cpp
+  pcap_feed.cpp
   recording_feed.cpp
-  export_recording.cpp
+  export_feed.cpp
 )
 target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework kestrel_telemetry kestrel_sim kestrel_scanio
   kestrel_recordings yaml-cpp)
-target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+# --pcap FILE --metadata FILE: the Ouster input (plugins/hardware/ouster, built when libpcap is found).
+if(TARGET kestrel_ouster)
+  target_link_libraries(kestrel PRIVATE kestrel_ouster)
+  target_compile_definitions(kestrel PRIVATE KESTREL_WITH_OUSTER=1)
+endif()
+target_compile_definitions(kestrel PRIVATE KESTREL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" KESTREL_VERSION="${PROJECT_VERSION}"
   KESTREL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/kestrel")
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/tools/report/kestrel_report.py ${CMAKE_SOURCE_DIR}/tools/report/compare_plots.py
   ${CMAKE_SOURCE_DIR}/tools/report/plot_trajectories.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kestrel COMPONENT runtime)

@@ -1,8 +1,9 @@
 // `kestrel export-sequence RECORDING --out DIR`: a flight recording's sweeps
 // (scans.bin, with per-point times) as a scan sequence of PCD, PLY or .bin
 // files, plus the simulator's truth as groundtruth.txt (TUM, base_link in
-// map, at each scan's end: the time odometry estimates refer to). With
-// --bag FILE, a ROS 1 bag's or an MCAP file's sweeps instead (export_recording.cpp).
+// map, at each scan's end: the time odometry estimates refer to). With an
+// input of the other offline commands (--pcap, --bag, --scans: scan_input.hpp)
+// its sweeps and IMU instead (export_feed.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,8 +12,9 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "export_recording.hpp"
+#include "export_feed.hpp"
 #include "recording_stream.hpp"
+#include "scan_input.hpp"
 #include "sequence.hpp"
 #include "tum_io.hpp"
 
@@ -20,8 +22,8 @@ namespace kestrel::cli {
 
 namespace {
 constexpr const char* kUsage =
-    "usage: kestrel export-sequence (RECORDING_DIR | --bag FILE --lidar-topic T [--imu-topic T]\n"
-    "                               [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S] [--period S])\n"
+    "usage: kestrel export-sequence (RECORDING_DIR | --pcap FILE --metadata FILE | --bag FILE --lidar-topic T\n"
+    "                               [--imu-topic T] [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S] [--period S])\n"
     "                               --out DIR [--format pcd|ply|bin] [--start S] [--duration S]";
 
 struct FlightLog {
@@ -104,11 +106,14 @@ int cmd_export_sequence(const Args& in) {
   const std::string period_text = take_option(args, "--period");
   std::optional<double> period;
   if (!period_text.empty()) period = std::stod(period_text);
-  if (const std::optional<RecordingInput> recording = take_recording_input(args, period)) {
+  const ScanInput input = take_scan_input(args);
+  if (input.given()) {  // a capture, a ROS recording (or a scan folder): sweeps and IMU, no ground truth
     if (!args.empty() || out.empty()) throw std::invalid_argument(kUsage);
-    return export_recording(*recording, out, format, start, duration);
+    const std::unique_ptr<ScanFeed> feed = open_scan_feed(input, period);
+    return export_feed(*feed, out, format, start, duration);
   }
-  if (period) throw std::invalid_argument("--period goes with --bag (a flight recording's sweeps carry their period)");
+  if (period)
+    throw std::invalid_argument("--period goes with --scans or --bag (a flight recording's sweeps carry their period)");
   if (args.size() != 1 || out.empty()) throw std::invalid_argument(kUsage);
   const std::string& rec = args[0];
 

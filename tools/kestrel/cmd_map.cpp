@@ -1,6 +1,7 @@
 // `kestrel map`: runs a mapping plugin over a scan sequence (the formats of
-// tools/scanio) or a recording (a ROS 1 bag or an MCAP file) registered by poses from a file or from an odometry plugin
-// run alongside, and writes the map for the tools LiDAR users already have
+// tools/scanio), an Ouster capture or a recording made with ROS (any
+// ScanFeed, scan_input.hpp) registered by poses from a file or from an
+// odometry plugin run alongside, and writes the map for the tools LiDAR users already have
 // (PCD, PLY, OctoMap's .bt) with a summary.
 #include <chrono>
 #include <cstdio>
@@ -17,7 +18,7 @@
 #include "map_writers.hpp"
 #include "offline_progress.hpp"
 #include "offline_support.hpp"
-#include "scan_feed.hpp"
+#include "scan_input.hpp"
 #include "tum_io.hpp"
 
 namespace kestrel::cli {
@@ -26,8 +27,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: kestrel map --plugin NAME (--scans DIR | --bag FILE --lidar-topic T [--imu-topic T]\n"
-    "                   [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S])\n"
+    "usage: kestrel map --plugin NAME (--scans DIR | --pcap FILE --metadata FILE | --bag FILE --lidar-topic T\n"
+    "                   [--imu-topic T] [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S])\n"
     "                   (--poses POSES | --odometry NAME [--odometry-params FILE])\n"
     "                   [--out DIR] [--params FILE] [--period S] [--quiet] [key=value ...]";
 
@@ -39,7 +40,7 @@ ScanTimes check_scans(ScanFeed& feed) {
   std::vector<ImuSample> imu;
   while (feed.next(&s, &imu)) {  // throws naming the file
     if (s.points.empty()) throw std::runtime_error(feed.where() + " has no points: a mapping plugin cannot insert it");
-    t.files.push_back(feed.label());
+    t.files.push_back(feed.where());
     t.end.push_back(s.end_time());
   }
   if (t.end.empty()) throw std::runtime_error(feed.describe() + " holds no scan");
@@ -82,7 +83,7 @@ void require_writable_folder(const std::string& dir) {
 int cmd_map(const Args& in) {
   Args args = in;
   const std::string plugin = take_option(args, "--plugin");
-  const std::string scans_dir = take_option(args, "--scans");
+  const ScanInput input = take_scan_input(args);
   const std::string poses_file = take_option(args, "--poses");
   const std::string odometry = take_option(args, "--odometry");
   const std::string odometry_params = take_option(args, "--odometry-params");
@@ -92,17 +93,14 @@ int cmd_map(const Args& in) {
   const bool quiet = take_flag(args, "--quiet");
   std::optional<double> period;
   if (!period_text.empty()) period = std::stod(period_text);
-  const std::optional<RecordingInput> recording = take_recording_input(args, period);
-  if (plugin.empty() || scans_dir.empty() == !recording) throw std::invalid_argument(kUsage);
+  if (plugin.empty() || !input.given()) throw std::invalid_argument(kUsage);
   if (poses_file.empty() == odometry.empty())
     throw std::invalid_argument(std::string("give the poses either as --poses FILE or as --odometry NAME\n") + kUsage);
   if (!odometry_params.empty() && odometry.empty()) throw std::invalid_argument("--odometry-params needs --odometry");
   for (const std::string& a : args)
     if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'\n" + kUsage);
   // The input is read twice: once to check it all, once to map it.
-  auto open_feed = [&] {
-    return recording ? open_recording_feed(*recording) : open_sequence_feed(scans_dir, period, "");
-  };
+  auto open_feed = [&] { return open_scan_feed(input, period); };
 
   // Everything that can be checked is checked before the first scan is mapped.
   std::unique_ptr<ScanFeed> feed = open_feed();
@@ -131,7 +129,7 @@ int cmd_map(const Args& in) {
   if (odo) odo->plugin->activate();
 
   run.plugin = plugin;
-  run.scans_dir = recording ? recording->file : scans_dir;
+  run.scans_dir = input.path();
   run.scans_in_sequence = times.end.size();
   Progress progress(times.end.size(), quiet, /*log_lines=*/false);
   feed = open_feed();

@@ -1,5 +1,6 @@
 // `kestrel odometry`: runs an odometry plugin over a scan sequence (the
-// formats of tools/scanio) or a recording (a ROS 1 bag or an MCAP file),
+// formats of tools/scanio), an Ouster capture or a recording made with ROS
+// (a ROS 1 bag or an MCAP file): any ScanFeed (scan_input.hpp),
 // writes its poses as TUM and, on request, every scan motion-compensated by
 // the plugin's trajectory.
 #include <algorithm>
@@ -16,16 +17,18 @@
 #include "kestrel/slots/odometry.hpp"
 #include "offline_progress.hpp"
 #include "offline_support.hpp"
-#include "scan_feed.hpp"
+#include "scan_input.hpp"
 #include "tum_io.hpp"
 
 namespace kestrel::cli {
 
 namespace {
 constexpr const char* kUsage =
-    "usage: kestrel odometry --plugin NAME (--scans DIR [--imu FILE] | --bag FILE --lidar-topic T [--imu-topic T]\n"
-    "                        [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S]) --out POSES.txt\n"
-    "                        [--params FILE] [key=value ...] [--deskewed-out DIR] [--period S] [--timing FILE.csv] [--quiet]";
+    "usage: kestrel odometry --plugin NAME (--scans DIR | --pcap FILE --metadata FILE | --bag FILE --lidar-topic T\n"
+    "                        [--imu-topic T] [--lidar-extrinsic \"x y z qw qx qy qz\"] [--max-gap S]) --out POSES.txt\n"
+    "                        [--params FILE] [key=value ...] [--imu FILE] [--deskewed-out DIR] [--period S]\n"
+    "                        [--timing FILE.csv] [--quiet]\n"
+    "  a capture's IMU is used unless --imu gives another";
 
 // The plugin's deskewed points (base_link at the scan's end) back in the
 // LiDAR frame of the input, all at the reference time.
@@ -47,7 +50,7 @@ Scan deskewed_copy(const Scan& scan, const std::vector<Vec3f>& base_points, cons
 int cmd_odometry(const Args& in) {
   Args args = in;
   const std::string plugin = take_option(args, "--plugin");
-  const std::string scans_dir = take_option(args, "--scans");
+  const ScanInput input = take_scan_input(args);
   const std::string out = take_option(args, "--out");
   const std::string params_file = take_option(args, "--params");
   const std::string deskew_dir = take_option(args, "--deskewed-out");
@@ -57,15 +60,12 @@ int cmd_odometry(const Args& in) {
   const bool quiet = take_flag(args, "--quiet");
   std::optional<double> period;
   if (!period_text.empty()) period = std::stod(period_text);
-  const std::optional<RecordingInput> recording = take_recording_input(args, period);
-  if (plugin.empty() || scans_dir.empty() == !recording || out.empty()) throw std::invalid_argument(kUsage);
-  if (recording && !imu_file.empty()) throw std::invalid_argument("--imu goes with --scans; a recording's IMU is --imu-topic");
+  if (plugin.empty() || !input.given() || out.empty()) throw std::invalid_argument(kUsage);
   for (const std::string& a : args)
     if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option '" + a + "'\n" + kUsage);
 
   // Everything that can be checked is checked before the first scan.
-  const std::unique_ptr<ScanFeed> feed =
-      recording ? open_recording_feed(*recording) : open_sequence_feed(scans_dir, period, imu_file);
+  const std::unique_ptr<ScanFeed> feed = open_scan_feed(input, period, imu_file);
   PluginRegistry reg;
   const PluginInfo& info = reg.find("odometry", plugin);
   if (info.flags & kNeedsGroundTruth)
@@ -76,7 +76,7 @@ int cmd_odometry(const Args& in) {
   std::optional<scanio::SequenceWriter> deskewed;
   if (!deskew_dir.empty()) {
     namespace fs = std::filesystem;
-    if (!scans_dir.empty() && fs::weakly_canonical(deskew_dir) == fs::weakly_canonical(scans_dir))
+    if (fs::weakly_canonical(deskew_dir) == fs::weakly_canonical(input.path()))
       throw std::invalid_argument("--deskewed-out must not be the input folder");
     deskewed.emplace(deskew_dir, feed->format(), feed->meta());
   }
