@@ -30,8 +30,10 @@ synth::Flight flight() { return synth::line(Vec3(-4, -1, 1.5), Vec3(1, 0.2, 0), 
 
 class OusterCli : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = fresh_test_dir("ouster_cli", "capture");
+  // ctest runs each test in its own process, side by side: each writes its own capture.
+  void SetUp() override {
+    dir_ = fresh_test_dir("ouster_cli", std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                                            "_capture");
     SyntheticSensor s;
     s.beams = 64;
     s.fov_deg = 90;  // an OS-0's field of view: floor and ceiling in every sweep
@@ -41,10 +43,9 @@ class OusterCli : public ::testing::Test {
     s.write_metadata(dir_ + "/os0.json");
     write_pcap(dir_ + "/os0.pcap", syn.capture(kFrames));
   }
-  static std::string pcap_args() { return "--pcap " + dir_ + "/os0.pcap --metadata " + dir_ + "/os0.json "; }
-  static std::string dir_;
+  std::string pcap_args() const { return "--pcap " + dir_ + "/os0.pcap --metadata " + dir_ + "/os0.json "; }
+  std::string dir_;
 };
-std::string OusterCli::dir_;
 }  // namespace
 
 TEST_F(OusterCli, OdometryRecoversTheFlightFromTheCaptureWithItsImu) {
