@@ -35,11 +35,14 @@ add_executable(kestrel
   map_poses.cpp
   map_writers.cpp
   offline_progress.cpp
-  scan_source_options.cpp
-  pcap_scan_source.cpp
-  export_scan_source.cpp
+  scan_input.cpp
+  folder_feed.cpp
+  pcap_feed.cpp
+  recording_feed.cpp
+  export_feed.cpp
 )
-target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework Kestrel::testing kestrel_telemetry kestrel_sim kestrel_scanio yaml-cpp)
+target_link_libraries(kestrel PRIVATE kestrel_offline Kestrel::framework Kestrel::testing kestrel_telemetry kestrel_sim
+  kestrel_scanio kestrel_recordings yaml-cpp)
 # --pcap FILE --metadata FILE: the Ouster input (plugins/hardware/ouster, built when libpcap is found).
 if(TARGET kestrel_ouster)
   target_link_libraries(kestrel PRIVATE kestrel_ouster)
