@@ -6,6 +6,7 @@
 #include <atomic>
 #include <deque>
 #include <future>
+#include <optional>
 #include <stdexcept>
 
 #include "flight_metrics.hpp"
@@ -170,7 +171,7 @@ class FlightLoop : public SensorSink {
   bool fc_was_in_control_ = false;     ///< the executive has flown the vehicle (the hand-over succeeded once)
   bool fc_battery_land_ = false;       ///< the low battery's landing has been asked for
   std::string fc_end_;                 ///< why the flight controller ended the flight ("" while it has not)
-  std::string fc_logged_;              ///< the last status written to the recording (written on change)
+  std::optional<FlightControllerStatus> fc_logged_;  ///< the last status written to the recording (written on change)
   double hardware_failing_since_ = -1;  ///< first time of the current run of hardware errors (-1: none)
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
   IsolatedReturnFilter isolated_;      ///< scan_filter.isolated_*

@@ -24,10 +24,12 @@ void FlightLoop::follow_flight_controller(double t) {
     observe([&](FlightObserver& o) { o.on_event(t, level, source, msg); });  // operator console
   };
   // The status itself, when it changes: the recording shows the hand-over.
-  std::ostringstream now;
-  now << fc_.phase << "|" << fc_.mode << "|" << fc_.armed << "|" << fc_.link_ok << "|" << fc_.battery_low;
-  if (rec_ && now.str() != fc_logged_) {
-    fc_logged_ = now.str();
+  // Compared field by field: no string is built on the loop's thread per step.
+  const bool changed = !fc_logged_ || fc_logged_->phase != fc_.phase || fc_logged_->mode != fc_.mode ||
+                       fc_logged_->armed != fc_.armed || fc_logged_->link_ok != fc_.link_ok ||
+                       fc_logged_->battery_low != fc_.battery_low;
+  if (rec_ && changed) {
+    fc_logged_ = fc_;
     rec_->write("flight_controller", t, {{"phase", fc_.phase}, {"mode", fc_.mode}, {"armed", fc_.armed},
                                          {"in_control", fc_.in_control}, {"link_ok", fc_.link_ok},
                                          {"battery_voltage", fc_.battery_voltage},
