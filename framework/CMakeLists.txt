@@ -12,6 +12,7 @@ add_library(kestrel_framework SHARED
   src/framework_schemas.cpp
   src/compare_config.cpp
   src/recorder.cpp
+  src/record.cpp
   src/scan_record_reader.cpp
   src/supervisor.cpp
   src/command_response.cpp

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "kestrel/context.hpp"
+#include "flight_records.hpp"
 #include "kestrel/recorder.hpp"
 #include "slot_worker.hpp"
 
@@ -88,7 +89,7 @@ class ExecContext final : public Context {
       if (level >= LogLevel::Info && print)
         std::cerr << "[" << to_string(level) << "] " << who_ << ": " << msg << "\n";
     }
-    if (rec_ && level >= LogLevel::Warn) rec_->write("log", t, {{"level", to_string(level)}, {"source", who_}, {"msg", msg}});
+    if (level >= LogLevel::Warn) record_log(rec_, t, to_string(level), who_, msg);
   }
 
   std::string who_;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "flight_loop.hpp"
+#include "flight_records.hpp"
 #include "kestrel/trajectory_guard.hpp"
 
 namespace kestrel {
@@ -62,7 +63,7 @@ void FlightLoop::guard_trajectory(double t) {
   replan_now_ = true;
   guard_replanning_ = true;
   std::cerr << "\n[guard] t=" << std::fixed << std::setprecision(2) << t << " " << os.str() << "\n";
-  if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "guard"}, {"msg", os.str()}});
+  record_log(rec_, t, "warn", "guard", os.str());
   observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "guard", os.str()); });
 }
 

@@ -1,4 +1,5 @@
 #include "flight_loop.hpp"
+#include "flight_records.hpp"
 
 #include "kestrel/isolated_returns.hpp"
 #include "kestrel/mixed_pixels.hpp"
@@ -59,14 +60,6 @@ __attribute__((noinline)) void prefault_stack() {
   for (size_t i = 0; i < kBytes; i += 4096) stack[i] = 0;
 }
 
-// The per-step records, as numbers (recorder.hpp: no JSON on the loop's thread).
-const RecordLayout kImuRecord{"imu", {{"f", 3}, {"w", 3}, {"q", 4}}};
-const RecordLayout kStateRecord{"state", {{"p", 3}, {"v", 3}, {"a", 3}, {"yaw", 1}, {"valid", 1, RecordField::Bool}}};
-const RecordLayout kCommandRecord{"command", {{"roll", 1}, {"pitch", 1}, {"climb_rate", 1}, {"yaw_rate", 1},
-                                              {"armed", 1, RecordField::Bool}}};
-const RecordLayout kTruthRecord{"truth", {{"p", 3}, {"v", 3}, {"yaw", 1}, {"q", 4}, {"a", 3}, {"clearance", 1},
-                                          {"collisions", 1, RecordField::Integer}, {"tracking_error", 1}}};
-
 AttitudeCommand hover_command(double t) {
   AttitudeCommand c;
   c.t = t;
@@ -115,7 +108,7 @@ double FlightLoop::charge(double fixed, double measured) const { return measured
 
 void FlightLoop::warn_config(double t, const std::string& msg) {
   std::cerr << "\n[warn] " << msg << "\n";
-  if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", msg}});
+  record_log(rec_, t, "warn", "executive", msg);
   observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", msg); });
 }
 
@@ -130,7 +123,7 @@ void FlightLoop::handle_sensors(double t) {
       std::ostringstream msg;
       msg << std::fixed << std::setprecision(3) << "IMU sample stamped " << imu.t << " s, " << imu.t - t
           << " s ahead of the loop's clock (more than imu_timeout): rejected, as every such sample";
-      if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", msg.str()}});
+      record_log(rec_, t, "error", "hardware", msg.str());
       observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Error, "hardware", msg.str()); });
     }
     const bool ok = std::isfinite(imu.t) && !ahead && imu.specific_force.allFinite() &&
@@ -144,7 +137,7 @@ void FlightLoop::handle_sensors(double t) {
       const Vec3& f = imu.specific_force;
       const Vec3& w = imu.angular_velocity;
       const Quat& q = imu.orientation;
-      rec_->write_numbers(kImuRecord, imu.t, {f.x(), f.y(), f.z(), w.x(), w.y(), w.z(), q.w(), q.x(), q.y(), q.z()});
+      rec_->write_record(kImuRecord, imu.t, {f.x(), f.y(), f.z(), w.x(), w.y(), w.z(), q.w(), q.x(), q.y(), q.z()});
     }
   }
   imus_.clear();
@@ -208,7 +201,7 @@ void FlightLoop::deliver_odometry(double t) {
     const bool finite = e.pose.position.allFinite() && all_finite(e.pose.orientation) && e.covariance.allFinite();
     if (!finite) {
       ++odom_rejected_;
-      if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "odometry"}, {"msg", "non-finite pose rejected"}});
+      record_log(rec_, t, "error", "odometry", "non-finite pose rejected");
       continue;
     }
     // A jump: farther from the last accepted pose than the vehicle can have
@@ -217,7 +210,7 @@ void FlightLoop::deliver_odometry(double t) {
     if (last_odom_p_ && (e.pose.position - *last_odom_p_).norm() > allowed) {
       sup_.raise(t, Fault::OdometryJump, "odometry jumped " + std::to_string((e.pose.position - *last_odom_p_).norm()) + " m");
       ++odom_rejected_;
-      if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "odometry"}, {"msg", "pose jump rejected"}});
+      record_log(rec_, t, "error", "odometry", "pose jump rejected");
       continue;
     }
     last_odom_p_ = e.pose.position;
@@ -226,8 +219,9 @@ void FlightLoop::deliver_odometry(double t) {
     guarded(t, "estimation", [&] { p_.estimation->on_odometry(e); });
     if (rec_) {
       const Quat& q = e.pose.orientation;
-      rec_->write("odometry", e.t, {{"p", vec(e.pose.position)}, {"q", {q.w(), q.x(), q.y(), q.z()}},
-                                    {"degenerate", e.degenerate}, {"delivered", t}});
+      const Vec3& p = e.pose.position;
+      rec_->write_record(kOdometryRecord, e.t,
+                         {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), e.degenerate ? 1.0 : 0.0, t});
     }
     if (const GroundTruthSource* gt = p_.hardware->ground_truth()) {
       const TruthState then = gt->truth_at(e.t);
@@ -396,13 +390,18 @@ void FlightLoop::deliver_plan(double t) {
   const bool current = (following_ || retrying_plan()) && (pp.request.goal - goal_).norm() < 1e-6;
   if (current) sup_.plan(t, ok);
   if (rec_) {
-    Json pts = Json::array();
-    for (const Vec3& q : pp.result.trajectory.sample_positions(0.1)) pts.push_back(vec(q));
-    rec_->write_timing("plan", t, {{"plan_time_s", pp.result.stats.plan_time_s}});
-    rec_->write("plan", t, {{"status", to_string(pp.result.status)}, {"reason", pp.result.reason},
-                            {"expansions", pp.result.stats.expansions},
-                            {"start_time", pp.request.start_time}, {"start", vec(pp.request.start.p)},
-                            {"goal", vec(pp.request.goal)}, {"splice", pp.splice}, {"points", pts}});
+    rec_->write_record(kPlanTimingRecord, t, {pp.result.stats.plan_time_s});
+    // The plan's samples and its JSON are made on the recorder's thread, from
+    // a copy of the plan (one a second: the copy is the loop's only cost).
+    rec_->write_later("plan", t, [status = to_string(pp.result.status), reason = pp.result.reason,
+                                  expansions = pp.result.stats.expansions, start_time = pp.request.start_time,
+                                  start = pp.request.start.p, goal = pp.request.goal, splice = pp.splice,
+                                  trajectory = pp.result.trajectory] {
+      Json pts = Json::array();
+      for (const Vec3& q : trajectory.sample_positions(0.1)) pts.push_back(vec(q));
+      return Json{{"status", status}, {"reason", reason}, {"expansions", expansions}, {"start_time", start_time},
+                  {"start", vec(start)}, {"goal", vec(goal)}, {"splice", splice}, {"points", pts}};
+    });
   }
   if (pp.generation != plan_generation_) return;  // overtaken by the guard's own request
   if (!ok || !current) return;
@@ -466,14 +465,14 @@ void FlightLoop::step_control(double t) {
   if (!std::isfinite(cmd.roll) || !std::isfinite(cmd.pitch) || !std::isfinite(cmd.climb_rate) ||
       !std::isfinite(cmd.yaw_rate)) {
     cmd = hover_command(t);
-    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "control"}, {"msg", "non-finite command replaced by hover"}});
+    record_log(rec_, t, "error", "control", "non-finite command replaced by hover");
   }
   cmd.t = t;
   try {
     p_.hardware->command(cmd);
   } catch (const std::exception& e) {
     sup_.raise(t, Fault::HardwareError, std::string("command: ") + e.what());
-    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", std::string("command: ") + e.what()}});
+    record_log(rec_, t, "error", "hardware", std::string("command: ") + e.what());
   }
   // Off its checked path the vehicle is where no plan was checked against the map.
   sup_.tracking(t, following_ && nominal(modes_.mode()) ? path_distance(state_.position, path_) : 0.0);
@@ -491,7 +490,7 @@ void FlightLoop::step_control(double t) {
     }
   }
   if (rec_)
-    rec_->write_numbers(kCommandRecord, t, {cmd.roll, cmd.pitch, cmd.climb_rate, cmd.yaw_rate, cmd.armed ? 1.0 : 0.0});
+    rec_->write_record(kCommandRecord, t, {cmd.roll, cmd.pitch, cmd.climb_rate, cmd.yaw_rate, cmd.armed ? 1.0 : 0.0});
 }
 
 void FlightLoop::evaluate(double t) {
@@ -507,7 +506,7 @@ void FlightLoop::evaluate(double t) {
     s.orientation = tr.pose.orientation;
     const Quat& q = tr.pose.orientation;
     const Vec3 &p = tr.pose.position, &v = tr.velocity, &a = tr.acceleration;
-    rec_->write_numbers(kTruthRecord, t,
+    rec_->write_record(kTruthRecord, t,
                         {p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), s.yaw(), q.w(), q.x(), q.y(), q.z(), a.x(), a.y(),
                          a.z(), gt->clearance(), double(gt->collisions()),
                          tracked ? tracking_error : std::numeric_limits<double>::quiet_NaN()});
@@ -569,6 +568,7 @@ RunResult FlightLoop::run() {
   wait_for_flight_controller();  // before the clock starts: the supervisor's timeouts count from there
   wall0_ = Clock::now();
   last_ctrl_wall_ = wall0_;
+  if (rec_) rec_->watch_thread(std::this_thread::get_id());  // its records should all be plain (flight_records.hpp)
   if (opts_.realtime) enter_realtime();
   const double max_time = opts_.max_time > 0 ? opts_.max_time : cfg_.mission.max_time;
   // After the mission ends (or fails) the loop runs on until disarmed, at most this much longer.
@@ -595,14 +595,14 @@ RunResult FlightLoop::run() {
       if (hardware_failing_since_ < 0) {
         hardware_failing_since_ = t;
         std::cerr << "\nkestrel: hardware plugin failed: " << e.what() << "\n";
-        if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", e.what()}});
+        record_log(rec_, t, "error", "hardware", e.what());
       }
       sup_.raise(t, Fault::HardwareError, e.what());
       constexpr double kGiveUp = 10.0;  // s of a dead hardware link
       if (t - hardware_failing_since_ > kGiveUp) {
         const std::string why = "hardware plugin failing for " + std::to_string(kGiveUp) + " s: the flight ends";
         std::cerr << "kestrel: " << why << "\n";
-        if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "hardware"}, {"msg", why}});
+        record_log(rec_, t, "error", "hardware", why);
         break;
       }
     }
@@ -625,7 +625,7 @@ RunResult FlightLoop::run() {
       else sup_.clear(Fault::EstimatorUnhealthy);
       if (rec_) {
         const Vec3 &p = s.position, &v = s.velocity, &a = s.acceleration;
-        rec_->write_numbers(kStateRecord, t, {p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), a.x(), a.y(), a.z(), s.yaw(),
+        rec_->write_record(kStateRecord, t, {p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), a.x(), a.y(), a.z(), s.yaw(),
                                               ok ? 1.0 : 0.0});
       }
     }
@@ -738,6 +738,8 @@ RunResult FlightLoop::run() {
   s["pipeline"] = pl;
   s["modules"] = mods;
   s["realtime"] = opts_.realtime;
+  // Records the loop's thread made as JSON itself (not queued plain): 0 is the contract.
+  s["loop_json_records"] = rec_ ? rec_->json_records_on_watched_thread() : 0;
   Json waited = Json::object();
   for (const char* slot : {"odometry", "mapping", "planning"}) waited[slot] = waited_[slot];
   s["loop_waited_s"] = waited;  // wall time the loop spent waiting for each slot's worker

@@ -1,6 +1,7 @@
 #pragma once
 // One flight: the executive's tick loop over a built pipeline.
 #include "blind_descent.hpp"
+#include "flight_records.hpp"
 #include "flight_mode.hpp"
 #include "sensor_rates.hpp"
 #include <atomic>
@@ -250,7 +251,7 @@ bool FlightLoop::guarded(double t, const std::string& slot, F&& f) {
     beat("loop");
     ++plugin_errors_;
     const std::string msg = slot + " plugin '" + cfg_.slots.at(slot).plugin + "' threw: " + e.what();
-    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", slot}, {"msg", msg}});
+    record_log(rec_, t, "error", slot, msg);
     observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Error, slot, msg); });  // operator console
     // Input rejected at a boundary is not a plugin fault; anything else is.
     if (!dynamic_cast<const std::invalid_argument*>(&e)) last_throw_[slot] = {t, msg};

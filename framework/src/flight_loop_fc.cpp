@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "flight_loop.hpp"
+#include "flight_records.hpp"
 
 namespace kestrel {
 
@@ -19,8 +20,7 @@ void FlightLoop::follow_flight_controller(double t) {
   if (!fc_.reported) return;
   auto say = [&](LogLevel level, const std::string& source, const std::string& msg) {
     std::cerr << "\nkestrel: t=" << std::fixed << std::setprecision(2) << t << " " << msg << "\n";
-    if (rec_) rec_->write("log", t, {{"level", level == LogLevel::Error ? "error" : level == LogLevel::Warn ? "warn" : "info"},
-                                     {"source", source}, {"msg", msg}});
+    record_log(rec_, t, to_string(level), source, msg);
     observe([&](FlightObserver& o) { o.on_event(t, level, source, msg); });  // operator console
   };
   // The status itself, when it changes: the recording shows the hand-over.
@@ -30,11 +30,10 @@ void FlightLoop::follow_flight_controller(double t) {
                        fc_logged_->battery_low != fc_.battery_low;
   if (rec_ && changed) {
     fc_logged_ = fc_;
-    rec_->write("flight_controller", t, {{"phase", fc_.phase}, {"mode", fc_.mode}, {"armed", fc_.armed},
-                                         {"in_control", fc_.in_control}, {"link_ok", fc_.link_ok},
-                                         {"battery_voltage", fc_.battery_voltage},
-                                         {"battery_remaining", fc_.battery_remaining},
-                                         {"clock_offset_s", fc_.clock_offset}, {"reason", fc_.reason}});
+    rec_->write_record(kFlightControllerRecord, t,
+                       {fc_.armed ? 1.0 : 0.0, fc_.in_control ? 1.0 : 0.0, fc_.link_ok ? 1.0 : 0.0, fc_.battery_voltage,
+                        fc_.battery_remaining, fc_.clock_offset},
+                       {fc_.phase, fc_.mode, fc_.reason});
   }
   if (fc_.in_control) fc_was_in_control_ = true;
   if (!fc_.error.empty() && fc_end_.empty() && !fc_was_in_control_) {

@@ -8,12 +8,11 @@
 #include <sstream>
 
 #include "flight_loop.hpp"
+#include "flight_records.hpp"
 #include "kestrel/stop_signal.hpp"
 
 namespace kestrel {
 namespace {
-
-Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 // The flight event a change of the supervisor's mode is.
 FlightEvent event_of(SafetyMode to) {
@@ -35,9 +34,8 @@ void FlightLoop::fire(double t, FlightEvent e, const std::string& cause) {
   msg << std::fixed << std::setprecision(2) << "t=" << t << " flight mode " << to_string(c->from) << " -> "
       << to_string(c->to) << " on " << to_string(e) << ": " << cause;
   if (rec_) {
-    rec_->write("mode", t, {{"from", to_string(c->from)}, {"event", to_string(e)}, {"to", to_string(c->to)},
-                            {"cause", cause}});
-    rec_->write("log", t, {{"level", "info"}, {"source", "executive"}, {"msg", msg.str()}});
+    rec_->write_record(kModeRecord, t, {}, {to_string(c->from), to_string(e), to_string(c->to), cause});
+    record_log(rec_, t, "info", "executive", msg.str());
   }
   observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Info, "executive", msg.str()); });  // operator console
 }
@@ -46,7 +44,7 @@ void FlightLoop::follow_supervisor(double t) {
   for (const SafetyEvent& ev : sup_.take_new_events()) {
     std::cerr << "\n[failsafe] t=" << std::fixed << std::setprecision(2) << ev.t << " " << to_string(ev.from) << " -> "
               << to_string(ev.to) << ": " << ev.cause << "\n";
-    if (rec_) rec_->write("failsafe", ev.t, {{"from", to_string(ev.from)}, {"to", to_string(ev.to)}, {"cause", ev.cause}});
+    if (rec_) rec_->write_record(kFailsafeRecord, ev.t, {}, {to_string(ev.from), to_string(ev.to), ev.cause});
     observe([&](FlightObserver& o) {  // operator console
       o.on_event(ev.t, LogLevel::Warn, "failsafe", std::string(to_string(ev.from)) + " -> " + to_string(ev.to) + ": " + ev.cause);
     });
@@ -65,9 +63,9 @@ bool FlightLoop::start_blind_descent(double t) {
   if (was_nominal) enter_failsafe(t);  // before the supervisor's own step sees the fault (10 Hz)
   const Eigen::Vector2d v = state_.velocity.head<2>() + sup_.velocity_error();
   blind_.emplace(v.allFinite() ? v : Eigen::Vector2d::Zero(), std::isfinite(state_.yaw()) ? state_.yaw() : 0.0);
-  if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"},
-                                   {"msg", "blind descent: braking from an estimated true velocity of (" +
-                                               std::to_string(v.x()) + ", " + std::to_string(v.y()) + ") m/s"}});
+  record_log(rec_, t, "warn", "supervisor",
+             "blind descent: braking from an estimated true velocity of (" + std::to_string(v.x()) + ", " +
+                 std::to_string(v.y()) + ") m/s");
   return true;
 }
 
@@ -76,7 +74,7 @@ void FlightLoop::step_mission(double t) {
     // The loop is back after the watchdog handed the vehicle over: follow it down.
     std::lock_guard<std::mutex> l(stall_mutex_);
     sup_.raise(t, Fault::LoopStalled, stall_message_);
-    if (rec_) rec_->write("log", t, {{"level", "error"}, {"source", "watchdog"}, {"msg", stall_message_}});
+    record_log(rec_, t, "error", "watchdog", stall_message_);
   }
   // On the ground, by the estimate (never the truth): land_detector.hpp.
   land_detector_.update(t, landing(), state_.position.z(), initial_.position.z(), state_.velocity.z());
@@ -86,7 +84,7 @@ void FlightLoop::step_mission(double t) {
     const std::string why = std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received: landing, then exiting";
     sup_.request_land(t, why);
     mission_.land_now();
-    if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", why}});
+    record_log(rec_, t, "warn", "executive", why);
     observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", why); });
   }
   if (stop_requested_ && stop_signal_count() > stop_signals_seen_) {
@@ -95,7 +93,7 @@ void FlightLoop::step_mission(double t) {
       const std::string why = "stop signal " + std::to_string(stop_signal_count()) +
                               " ignored: the landing goes on (SIGKILL would leave the vehicle to its autopilot's failsafe)";
       std::cerr << "\nkestrel: " << why << "\n";
-      if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "executive"}, {"msg", why}});
+      record_log(rec_, t, "warn", "executive", why);
       observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "executive", why); });
     }
     stop_signals_seen_ = stop_signal_count();
@@ -204,8 +202,10 @@ void FlightLoop::step_intent(double t) {
       break;
     }
   }
-  if (rec_) rec_->write("waypoint", t, {{"p", vec(waypoint_.position)}, {"yaw", waypoint_.yaw},
-                                        {"status", to_string(track_.status)}, {"phase", mission_.phase()}});
+  if (rec_) {
+    const Vec3& p = waypoint_.position;
+    rec_->write_record(kWaypointRecord, t, {p.x(), p.y(), p.z(), waypoint_.yaw}, {to_string(track_.status), mission_.phase()});
+  }
 }
 
 void FlightLoop::stop_following(double t) {
@@ -221,7 +221,7 @@ Vec3 FlightLoop::landing_waypoint(double t) {
   std::string note;
   const Vec3 wp = approach_.waypoint(*map_, from, state_.position, initial_.position.z(), &note, t);
   if (!note.empty()) {
-    if (rec_) rec_->write("log", t, {{"level", "warn"}, {"source", "supervisor"}, {"msg", note}});
+    record_log(rec_, t, "warn", "supervisor", note);
     observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "supervisor", note); });
   }
   return wp;

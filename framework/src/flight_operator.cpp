@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "flight_loop.hpp"
+#include "flight_records.hpp"
 
 namespace kestrel {
 namespace {
@@ -95,7 +96,7 @@ void FlightLoop::apply_operator(double t) {
       reply = "land: landing here; the rest of the mission is dropped";
     }
     if (!c.origin.empty()) reply += " (from " + c.origin + ")";
-    if (rec_) rec_->write("log", t, {{"level", to_string(level)}, {"source", "operator"}, {"msg", reply}});
+    record_log(rec_, t, to_string(level), "operator", reply);
     observe([&](FlightObserver& o) { o.on_event(t, level, "operator", reply); });
   }
 }

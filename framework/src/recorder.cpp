@@ -82,10 +82,10 @@ void Recorder::writer() {
     wake_.wait_for(lock, period, [this] { return stop_ || flush_asked_ != flush_done_; });
     const bool stopping = stop_;
     const uint64_t asked = flush_asked_;
-    Pending out;
-    std::swap(out, pending_);
+    std::swap(spare_, pending_);  // the loop appends to last round's emptied buffers
     lock.unlock();
-    write_out(out);  // outside the lock: the loop keeps appending meanwhile
+    write_out(spare_);  // outside the lock: the loop keeps appending meanwhile
+    spare_.clear();
     lock.lock();
     flush_done_ = asked;
     flushed_.notify_all();
@@ -93,9 +93,11 @@ void Recorder::writer() {
   }
 }
 
-namespace {
-std::string numbers_line(const RecordLayout& layout, double t, const double* v);
-}  // namespace
+void Recorder::Pending::clear() {
+  jsonl.clear();
+  scans.clear();
+  timing.clear();
+}
 
 void Recorder::write_out(Pending& p) {
   auto put_file = [this](FILE* f, const std::string& b, const char* name) {
@@ -108,7 +110,8 @@ void Recorder::write_out(Pending& p) {
   for (Chunk& c : p.jsonl) {
     put_file(jsonl_, c.bytes, "flight.jsonl");
     if (c.later) put_file(jsonl_, c.later(), "flight.jsonl");
-    if (c.layout) put_file(jsonl_, numbers_line(*c.layout, c.t, c.numbers.data()), "flight.jsonl");
+    if (c.layout && c.layout->timing) put_file(timing_, record_line(*c.layout, c.t, c.numbers.data(), c.texts), "timing.jsonl");
+    else if (c.layout) put_file(jsonl_, record_line(*c.layout, c.t, c.numbers.data(), c.texts), "flight.jsonl");
   }
   for (const ScanPtr& scan : p.scans) put_file(scans_, encode_scan(*scan), "scans.bin");
   put_file(timing_, p.timing, "timing.jsonl");
@@ -136,6 +139,7 @@ std::string json_line(const std::string& channel, double t, const Json& fields) 
 }  // namespace
 
 void Recorder::write_timing(const std::string& channel, double t, const Json& fields) {
+  if (std::this_thread::get_id() == watched_) ++json_on_watched_;
   Json j = fields;
   j["t"] = t;
   j["ch"] = channel;
@@ -145,46 +149,21 @@ void Recorder::write_timing(const std::string& channel, double t, const Json& fi
 }
 
 void Recorder::write(const std::string& channel, double t, const Json& fields) {
+  if (std::this_thread::get_id() == watched_) ++json_on_watched_;
   const std::string line = json_line(channel, t, fields);
   std::lock_guard<std::mutex> lock(mu_);
   if (pending_.jsonl.empty() || pending_.jsonl.back().later || pending_.jsonl.back().layout) pending_.jsonl.emplace_back();
   pending_.jsonl.back().bytes += line;
 }
 
-size_t RecordLayout::size() const {
-  size_t n = 0;
-  for (const RecordField& f : fields) n += f.count;
-  return n;
-}
-
-namespace {
-std::string numbers_line(const RecordLayout& layout, double t, const double* v) {
-  Json fields = Json::object();
-  for (const RecordField& f : layout.fields) {
-    auto one = [&](double x) -> Json {
-      if (!std::isfinite(x)) return Json();
-      if (f.kind == RecordField::Bool) return x != 0;
-      if (f.kind == RecordField::Integer) return static_cast<int64_t>(x);
-      return x;
-    };
-    if (f.count == 1) {
-      fields[f.name] = one(*v++);
-    } else {
-      Json a = Json::array();
-      for (uint8_t i = 0; i < f.count; ++i) a.push_back(one(*v++));
-      fields[f.name] = std::move(a);
-    }
-  }
-  return json_line(layout.channel, t, fields);
-}
-}  // namespace
-
-void Recorder::write_numbers(const RecordLayout& layout, double t, std::initializer_list<double> values) {
+void Recorder::write_record(const RecordLayout& layout, double t, std::initializer_list<double> numbers,
+                            std::initializer_list<std::string_view> texts) {
   std::lock_guard<std::mutex> lock(mu_);
   Chunk& c = pending_.jsonl.emplace_back();
   c.layout = &layout;
   c.t = t;
-  std::copy_n(values.begin(), std::min(values.size(), c.numbers.size()), c.numbers.begin());
+  std::copy_n(numbers.begin(), std::min(numbers.size(), c.numbers.size()), c.numbers.begin());
+  c.texts.assign(texts);
 }
 
 void Recorder::write_later(const std::string& channel, double t, std::function<Json()> fields) {

@@ -80,6 +80,18 @@ TEST(Executive, HopMissionFliesEveryTask) {
   EXPECT_GE(r.summary["replans"].get<int>(), 1);
   EXPECT_LT(r.summary["max_tracking_error_m"].get<double>(), 1.0);
   EXPECT_EQ(r.summary["pipeline"]["planning"], "straight_line");
+  // Every record of the loop's own was queued plain and made JSON by the recorder (issue 25).
+  EXPECT_EQ(r.summary["loop_json_records"], 0);
+  for (const char* ch : {"waypoint", "mode", "log", "plan", "state", "command"})
+    EXPECT_FALSE(channel(out.path(), ch).empty()) << ch;
+  const Json wp = channel(out.path(), "waypoint").back();
+  EXPECT_EQ(wp["p"].size(), 3u);
+  EXPECT_TRUE(wp["status"].is_string() && wp["phase"].is_string()) << wp.dump();
+  const Json mode = channel(out.path(), "mode").front();
+  for (const char* k : {"from", "event", "to", "cause"}) EXPECT_TRUE(mode[k].is_string()) << mode.dump();
+  const Json plan = channel(out.path(), "plan").front();
+  EXPECT_FALSE(plan["points"].empty()) << plan.dump();
+  EXPECT_EQ(plan["goal"].size(), 3u);
   // The goto ended at the goal.
   const auto truth = channel(out.path(), "truth");
   ASSERT_FALSE(truth.empty());
@@ -104,7 +116,7 @@ TEST(Executive, SummaryJsonHasTheContractedFields) {
   fly(testbed_pipeline(kHopMission), out.path());
   const Json s = Json::parse(read_file(out.path() + "/summary.json"));
   for (const char* k : {"success", "collisions", "mission_time_s", "min_clearance_m", "max_tracking_error_m", "replans",
-                        "plan_time_ms", "pipeline", "modules", "failsafes", "tasks"})
+                        "plan_time_ms", "pipeline", "modules", "failsafes", "tasks", "loop_json_records"})
     EXPECT_TRUE(s.contains(k)) << k;
   for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(s["plan_time_ms"].contains(k)) << k;
 }
@@ -333,6 +345,7 @@ TEST(Executive, StopSignalInTheAirLandsThenExitsWithTheSummary) {
   EXPECT_EQ(WEXITSTATUS(status), kExitStopped);
   EXPECT_EQ(s.value("stopped_by_signal", ""), "SIGTERM");
   EXPECT_EQ(s.value("stop_signals", 0), 2);
+  EXPECT_EQ(s.value("loop_json_records", -1), 0);  // under --realtime too
   bool ignored = false;
   for (const Json& l : channel(out.path(), "log"))
     ignored = ignored || l.value("msg", "").find("ignored: the landing goes on") != std::string::npos;

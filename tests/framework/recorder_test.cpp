@@ -5,6 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <thread>
 
 #include <filesystem>
 #include <fstream>
@@ -16,6 +20,7 @@
 
 using namespace kestrel;
 using kestrel::test::TempDir;
+using kestrel::test::read_file;
 
 namespace {
 Scan make_scan(uint64_t seq, int n) {
@@ -192,4 +197,117 @@ TEST(Recorder, WriterRunsAtItsNiceValueAndLosesNothing) {
   std::ifstream in(d.path() + "/flight.jsonl");
   const auto lines = std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
   EXPECT_EQ(lines, 201);
+}
+
+// ---- Plain records (record.hpp): what the control loop writes ----------------
+
+namespace {
+// Allocations made by this thread while counting is on: the loop's records
+// must not allocate once the queue has grown to its working size.
+thread_local bool counting = false;
+thread_local size_t allocations = 0;
+
+std::vector<Json> lines_of(const std::string& file) {
+  std::ifstream in(file);
+  std::vector<Json> out;
+  for (std::string l; std::getline(in, l);) out.push_back(Json::parse(l));
+  return out;
+}
+
+const RecordLayout kTestLayout{"probe",
+                               {{"p", 3}, {"n", 1, RecordField::Integer}, {"ok", 1, RecordField::Bool},
+                                {"status", 1, RecordField::Text}, {"x", 1}, {"why", 1, RecordField::Text}}};
+const RecordLayout kTestTiming{"probe_time", {{"s", 1}}, /*timing=*/true};
+}  // namespace
+
+void* operator new(size_t n) {
+  if (counting) ++allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
+
+// A plain record reads back as the JSON record it stands for, byte for byte
+// (the recording's format does not depend on how the loop queued it).
+TEST(RecorderRecords, APlainRecordIsTheSameLineAsItsJson) {
+  TempDir plain, json;
+  const double nan = std::nan("");
+  {
+    Recorder r(plain.path(), 60, 0);
+    r.write_record(kTestLayout, 1.25, {1.5, -2, 3e-3, 42, 1, nan}, {"following", "a \"quoted\"\nline"});
+  }
+  {
+    Recorder r(json.path(), 60, 0);
+    r.write("probe", 1.25, {{"p", {1.5, -2.0, 3e-3}}, {"n", 42}, {"ok", true}, {"status", "following"}, {"x", nullptr},
+                            {"why", "a \"quoted\"\nline"}});
+  }
+  EXPECT_EQ(read_file(plain.path() + "/flight.jsonl"), read_file(json.path() + "/flight.jsonl"));
+  const auto lines = lines_of(plain.path() + "/flight.jsonl");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0]["why"], "a \"quoted\"\nline");
+  EXPECT_TRUE(lines[0]["x"].is_null());
+}
+
+// A text longer than the record keeps in place is recorded whole, and the
+// texts beside it too.
+TEST(RecorderRecords, LongTextsAreKeptWhole) {
+  TempDir d;
+  const std::string long_msg(3 * RecordTexts::kInline, 'm');
+  {
+    Recorder r(d.path(), 60, 0);
+    r.write_record(kTestLayout, 0, {0, 0, 0, 0, 0, 0}, {"s", long_msg});
+    r.write_record(kTestLayout, 1, {0, 0, 0, 0, 0, 0}, {std::string(RecordTexts::kInline, 'a'), ""});
+  }
+  const auto lines = lines_of(d.path() + "/flight.jsonl");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0]["status"], "s");
+  EXPECT_EQ(lines[0]["why"], long_msg);
+  EXPECT_EQ(lines[1]["status"], std::string(RecordTexts::kInline, 'a'));
+  EXPECT_EQ(lines[1]["why"], "");
+}
+
+TEST(RecorderRecords, TimingRecordsGoToTheTimingFile) {
+  TempDir d;
+  {
+    Recorder r(d.path(), 60, 0);
+    r.write_record(kTestTiming, 2.0, {0.012});
+    r.write_record(kTestLayout, 2.0, {0, 0, 0, 0, 0, 0}, {"a", "b"});
+  }
+  const auto timing = lines_of(d.path() + "/timing.jsonl"), flight = lines_of(d.path() + "/flight.jsonl");
+  ASSERT_EQ(timing.size(), 1u);
+  EXPECT_EQ(timing[0]["ch"], "probe_time");
+  EXPECT_DOUBLE_EQ(timing[0]["s"].get<double>(), 0.012);
+  ASSERT_EQ(flight.size(), 1u);
+  EXPECT_EQ(flight[0]["ch"], "probe");
+}
+
+// Once both of the recorder's buffers have grown to a flush period's worth of
+// records, queueing more allocates nothing on the caller's thread: the writer
+// hands its emptied buffer back. JSON built by the watched thread is counted.
+TEST(RecorderRecords, QueueingPlainRecordsAllocatesNothingOnceGrown) {
+  TempDir d;
+  Recorder r(d.path(), 60, 0);  // no timed flush in the test: only flush() swaps
+  r.watch_thread(std::this_thread::get_id());
+  auto burst = [&](int n) {
+    for (int k = 0; k < n; ++k)
+      r.write_record(kTestLayout, 0.01 * k, {1, 2, 3, double(k), 1, 0.5}, {"following", "goto 2/5 (3.0, 1.0, 1.5)"});
+  };
+  burst(1000);
+  r.flush();
+  burst(1000);
+  r.flush();
+  counting = true;
+  allocations = 0;
+  burst(1000);
+  counting = false;
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(r.json_records_on_watched_thread(), 0u);
+  r.write("x", 0, {{"a", 1}});
+  r.write_timing("y", 0, {{"b", 2}});
+  EXPECT_EQ(r.json_records_on_watched_thread(), 2u);
+  r.flush();
+  const auto lines = lines_of(d.path() + "/flight.jsonl");
+  ASSERT_EQ(lines.size(), 3001u);
+  EXPECT_EQ(lines[2999]["why"], "goto 2/5 (3.0, 1.0, 1.5)");
 }

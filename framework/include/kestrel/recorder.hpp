@@ -11,6 +11,7 @@
 // appends to memory, so a slow disk (an SD card on the vehicle, a busy shared
 // disk) never stalls a control step.
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <initializer_list>
 #include <condition_variable>
@@ -19,10 +20,12 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "kestrel/context.hpp"
+#include "kestrel/record.hpp"
 #include "kestrel/types.hpp"
 
 namespace kestrel {
@@ -35,24 +38,6 @@ namespace kestrel {
 /// Compact on purpose: an OS0-128 sweep is 1.5 MB instead of 3 MB.
 constexpr double kScanPosUnit = 0.002;
 constexpr double kScanTimeUnit = 2e-6;
-
-/// A record of numbers only, laid out once for its channel: the control
-/// loop's per-step records (imu, state, command, truth) are queued as plain
-/// numbers and made JSON on the recorder's thread, so that a control step
-/// builds no JSON (issue 25). A field is `count` numbers (an array when > 1).
-struct RecordField {
-  enum Kind : uint8_t { Real, Integer, Bool };
-  const char* name;
-  uint8_t count = 1;
-  Kind kind = Real;
-};
-struct RecordLayout {
-  const char* channel;
-  std::vector<RecordField> fields;
-  /// How many numbers a record of this layout holds.
-  size_t size() const;
-};
-constexpr size_t kMaxRecordNumbers = 24;
 
 class Recorder {
  public:
@@ -69,10 +54,18 @@ class Recorder {
   /// Measured compute times go to timing.jsonl, apart from flight.jsonl, so
   /// that flight.jsonl is bit-for-bit identical for a seed.
   void write_timing(const std::string& channel, double t, const Json& fields);
-  /// As write(), from `layout.size()` numbers in field order (NaN and
-  /// infinities are written as null); the line is made on the recorder's
-  /// thread. `layout` must outlive the recorder (a static).
-  void write_numbers(const RecordLayout& layout, double t, std::initializer_list<double> values);
+  /// As write(), from `layout.numbers()` numbers and `layout.texts()` texts,
+  /// each in field order (NaN and infinities are written as null). The line
+  /// is made on the recorder's thread: this is what the control loop writes
+  /// (record.hpp). `layout` must outlive the recorder (a static).
+  void write_record(const RecordLayout& layout, double t, std::initializer_list<double> numbers,
+                    std::initializer_list<std::string_view> texts = {});
+  /// The thread whose write() and write_timing() calls are counted (the
+  /// control loop's): it should make none. write_later() makes its JSON on
+  /// the recorder's thread and is not counted.
+  void watch_thread(std::thread::id id) { watched_ = id; }
+  /// How many records the watched thread made as JSON.
+  uint64_t json_records_on_watched_thread() const { return json_on_watched_.load(); }
   /// As write(), but the fields are made on the recorder's thread (a large
   /// record, the obstacle map): `fields` must only read what it captured.
   void write_later(const std::string& channel, double t, std::function<Json()> fields);
@@ -89,15 +82,17 @@ class Recorder {
   struct Chunk {
     std::string bytes;
     std::function<std::string()> later;
-    const RecordLayout* layout = nullptr;  ///< a numbers-only record, then (write_numbers)
+    const RecordLayout* layout = nullptr;  ///< a plain record, then (write_record)
     double t = 0;
     std::array<double, kMaxRecordNumbers> numbers{};
+    RecordTexts texts;
   };
   struct Pending {
     std::vector<Chunk> jsonl;
     std::vector<ScanPtr> scans;
     std::string timing;
     bool empty() const { return jsonl.empty() && scans.empty() && timing.empty(); }
+    void clear();  ///< keeps the capacity
   };
   void writer();
   bool keeps_next_scan();  ///< counts the scan against scan_decimation
@@ -116,6 +111,11 @@ class Recorder {
   std::mutex mu_;  ///< guards pending_, stop_ and the flush tickets; the FILEs are the writer's
   std::condition_variable wake_, flushed_;
   Pending pending_;
+  /// The writer's: what it last wrote, emptied, handed back to the loop at
+  /// the next swap, so that the loop's queue keeps its grown capacity.
+  Pending spare_;
+  std::thread::id watched_;
+  std::atomic<uint64_t> json_on_watched_{0};
   bool stop_ = false;
   uint64_t flush_asked_ = 0, flush_done_ = 0;
   std::thread thread_;
