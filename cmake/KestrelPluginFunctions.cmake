@@ -7,7 +7,13 @@ function(kestrel_add_plugin name slot)
   cmake_parse_arguments(KP "NO_INSTALL" "" "SOURCES;LIBS" ${ARGN})
   set(target kestrel_${slot}_${name})
   add_library(${target} MODULE ${KP_SOURCES})
-  target_link_libraries(${target} PRIVATE Kestrel::framework ${KP_LIBS})
+  # What a plugin needs (framework/plugin), nothing of the executive: the
+  # link refuses a symbol that is not in the plugin, Kestrel::plugin or LIBS,
+  # so a plugin that reaches into the executive fails to build, not to load.
+  target_link_libraries(${target} PRIVATE Kestrel::plugin ${KP_LIBS})
+  if(NOT KESTREL_SANITIZE AND NOT KESTREL_FUZZ)  # sanitizer runtimes resolve their symbols at load time
+    target_link_options(${target} PRIVATE LINKER:--no-undefined)
+  endif()
   set_target_properties(${target} PROPERTIES
     PREFIX "lib"
     CXX_VISIBILITY_PRESET hidden

@@ -1,10 +1,16 @@
-# libkestrel_framework: the only library every plugin links.
+# framework/ is two libraries and a helper (docs/writing-a-plugin.md, "What a plugin links"):
+#   libkestrel_plugin          framework/plugin: what a plugin needs and all that every plugin
+#                              links: the slot interfaces, types, params, the plugin ABI, the
+#                              Context, trajectories, the obstacle map's interface, scan filters
+#   libkestrel_obstacle_grid   framework/obstacle_grid: the bucket-grid obstacle map with its
+#                              AVX-512 walk, for the plugins that build maps (and the executive)
+#   libkestrel_framework       this folder: the executive: the loop, supervisor, missions,
+#                              recorder, faults, config, the plugin loader
+# as Nav2 keeps nav2_core (the interfaces) apart from its servers.
+add_subdirectory(plugin)
+add_subdirectory(obstacle_grid)
+
 add_library(kestrel_framework SHARED
-  src/params.cpp
-  src/obstacle_map.cpp
-  src/obstacle_map_grid.cpp
-  src/enum_strings.cpp
-  src/slots.cpp
   src/loader.cpp
   src/suggest.cpp
   src/yaml_tree.cpp
@@ -17,8 +23,6 @@ add_library(kestrel_framework SHARED
   src/supervisor.cpp
   src/command_response.cpp
   src/blind_descent.cpp
-  src/mixed_pixels.cpp
-  src/isolated_returns.cpp
   src/stop_signal.cpp
   src/trajectory_guard.cpp
   src/mission_runner.cpp
@@ -34,7 +38,6 @@ add_library(kestrel_framework SHARED
   src/flight_loop_modes.cpp
   src/flight_loop_fc.cpp
   src/slot_worker.cpp
-  src/thread_nice.cpp
   src/flight_operator.cpp
   src/executive.cpp
 )
@@ -42,8 +45,8 @@ add_library(Kestrel::framework ALIAS kestrel_framework)
 target_include_directories(kestrel_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(kestrel_framework PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(kestrel_framework PUBLIC Kestrel::plugin Kestrel::obstacle_grid Eigen3::Eigen
+  nlohmann_json::nlohmann_json PRIVATE yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 # The framework's API is exported; its internals stay hidden like a plugin's.
 set_target_properties(kestrel_framework PROPERTIES CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF EXPORT_NAME framework
   OUTPUT_NAME kestrel_framework)
@@ -56,6 +59,7 @@ target_compile_definitions(kestrel_framework PRIVATE
 # tools/scanio): a library of its own so that scanio needs nothing of the
 # framework's but headers.
 add_library(kestrel_declared_size STATIC src/declared_size.cpp)
-target_include_directories(kestrel_declared_size PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(kestrel_declared_size PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin/include>)
 kestrel_warnings(kestrel_declared_size)
 add_subdirectory(testing)

@@ -32,7 +32,7 @@ add_library(kestrel_sim STATIC
 add_library(Kestrel::sim ALIAS kestrel_sim)
 target_include_directories(kestrel_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Header-only parts of the framework (types, ground_truth): no link to the framework library.
-target_include_directories(kestrel_sim PUBLIC ${CMAKE_SOURCE_DIR}/framework/include)
+target_include_directories(kestrel_sim PUBLIC ${CMAKE_SOURCE_DIR}/framework/plugin/include)
 target_link_libraries(kestrel_sim PUBLIC Eigen3::Eigen PRIVATE embree yaml-cpp)
 kestrel_warnings(kestrel_sim)
 

@@ -28,3 +28,10 @@ if(TARGET kestrel_conformance AND TARGET kestrel)
       -DPLUGIN=$<TARGET_FILE:kestrel_planning_careless> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_careless_conformance.cmake)
   set_tests_properties(conformance_fails_careless_planner PROPERTIES LABELS conformance TIMEOUT 600)
 endif()
+
+# The framework split (issue 24): plugins link libkestrel_plugin, not the executive.
+if(CMAKE_READELF)
+  add_test(NAME framework_plugins_link_the_sdk_only
+    COMMAND ${CMAKE_COMMAND} -DREADELF=${CMAKE_READELF} -DPLUGIN_DIR=${KESTREL_PLUGIN_OUTPUT_DIR}
+      -DSDK=$<TARGET_FILE:kestrel_plugin> -DEXECUTIVE_OK=replay -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plugin_links.cmake)
+endif()

@@ -1,5 +1,7 @@
 #include "compare_maps.hpp"
 
+#include "kestrel/obstacle_grid.hpp"
+
 #include <cmath>
 #include <functional>
 #include <random>

@@ -54,7 +54,7 @@ target_include_directories(kestrel_recordings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 # Only the MCAP framing constants of the telemetry library, not the library.
 target_include_directories(kestrel_recordings PRIVATE ${PROJECT_SOURCE_DIR}/telemetry/include)
 target_include_directories(kestrel_recordings SYSTEM PRIVATE ${ZSTD_INCLUDE_DIR} ${LZ4_INCLUDE_DIR})
-target_link_libraries(kestrel_recordings PUBLIC Kestrel::framework PRIVATE ${ZSTD_LIBRARY} ${LZ4_LIBRARY} ZLIB::ZLIB)
+target_link_libraries(kestrel_recordings PUBLIC Kestrel::plugin PRIVATE ${ZSTD_LIBRARY} ${LZ4_LIBRARY} ZLIB::ZLIB)
 if(_rosbag_found)
   target_include_directories(kestrel_recordings SYSTEM PRIVATE ${_rosbag_includes})
   target_link_libraries(kestrel_recordings PRIVATE ${_rosbag_libs})

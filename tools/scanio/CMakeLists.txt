@@ -5,7 +5,7 @@
 #   kestrel_scanio     scan files (PCD, PLY through PCL; KITTI float32 .bin), scan
 #                      sequences (a folder of such files) and the recorder's scans.bin
 # PCL is confined to scans/pcl_formats.cpp: it is slow to compile.
-set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/include)
+set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/plugin/include)
 
 add_library(kestrel_odom_eval STATIC poses/text_table.cpp poses/tum_io.cpp poses/kitti_io.cpp poses/pose_file.cpp
   poses/trajectory_metrics.cpp)

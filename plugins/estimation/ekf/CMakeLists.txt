@@ -6,7 +6,7 @@ add_library(kestrel_estimation_common STATIC common/input_checks.cpp common/filt
 target_include_directories(kestrel_estimation_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 # Header-only framework types (types.hpp); no plugin machinery.
 target_include_directories(kestrel_estimation_common PUBLIC
-  $<TARGET_PROPERTY:Kestrel::framework,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:Kestrel::plugin,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(kestrel_estimation_common PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_estimation_common)
 

@@ -12,7 +12,7 @@ add_library(kestrel_mavlink_autopilot STATIC link/link.cpp autopilot/dialect.cpp
   autopilot/telemetry.cpp)
 target_include_directories(kestrel_mavlink_autopilot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(kestrel_mavlink_autopilot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/autopilot)
-target_link_libraries(kestrel_mavlink_autopilot PUBLIC kestrel_mavlink_codec Kestrel::framework)
+target_link_libraries(kestrel_mavlink_autopilot PUBLIC kestrel_mavlink_codec Kestrel::plugin)
 set_target_properties(kestrel_mavlink_autopilot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 kestrel_warnings(kestrel_mavlink_autopilot)
 

@@ -15,7 +15,7 @@ add_library(kestrel_ouster STATIC metadata.cpp lidar_packet.cpp imu_packet.cpp b
   sensor_clock.cpp sweep_assembler.cpp ipv4_reassembly.cpp pcap_reader.cpp udp_receiver.cpp ouster_source.cpp)
 target_include_directories(kestrel_ouster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(kestrel_ouster SYSTEM PRIVATE ${KESTREL_PCAP_INCLUDE})
-target_link_libraries(kestrel_ouster PUBLIC Kestrel::framework PRIVATE ${KESTREL_PCAP_LIBRARY})
+target_link_libraries(kestrel_ouster PUBLIC Kestrel::plugin PRIVATE ${KESTREL_PCAP_LIBRARY})
 kestrel_warnings(kestrel_ouster)
 kestrel_add_plugin(ouster hardware SOURCES ouster_plugin.cpp LIBS kestrel_ouster)
 # The hardware slot's conformance cases (issue 28), on a 16-beam sensor's metadata and

@@ -1,9 +1,11 @@
 add_library(kestrel_replay_core STATIC recording_reader.cpp)
+# Kestrel's own recordings are the executive's format (its recorder's
+# scans.bin): the one plugin that links the executive, for its reader.
 target_link_libraries(kestrel_replay_core PUBLIC Kestrel::framework)
 # Recordings made with ROS (tools/recordings: ROS 1 bags, MCAP), apart from
 # the flight-recording reader, which the fuzz build takes alone.
 add_library(kestrel_replay_bag STATIC bag_replay.cpp)
-target_link_libraries(kestrel_replay_bag PUBLIC Kestrel::framework kestrel_recordings)
+target_link_libraries(kestrel_replay_bag PUBLIC Kestrel::plugin kestrel_recordings)
 target_include_directories(kestrel_replay_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 kestrel_warnings(kestrel_replay_core)
 kestrel_warnings(kestrel_replay_bag)

@@ -11,12 +11,12 @@ endif()
 # The algorithm core: no plugin machinery, tested directly.
 add_library(kestrel_octomap_core STATIC src/octomap_mapper.cpp)
 target_include_directories(kestrel_octomap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_SOURCE_DIR}/framework/include)
+  ${CMAKE_SOURCE_DIR}/framework/plugin/include)
 target_include_directories(kestrel_octomap_core SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(kestrel_octomap_core PUBLIC Eigen3::Eigen PRIVATE ${OCTOMAP_LIBRARIES})
 kestrel_warnings(kestrel_octomap_core)
 
-kestrel_add_plugin(octomap mapping SOURCES octomap_plugin.cpp LIBS kestrel_octomap_core)
+kestrel_add_plugin(octomap mapping SOURCES octomap_plugin.cpp LIBS kestrel_octomap_core Kestrel::obstacle_grid)
 # The slot's contract (framework/testing): the test conformance_mapping_octomap.
 kestrel_add_conformance_test(octomap mapping)
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "kestrel/obstacle_grid.hpp"
 #include "kestrel/mapping/octomap_mapper.hpp"
 #include "kestrel/plugin.hpp"
 #include "kestrel/self_filter.hpp"

@@ -5,11 +5,11 @@ add_library(kestrel_voxel_window_core STATIC src/voxel_window.cpp src/ray_tracer
   src/ray_tracer_inner_avx512.cpp src/point_binning_avx512.cpp)
 # Header-only framework types (kestrel/types.hpp) only: the core does not link the framework.
 target_include_directories(kestrel_voxel_window_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_SOURCE_DIR}/framework/include)
+  ${CMAKE_SOURCE_DIR}/framework/plugin/include)
 target_link_libraries(kestrel_voxel_window_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_voxel_window_core)
 
-kestrel_add_plugin(voxel_window mapping SOURCES voxel_window_plugin.cpp LIBS kestrel_voxel_window_core)
+kestrel_add_plugin(voxel_window mapping SOURCES voxel_window_plugin.cpp LIBS kestrel_voxel_window_core Kestrel::obstacle_grid)
 # The slot's contract (framework/testing): the test conformance_mapping_voxel_window.
 kestrel_add_conformance_test(voxel_window mapping)
 

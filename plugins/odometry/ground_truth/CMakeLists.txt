@@ -4,7 +4,7 @@
 # The noise/drift model: no plugin machinery, tested directly.
 add_library(kestrel_ground_truth_core STATIC truth_corruptor.cpp)
 target_include_directories(kestrel_ground_truth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-  ${CMAKE_SOURCE_DIR}/framework/include)
+  ${CMAKE_SOURCE_DIR}/framework/plugin/include)
 target_link_libraries(kestrel_ground_truth_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_ground_truth_core)
 

@@ -4,11 +4,11 @@
 #   kestrel_odom_synth   synthetic spinning-LiDAR sweeps of box worlds (tests, benchmarks)
 # kestrel_odom_eval (pose files, ATE and RPE as evo computes them) lives in
 # tools/scanio: the kestrel CLI needs it whether or not this folder is built.
-set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/include)
+set(_kestrel_inc ${PROJECT_SOURCE_DIR}/framework/plugin/include)
 
 add_library(kestrel_odom_common STATIC common/scan_checks.cpp common/degeneracy.cpp common/input_filter.cpp)
 target_include_directories(kestrel_odom_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common ${_kestrel_inc})
-target_link_libraries(kestrel_odom_common PUBLIC Eigen3::Eigen Kestrel::framework)  # isolated_returns
+target_link_libraries(kestrel_odom_common PUBLIC Eigen3::Eigen Kestrel::plugin)  # isolated_returns
 kestrel_warnings(kestrel_odom_common)
 
 add_library(kestrel_odom_synth STATIC synth/synthetic_lidar.cpp synth/flight.cpp)
@@ -34,7 +34,7 @@ add_library(kestrel_mars_core STATIC
   core/surfel_map.cpp core/mars_config.cpp core/registration.cpp core/spline_costs.cpp core/sweep_stream.cpp
   core/mars_odometry.cpp core/coarse_align.cpp core/pair_registration.cpp)
 target_include_directories(kestrel_mars_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
-target_link_libraries(kestrel_mars_core PUBLIC kestrel_odom_common Kestrel::framework Ceres::ceres Eigen3::Eigen
+target_link_libraries(kestrel_mars_core PUBLIC kestrel_odom_common Kestrel::plugin Ceres::ceres Eigen3::Eigen
   Threads::Threads)
 kestrel_warnings(kestrel_mars_core)
 

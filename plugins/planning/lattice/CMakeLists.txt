@@ -13,7 +13,7 @@ add_library(kestrel_lattice_core STATIC
 # The core uses only the framework's header-only message types (trajectory, obstacle map interface).
 target_include_directories(kestrel_lattice_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
-  $<TARGET_PROPERTY:Kestrel::framework,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:Kestrel::plugin,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(kestrel_lattice_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_lattice_core)
 

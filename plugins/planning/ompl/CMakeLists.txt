@@ -16,7 +16,7 @@ add_library(kestrel_ompl_core STATIC
 )
 target_include_directories(kestrel_ompl_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
-  $<TARGET_PROPERTY:Kestrel::framework,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:Kestrel::plugin,INTERFACE_INCLUDE_DIRECTORIES>)
 target_include_directories(kestrel_ompl_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(kestrel_ompl_core PUBLIC ${OMPL_LIBRARIES} Eigen3::Eigen)
 kestrel_warnings(kestrel_ompl_core)

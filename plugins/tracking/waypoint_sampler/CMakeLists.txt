@@ -2,7 +2,7 @@
 add_library(kestrel_waypoint_sampler_core STATIC waypoint_sampler.cpp path_distance.cpp)
 target_include_directories(kestrel_waypoint_sampler_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Header-only framework types (types.hpp, trajectory.hpp); no plugin machinery.
-target_include_directories(kestrel_waypoint_sampler_core PUBLIC $<TARGET_PROPERTY:Kestrel::framework,INTERFACE_INCLUDE_DIRECTORIES>)
+target_include_directories(kestrel_waypoint_sampler_core PUBLIC $<TARGET_PROPERTY:Kestrel::plugin,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(kestrel_waypoint_sampler_core PUBLIC Eigen3::Eigen)
 kestrel_warnings(kestrel_waypoint_sampler_core)
 

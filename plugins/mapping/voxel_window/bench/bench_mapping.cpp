@@ -22,7 +22,7 @@
 #include "kestrel/mapping/lazy_obstacle_map.hpp"
 #include "kestrel/mapping/octomap_mapper.hpp"
 #include "kestrel/mapping/voxel_window.hpp"
-#include "kestrel/obstacle_map.hpp"
+#include "kestrel/obstacle_grid.hpp"
 #include "synthetic_lidar.hpp"
 #ifdef KESTREL_BENCH_WITH_SIM
 #include "kestrel/sim/sim.hpp"

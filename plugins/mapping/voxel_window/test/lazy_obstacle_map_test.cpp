@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "kestrel/obstacle_grid.hpp"
 #include "kestrel/mapping/lazy_obstacle_map.hpp"
 
 namespace {

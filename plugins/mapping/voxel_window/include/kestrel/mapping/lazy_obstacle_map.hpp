@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "kestrel/obstacle_map.hpp"
+#include "kestrel/obstacle_grid.hpp"
 
 namespace kestrel {
 namespace mapping {

@@ -33,21 +33,9 @@ class ObstacleMap {
 using ObstacleMapPtr = std::shared_ptr<const ObstacleMap>;
 
 /// The default snapshot: a k-d tree (nanoflann) over the centres.
-/// Defined in libkestrel_framework so every mapping plugin can hand one out.
+/// Defined in libkestrel_plugin so every mapping plugin can hand one out;
+/// the faster bucket grid is kestrel/obstacle_grid.hpp (Kestrel::obstacle_grid).
 ObstacleMapPtr make_kdtree_obstacle_map(std::vector<Vec3f> centres, double resolution, double stamp);
-
-/// The same answers as make_kdtree_obstacle_map (the same nearest centre up
-/// to ties, hence the same distances), from a bucket grid over the centres:
-/// cheaper to build and to ask (framework/src/obstacle_map_grid.cpp).
-/// Throws std::invalid_argument for a non-finite centre.
-ObstacleMapPtr make_grid_obstacle_map(std::vector<Vec3f> centres, double resolution, double stamp);
-
-namespace detail {
-/// The same grid walking its buckets without AVX-512, as on CPUs that lack
-/// it (make_grid_obstacle_map picks the walk at run time): for the test that
-/// both walks give the same answers.
-ObstacleMapPtr make_portable_grid_obstacle_map(std::vector<Vec3f> centres, double resolution, double stamp);
-}  // namespace detail
 
 /// An empty map (everything free), for start-up and tests.
 ObstacleMapPtr make_empty_obstacle_map(double resolution = 0.25);

@@ -43,7 +43,7 @@
 #include <string>
 #include <vector>
 
-#include "kestrel/obstacle_map.hpp"
+#include "kestrel/obstacle_grid.hpp"
 
 namespace kestrel {
 namespace {
