@@ -52,10 +52,11 @@ asan_targets=(framework_params_test framework_loader_test framework_config_test 
   framework_recorder_test framework_executive_test framework_slot_worker_test telemetry_test mars_test
   mavlink_codec_test mavlink_probe mavlink_autopilot_test)
 asan_tests='.'
-# The conformance suite's tests (conformance_*), the PX4 stand-in's flights
-# (mavlink_autopilot_js) and `kestrel plugins` listing ouster run the CLI on
-# plugins this subset does not build: left out with the flights.
-asan_skip='_NOT_BUILT$|^framework_|^missions_|^telemetry_js_|_flight_test$|^conformance_|^mavlink_autopilot_js$|^ouster_listed_by_kestrel_plugins$'
+# The conformance suite's tests (conformance_*), the PX4 and ArduPilot
+# stand-ins' flights (mavlink_autopilot_js, mavlink_ardupilot_js) and
+# `kestrel plugins` listing ouster run the CLI on plugins this subset does
+# not build: left out with the flights.
+asan_skip='_NOT_BUILT$|^framework_|^missions_|^telemetry_js_|_flight_test$|^conformance_|^mavlink_(autopilot|ardupilot)_js$|^ouster_listed_by_kestrel_plugins$'
 
 # A test may take 900 s (a flight under TSan runs 5-15 times slower than in build/).
 out=out/sanitize

@@ -18,6 +18,8 @@ kestrel_warnings(kestrel_mavlink_autopilot)
 
 kestrel_add_plugin(mavlink hardware SOURCES mavlink_plugin.cpp LIBS kestrel_mavlink_autopilot)
 kestrel_add_gtest(mavlink_autopilot_test SOURCES test/test_autopilot.cpp LIBS kestrel_mavlink_autopilot)
+# The serial link on a pseudo-terminal pair (openpty, in libutil).
+kestrel_add_gtest(mavlink_serial_link_test SOURCES test/test_serial_link.cpp LIBS kestrel_mavlink_autopilot util)
 
 # The independent check: node-mavlink (tests/js) decodes what the codec
 # writes, and the codec decodes what node-mavlink writes.
@@ -35,6 +37,11 @@ if(KESTREL_BUILD_TESTS)
     add_test(NAME mavlink_autopilot_js COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/mavlink_autopilot.test.js
       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
     set_tests_properties(mavlink_autopilot_js PROPERTIES TIMEOUT 400 ENVIRONMENT
+      "KESTREL=$<TARGET_FILE:kestrel>;KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR};KESTREL_TEST_PLUGIN_DIR=${KESTREL_TEST_PLUGIN_DIR}")
+    # The same against ArduPilot Copter's rules (tests/js/ardupilot_standin.js).
+    add_test(NAME mavlink_ardupilot_js COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/mavlink_ardupilot.test.js
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
+    set_tests_properties(mavlink_ardupilot_js PROPERTIES TIMEOUT 300 ENVIRONMENT
       "KESTREL=$<TARGET_FILE:kestrel>;KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR};KESTREL_TEST_PLUGIN_DIR=${KESTREL_TEST_PLUGIN_DIR}")
   endif()
 endif()

@@ -33,9 +33,6 @@ double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 constexpr uint8_t kMavTypeOnboardController = 18, kMavAutopilotInvalid = 8, kMavStateActive = 4;
 constexpr uint8_t kMavTypeGcs = 6;
-// SET_ATTITUDE_TARGET type_mask: ignore the roll and pitch rates (the
-// attitude carries them); the yaw rate is the commanded turn.
-constexpr uint8_t kIgnoreRollPitchRate = 0x03;
 
 /// The autopilot's local position as ground truth, for SITL (sitl_truth).
 class AutopilotTruth final : public GroundTruthSource {
@@ -167,10 +164,13 @@ class MavlinkHardware final : public Hardware {
     sp.time_boot_ms = static_cast<uint32_t>((now / 1'000'000) & 0xFFFFFFFF);
     sp.target_system = target_sys_;
     sp.target_component = target_comp_;
-    sp.type_mask = kIgnoreRollPitchRate;
+    // The attitude carries roll and pitch; the yaw rate goes too where the autopilot takes it
+    // (PX4), else the quaternion's yaw, integrated from it, is the turn (ArduPilot).
+    sp.type_mask = dialect_->attitude_type_mask();
     const Eigen::Quaterniond q = ned_frd_of(Eigen::AngleAxisd(telemetry_.heading0(), Vec3::UnitZ()) * r_map);
     sp.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
-    sp.body_rates = {0, 0, static_cast<float>(flying ? -cmd.yaw_rate : 0.0)};  // FRD: clockwise positive
+    const bool yaw_rate = flying && dialect_->takes_yaw_rate();
+    sp.body_rates = {0, 0, static_cast<float>(yaw_rate ? -cmd.yaw_rate : 0.0)};  // FRD: clockwise positive
     sp.thrust = static_cast<float>(thrust);
     send(sp);
     ++setpoints_;

@@ -39,6 +39,7 @@ void Handshake::enter(Phase p, double now) {
   since_ = now;
   sent_ = -1e9;
   confirmation_ = 0;
+  refused_.clear();
 }
 
 void Handshake::fail(const std::string& why) {
@@ -128,7 +129,8 @@ std::optional<CommandLong> Handshake::step(double now, bool want_armed, const He
   if (now - since_ > c_.timeout) {
     fail(std::string("no ") + (phase_ == Phase::SetMode ? std::string(d_.guided_name()) + " mode" :
                                 phase_ == Phase::Arm ? "arming" : "disarming") +
-         " after " + std::to_string(static_cast<int>(c_.timeout)) + " s of asking the autopilot");
+         " after " + std::to_string(static_cast<int>(c_.timeout)) + " s of asking the autopilot" +
+         (refused_.empty() ? std::string() : " (" + refused_ + ")"));
     return std::nullopt;
   }
   if (now - sent_ < c_.retry) return std::nullopt;
@@ -145,8 +147,16 @@ void Handshake::ack(const CommandAck& a, double now, const std::string& said) {
   if (!ours || a.result == kAccepted || a.result == kInProgress) return;
   const std::string what = phase_ == Phase::SetMode ? std::string(d_.guided_name()) + " mode" :
                            phase_ == Phase::Arm     ? std::string("arming") : std::string("disarming");
-  fail(std::string(d_.name()) + " refused " + what + ": " + result_name(a.result) +
-       (said.empty() ? std::string() : "; it said: '" + said + "'"));
+  const std::string refusal = std::string(d_.name()) + " refused " + what + ": " + result_name(a.result) +
+                              (said.empty() ? std::string() : "; it said: '" + said + "'");
+  // On the ground a refused disarm is the autopilot's land detector not done
+  // yet (ArduPilot refuses a MAVLink disarm until it says landed): asked
+  // again until the timeout, whose message then carries the refusal.
+  if (phase_ == Phase::Disarm) {
+    refused_ = refusal;
+    return;
+  }
+  fail(refusal);
 }
 
 }  // namespace kestrel::mavlink

@@ -11,7 +11,9 @@
 // command is repeated every `retry` s (an answer can be lost on a radio)
 // until the heartbeat shows its effect; a refusal (COMMAND_ACK other than
 // accepted or in progress) or `timeout` s without the effect fails the
-// handshake with the autopilot's own last STATUSTEXT in the message. Once in
+// handshake with the autopilot's own last STATUSTEXT in the message; only a
+// refused disarm is asked again (the autopilot's land detector may lag the
+// touchdown) until the timeout. Once in
 // control, the autopilot leaving the guided mode or disarming is the pilot's
 // (or the autopilot's own failsafe's) decision: the machine yields.
 #include <optional>
@@ -62,6 +64,7 @@ class Handshake {
   double since_ = 0, sent_ = -1e9;
   uint8_t confirmation_ = 0;
   std::string reason_;
+  std::string refused_;  ///< the last refusal of a command still repeated (the disarm)
 };
 
 }  // namespace kestrel::mavlink

@@ -114,9 +114,13 @@ class SerialLink final : public Link {
     if (fd_.get() < 0) throw std::runtime_error(os_error("mavlink connection '" + url + "': cannot open " + device));
     termios tio{};
     if (tcgetattr(fd_.get(), &tio) != 0) throw std::runtime_error(os_error("mavlink connection '" + url + "': " + device + " is not a serial line"));
+    // Raw 8N1, whatever the port's last user left: cfmakeraw clears neither
+    // CSTOPB (8N2) nor IXOFF/IXANY (the tty would put XON/XOFF bytes among
+    // the frames, or resume on any byte).
     cfmakeraw(&tio);
     tio.c_cflag |= CLOCAL | CREAD;
-    tio.c_cflag &= ~CRTSCTS;
+    tio.c_cflag &= ~(CRTSCTS | CSTOPB);
+    tio.c_iflag &= ~(IXOFF | IXANY);
     const speed_t s = baud_constant(baud, url);
     cfsetispeed(&tio, s);
     cfsetospeed(&tio, s);
@@ -167,13 +171,12 @@ std::unique_ptr<Link> open_link(const std::string& url) {
   if (starts("serial://")) {
     std::string rest = url.substr(9);
     int baud = 921600;
+    // The baud rate is the digits after the last colon, if all are digits: udev's
+    // by-path names hold colons of their own (pci-0000:00:14.0-usb-0:2:1.0-port0).
     const size_t colon = rest.rfind(':');
-    if (colon != std::string::npos) {
-      try {
-        baud = std::stoi(rest.substr(colon + 1));
-      } catch (const std::exception&) {
-        throw std::invalid_argument("mavlink connection '" + url + "': bad baud rate");
-      }
+    const std::string tail = colon == std::string::npos ? std::string() : rest.substr(colon + 1);
+    if (!tail.empty() && tail.size() <= 8 && tail.find_first_not_of("0123456789") == std::string::npos) {
+      baud = std::stoi(tail);
       rest = rest.substr(0, colon);
     }
     return std::make_unique<SerialLink>(url, rest, baud);

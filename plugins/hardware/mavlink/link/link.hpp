@@ -6,7 +6,8 @@
 //                            (PX4's offboard port 14540, ArduPilot's 14550)
 //   udpout://HOST:PORT       send to HOST:PORT from an ephemeral port first
 //                            (an autopilot that waits to be spoken to)
-//   serial:///dev/ttyX[:BAUD]  a serial line, raw 8N1, default 921600 baud
+//   serial:///dev/ttyX[:BAUD]  a serial line, raw 8N1 without flow control, default 921600
+//                            baud (BAUD: the digits after the last colon)
 // Every call is non-blocking: the flight loop drains what arrived once a step.
 #include <cstddef>
 #include <cstdint>

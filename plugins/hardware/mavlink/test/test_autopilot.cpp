@@ -122,6 +122,45 @@ TEST(MavlinkHandshake, Px4StreamsThenAsksOffboardThenArms) {
   EXPECT_EQ(h.phase(), Handshake::Phase::Done);
 }
 
+// ArduPilot: GUIDED_NOGPS (20) at once (no preroll needed, none asked), then
+// the arming; a disarm refused on the ground (its land detector not done) is
+// asked again, and a disarm never granted fails naming the refusal.
+namespace {
+constexpr uint32_t kCopterStabilize = 0, kCopterGuidedNoGps = 20;
+/// An ArduPilot hand-over taken to in control, then asked to disarm at t = 10 and refused.
+Handshake ardupilot_disarm_refused() {
+  Handshake h(Dialect::named("ardupilot"), {0.0, 0.5, 5.0});
+  h.step(0.0, true, beat(false, kCopterStabilize));
+  h.step(0.01, true, beat(false, kCopterStabilize));
+  auto mode = h.step(0.02, true, beat(false, kCopterStabilize));
+  EXPECT_TRUE(mode && mode->command == kCmdDoSetMode && mode->param[0] == 1.0f && mode->param[1] == 20.0f);
+  auto arm = h.step(0.5, true, beat(false, kCopterGuidedNoGps));
+  EXPECT_TRUE(arm && arm->command == kCmdComponentArmDisarm && arm->param[0] == 1.0f);
+  h.step(0.6, true, beat(true, kCopterGuidedNoGps));
+  EXPECT_TRUE(h.in_control());
+  EXPECT_TRUE(h.step(10.0, false, beat(true, kCopterGuidedNoGps)));
+  CommandAck no;
+  no.command = kCmdComponentArmDisarm;
+  no.result = 4;  // MAV_RESULT_FAILED
+  h.ack(no, 10.05, "");
+  return h;
+}
+}  // namespace
+
+TEST(MavlinkHandshake, ArduPilotGuidedNoGpsThenArmsAndRepeatsARefusedDisarm) {
+  Handshake h = ardupilot_disarm_refused();
+  EXPECT_EQ(h.phase(), Handshake::Phase::Disarm);
+  EXPECT_TRUE(h.step(10.6, false, beat(true, kCopterGuidedNoGps))) << "asked again";
+  h.step(11.0, false, beat(false, kCopterGuidedNoGps));
+  EXPECT_EQ(h.phase(), Handshake::Phase::Done);
+  // Never granted: the timeout, with the refusal.
+  Handshake g = ardupilot_disarm_refused();
+  for (double t = 10.5; t < 16; t += 0.5) g.step(t, false, beat(true, kCopterGuidedNoGps));
+  EXPECT_EQ(g.phase(), Handshake::Phase::Failed);
+  EXPECT_NE(g.reason().find("no disarming after 5 s"), std::string::npos) << g.reason();
+  EXPECT_NE(g.reason().find("ArduPilot refused disarming: MAV_RESULT_FAILED"), std::string::npos) << g.reason();
+}
+
 TEST(MavlinkHandshake, ARefusalFailsWithTheAutopilotsWords) {
   Handshake h(Dialect::named("px4"), {0.0, 0.5, 5.0});
   h.step(0, true, beat(false, kPx4Posctl));
@@ -174,6 +213,25 @@ TEST(MavlinkDialect, ModeNamesAndTheLandMode) {
   EXPECT_EQ(Dialect::named("ardupilot").mode_name(20), "GUIDED_NOGPS");
   EXPECT_THROW(Dialect::of_heartbeat(8), std::runtime_error);
   EXPECT_THROW(Dialect::named("betaflight"), std::invalid_argument);
+}
+
+// ArduCopter takes SET_ATTITUDE_TARGET's body rates all three or none, and
+// refuses a mask that ignores only some (GCS_Mavlink.cpp); PX4 takes the yaw
+// rate alone. GUIDED_NOGPS is asked for by its number in param2.
+TEST(MavlinkDialect, TheSetpointMaskEachAutopilotTakes) {
+  const Dialect px4 = Dialect::named("px4"), ap = Dialect::of_heartbeat(kMavAutopilotArdupilot);
+  EXPECT_EQ(px4.attitude_type_mask(), 0x03);
+  EXPECT_TRUE(px4.takes_yaw_rate());
+  const uint8_t rates = ap.attitude_type_mask() & 0x07;
+  EXPECT_TRUE(rates == 0 || rates == 0x07) << "some body rates ignored, not all: ArduPilot refuses the setpoint";
+  EXPECT_EQ(ap.attitude_type_mask() & 0xC0, 0) << "thrust and attitude must be used";
+  EXPECT_FALSE(ap.takes_yaw_rate());
+  float p2 = 0, p3 = 0;
+  ap.guided_params(p2, p3);
+  EXPECT_EQ(p2, 20.0f);
+  EXPECT_TRUE(ap.is_guided(20));
+  ap.land_params(p2, p3);
+  EXPECT_EQ(p2, 9.0f);
 }
 
 TEST(MavlinkLink, UdpLoopbackBothWaysAndClearErrors) {
