@@ -24,9 +24,9 @@ const ARDUPILOT = { hardware: "    autopilot: ardupilot" };
 const MISSION = ["{type: takeoff, altitude: 1.5}", "{type: hover, duration: 3}", "{type: land}"];
 
 test("take-off, hover and land on the ArduPilot stand-in: GUIDED_NOGPS then arming, setpoints it takes", async () => {
-  // A slow land detector (3 s; ArduPilot's is 1 s at its quickest): Kestrel's
+  // A slow land detector (4 s; ArduPilot's is 1 s at its quickest): Kestrel's
   // first disarm, about 2 s after the touchdown here, is refused and must be asked again.
-  const r = await fly("ardupilot", new ArduPilotStandIn({ landDetect: 3.0 }), MISSION,
+  const r = await fly("ardupilot", new ArduPilotStandIn({ landDetect: 4.0 }), MISSION,
     async (s) => waitUntil(() => s.armed && -s.p[2] > 1.0, "the take-off"), ARDUPILOT);
   const { standin } = r;
   assert.equal(standin.invalid(), 0, "frames node-mavlink could not split or checksum");
