@@ -29,9 +29,10 @@ if(TARGET kestrel_ouster)  # libpcap-dev present
   kestrel_add_fuzzer(ouster LIBS kestrel_ouster)
 endif()
 
-# PCL's readers are not instrumented (Debian's build); the targets still
-# catch their crashes, hangs and allocations, and silence its per-input
-# messages, which needs its headers.
+# `pcd` reads through Kestrel's own PCD reader (tools/scanio/scans/pcd_format.cpp),
+# instrumented throughout; `ply` through PCL's, which is not instrumented
+# (Debian's build): the target still catches its crashes, hangs and
+# allocations, and silences its per-input messages, which needs its headers.
 find_package(PCL 1.10 QUIET COMPONENTS common io)
 if(PCL_FOUND)
   foreach(_f pcd ply)

@@ -1,6 +1,6 @@
-// PCD and PLY scans (tools/scanio/scans/pcl_formats.cpp through PCL): one
-// source, built as pcd_fuzzer and ply_fuzzer with the file name it writes
-// (the extension picks the format).
+// PCD scans (Kestrel's reader, tools/scanio/scans/pcd_format.cpp) and PLY
+// scans (through PCL, pcl_formats.cpp): one source, built as pcd_fuzzer and
+// ply_fuzzer with the file name it writes (the extension picks the format).
 #include <pcl/console/print.h>
 
 #include "scan_fuzz.hpp"

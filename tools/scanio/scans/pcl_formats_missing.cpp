@@ -1,14 +1,14 @@
 // Built instead of pcl_formats.cpp when PCL's io module is missing: .bin
-// scans still work, PCD and PLY say why they do not.
+// and .pcd scans still read, PLY and writing PCD or PLY say why they do not.
 #include <stdexcept>
 
 #include "scan_file.hpp"
 
 namespace kestrel::scanio {
 
-CloudFile read_pcl_cloud(const std::string& path, ScanFormat format) {
-  throw std::runtime_error("scan file '" + path + "': " + to_string(format) +
-                           " needs PCL's io module, which this build of Kestrel lacks; use .bin");
+CloudFile read_ply_cloud(const std::string& path) {
+  throw std::runtime_error("scan file '" + path +
+                           "': ply needs PCL's io module, which this build of Kestrel lacks; use .pcd or .bin");
 }
 
 void write_pcl_cloud(const std::string& path, const Scan&, ScanFormat format) {

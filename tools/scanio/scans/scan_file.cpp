@@ -77,7 +77,9 @@ Scan read_scan(const std::string& path, const ReadOptions& opt, std::optional<do
   const std::optional<ScanFormat> fmt = format_of_path(path);
   if (!fmt) throw std::runtime_error("scan file '" + path + "': unknown extension (expected .pcd, .ply or .bin)");
   if (!(opt.period > 0.0)) throw std::invalid_argument("scan period must be > 0");
-  CloudFile c = *fmt == ScanFormat::Bin ? read_bin_cloud(path, opt.bin_layout) : read_pcl_cloud(path, *fmt);
+  CloudFile c = *fmt == ScanFormat::Bin   ? read_bin_cloud(path, opt.bin_layout)
+                : *fmt == ScanFormat::Pcd ? read_pcd_cloud(path)
+                                          : read_ply_cloud(path);
   drop_invalid(&c);
   if (c.points.empty()) throw std::runtime_error("scan file '" + path + "': no valid points");
 

@@ -1,5 +1,5 @@
 #pragma once
-// One LiDAR sweep as a file: PCD and PLY (through PCL) or KITTI-style
+// One LiDAR sweep as a file: PCD (Kestrel's reader), PLY (through PCL) or KITTI-style
 // float32 .bin. Per-point time comes from a field `t`, `time` or
 // `timestamp` (an integer field counts nanoseconds, a floating one seconds;
 // values that look absolute, above 1e3 s, are taken relative to the sweep's
@@ -60,8 +60,10 @@ void write_scan(const std::string& path, const Scan& scan, BinLayout bin_layout 
 /// naming the file for another extension or a failed write.
 void write_points(const std::string& path, const std::vector<Vec3f>& points);
 
-// The format back ends (one translation unit each; PCL only in pcl_formats.cpp).
-CloudFile read_pcl_cloud(const std::string& path, ScanFormat format);
+// The format back ends (one translation unit each; PCL only in pcl_formats.cpp,
+// which writes PCD and PLY and reads PLY).
+CloudFile read_pcd_cloud(const std::string& path);
+CloudFile read_ply_cloud(const std::string& path);
 void write_pcl_cloud(const std::string& path, const Scan& scan, ScanFormat format);
 void write_pcl_points(const std::string& path, const std::vector<Vec3f>& points, ScanFormat format);
 CloudFile read_bin_cloud(const std::string& path, BinLayout layout);

@@ -74,7 +74,9 @@ nlohmann::json read_json(const std::string& path) {
 
 std::vector<Vec3f> read_points(const std::string& path, scanio::ScanFormat format) {
   std::vector<Vec3f> out;
-  for (const LidarPoint& p : scanio::read_pcl_cloud(path, format).points) out.emplace_back(p.x, p.y, p.z);
+  const scanio::CloudFile c =
+      format == scanio::ScanFormat::Pcd ? scanio::read_pcd_cloud(path) : scanio::read_ply_cloud(path);
+  for (const LidarPoint& p : c.points) out.emplace_back(p.x, p.y, p.z);
   return out;
 }
 

@@ -161,7 +161,7 @@ TEST_P(MapFlight, OfflineMapEqualsTheMapOfTheFlight) {
   const auto r = run_cli("map --plugin " + mapping + " --scans " + dir + "/scans --poses " + dir +
                          "/poses.tum --params " + dir + "/flight.yaml --out " + dir + "/map --quiet");
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto offline = scanio::read_pcl_cloud(dir + "/map/occupied.pcd", scanio::ScanFormat::Pcd).points;
+  const auto offline = scanio::read_pcd_cloud(dir + "/map/occupied.pcd").points;
   std::vector<Vec3f> offline_centres;
   for (const LidarPoint& p : offline) offline_centres.emplace_back(p.x, p.y, p.z);
   const std::set<Key> flight = voxel_keys(capture.centres, capture.resolution);
@@ -184,7 +184,7 @@ TEST_P(MapFlight, OfflineMapEqualsTheMapOfTheFlight) {
               dir + "/flight.yaml --out " + dir + "/map_exported --quiet");
   ASSERT_EQ(e.status, 0) << e.output;
   std::vector<Vec3f> exported_centres;
-  for (const LidarPoint& p : scanio::read_pcl_cloud(dir + "/map_exported/occupied.pcd", scanio::ScanFormat::Pcd).points)
+  for (const LidarPoint& p : scanio::read_pcd_cloud(dir + "/map_exported/occupied.pcd").points)
     exported_centres.emplace_back(p.x, p.y, p.z);
   auto above_floor = [](const std::set<Key>& keys) {
     std::set<Key> out;
