@@ -34,7 +34,7 @@ tools/build.sh
 # in 120 s found nothing more.
 if [ "${KESTREL_FUZZ_SECONDS:-30}" -gt 0 ]; then
   KESTREL_FUZZ_JOBS=${KESTREL_FUZZ_JOBS:-2} tools/fuzz.sh "${KESTREL_FUZZ_SECONDS:-30}" \
-    config world mesh pcd ply kitti_bin recording foxglove
+    config world mesh pcd ply kitti_bin recording foxglove ouster
 fi
 # The sanitizer builds (build-asan/, build-tsan/) and CI's subset of the
 # suite under each: about 5 and 7-18 minutes with a warm ccache
