@@ -139,7 +139,7 @@ std::string json_line(const std::string& channel, double t, const Json& fields) 
 }  // namespace
 
 void Recorder::write_timing(const std::string& channel, double t, const Json& fields) {
-  if (std::this_thread::get_id() == watched_) ++json_on_watched_;
+  if (std::this_thread::get_id() == watched_.load(std::memory_order_relaxed)) ++json_on_watched_;
   Json j = fields;
   j["t"] = t;
   j["ch"] = channel;
@@ -149,7 +149,7 @@ void Recorder::write_timing(const std::string& channel, double t, const Json& fi
 }
 
 void Recorder::write(const std::string& channel, double t, const Json& fields) {
-  if (std::this_thread::get_id() == watched_) ++json_on_watched_;
+  if (std::this_thread::get_id() == watched_.load(std::memory_order_relaxed)) ++json_on_watched_;
   const std::string line = json_line(channel, t, fields);
   std::lock_guard<std::mutex> lock(mu_);
   if (pending_.jsonl.empty() || pending_.jsonl.back().later || pending_.jsonl.back().layout) pending_.jsonl.emplace_back();

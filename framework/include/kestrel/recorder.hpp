@@ -63,7 +63,7 @@ class Recorder {
   /// The thread whose write() and write_timing() calls are counted (the
   /// control loop's): it should make none. write_later() makes its JSON on
   /// the recorder's thread and is not counted.
-  void watch_thread(std::thread::id id) { watched_ = id; }
+  void watch_thread(std::thread::id id) { watched_.store(id, std::memory_order_relaxed); }
   /// How many records the watched thread made as JSON.
   uint64_t json_records_on_watched_thread() const { return json_on_watched_.load(); }
   /// As write(), but the fields are made on the recorder's thread (a large
@@ -114,7 +114,7 @@ class Recorder {
   /// The writer's: what it last wrote, emptied, handed back to the loop at
   /// the next swap, so that the loop's queue keeps its grown capacity.
   Pending spare_;
-  std::thread::id watched_;
+  std::atomic<std::thread::id> watched_{};  ///< set once the loop starts, read by every writer
   std::atomic<uint64_t> json_on_watched_{0};
   bool stop_ = false;
   uint64_t flush_asked_ = 0, flush_done_ = 0;
