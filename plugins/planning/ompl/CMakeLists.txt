@@ -13,6 +13,7 @@ add_library(kestrel_ompl_core STATIC
   src/geometric.cpp
   src/kinodynamic.cpp
   src/time_parameterisation.cpp
+  src/corner_blend.cpp
 )
 target_include_directories(kestrel_ompl_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -26,7 +27,7 @@ kestrel_add_plugin(ompl planning SOURCES ompl_plugin.cpp LIBS kestrel_ompl_core)
 kestrel_add_conformance_test(ompl planning)
 
 set(_planning_test_support ${CMAKE_CURRENT_SOURCE_DIR}/../lattice/test)
-kestrel_add_gtest(ompl_test SOURCES test/ompl_test.cpp LIBS kestrel_ompl_core Kestrel::framework)
+kestrel_add_gtest(ompl_test SOURCES test/ompl_test.cpp test/corner_blend_test.cpp LIBS kestrel_ompl_core Kestrel::framework)
 if(TARGET ompl_test)
   target_include_directories(ompl_test PRIVATE ${_planning_test_support})
 endif()

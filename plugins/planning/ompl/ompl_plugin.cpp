@@ -14,15 +14,19 @@ using kestrel::ompl_planning::OmplStatus;
 kestrel::ParamSchema ompl_schema() {
   const OmplConfig d;
   kestrel::ParamSchema s;
-  s.add_enum("planner", "rrtconnect", {"rrtconnect", "rrtstar", "informed_rrtstar", "bitstar", "sst", "kpiece1"},
-             "OMPL planner: geometric (then time-parameterised) or kinodynamic (double integrator)")
+  s.add_enum("planner", "rrtconnect", {"rrtconnect", "rrtstar", "informed_rrtstar", "bitstar", "sst"},
+             "OMPL planner: geometric (simplified, then flown through its corners) or kinodynamic (SST on the double integrator)")
       .add_double("d_min", d.d_min, "m", 0.0, 20.0, "clearance: states closer to an obstacle are invalid")
       .add_double("v_max", d.v_max, "m/s", 0.05, 20.0, "speed limit of the time parameterisation / state bounds")
       .add_double("a_max", d.a_max, "m/s^2", 0.1, 20.0, "per-axis acceleration limit")
       .add_double("check_resolution", d.check_resolution, "m", 0.01, 0.25, "motion validity checking step")
       .add_double("bounds_margin", d.bounds_margin, "m", 0.5, 1000.0, "without a finite geofence: box around start and goal")
       .add_double("simplify_fraction", d.simplify_fraction, "", 0.0, 0.9, "share of the budget for path simplification")
-      .add_double("goal_tolerance", d.goal_tolerance, "", 0.01, 5.0, "kinodynamic: |p - goal| [m] + |v| [m/s] accepted")
+      .add_double("corner_margin", d.corner_margin, "m", 0.0, 2.0,
+                  "geometric: the path keeps d_min plus this from obstacles, room to fly its corners without stopping")
+      .add_double("goal_tolerance", d.goal_tolerance, "m", 0.01, 5.0, "kinodynamic: the goal region's distance to the goal")
+      .add_double("goal_velocity_tolerance", d.goal_velocity_tolerance, "m/s", 0.01, 5.0,
+                  "kinodynamic: the goal region's speed bound (from there it brakes and hops onto the goal)")
       .add_double("propagation_step", d.propagation_step, "s", 0.01, 0.25, "kinodynamic: propagation and checking step")
       .add_double("time_limit", d.time_limit, "s", 0.0, 1e4, "cap on each plan's compute time (0: the request's budget)")
       .add_int("seed", 1, "", 0, 4294967295.0, "OMPL random seed (xor the run's seed)")
@@ -43,7 +47,9 @@ class OmplPlugin final : public kestrel::Planner {
     c.check_resolution = p.get_double("check_resolution");
     c.bounds_margin = p.get_double("bounds_margin");
     c.simplify_fraction = p.get_double("simplify_fraction");
+    c.corner_margin = p.get_double("corner_margin");
     c.goal_tolerance = p.get_double("goal_tolerance");
+    c.goal_velocity_tolerance = p.get_double("goal_velocity_tolerance");
     c.propagation_step = p.get_double("propagation_step");
     c.time_limit = p.get_double("time_limit");
     iterations_per_s_ = p.get_double("iterations_per_second");
@@ -76,6 +82,7 @@ class OmplPlugin final : public kestrel::Planner {
     const auto res = planner_->plan(q);
     switch (res.status) {
       case OmplStatus::Exact: out.status = kestrel::PlanStatus::ExactSolution; break;
+      case OmplStatus::Approximate: out.status = kestrel::PlanStatus::ApproximateSolution; break;
       case OmplStatus::InvalidStart: out.status = kestrel::PlanStatus::InvalidStart; break;
       case OmplStatus::InvalidGoal: out.status = kestrel::PlanStatus::InvalidGoal; break;
       case OmplStatus::Timeout: out.status = kestrel::PlanStatus::Timeout; break;
@@ -96,5 +103,5 @@ class OmplPlugin final : public kestrel::Planner {
 
 }  // namespace
 
-KESTREL_PLUGIN(planning, ompl, "1.0.0", "OMPL baselines: RRTConnect/RRT*/InformedRRT*/BIT* + time parameterisation, SST/KPIECE1",
+KESTREL_PLUGIN(planning, ompl, "1.0.0", "OMPL baselines: RRTConnect/RRT*/InformedRRT*/BIT* flown through their corners, SST",
                OmplPlugin, ompl_schema)

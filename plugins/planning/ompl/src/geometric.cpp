@@ -1,5 +1,5 @@
-// Geometric baselines: a collision-free polyline at clearance d_min, then a
-// stop-at-every-corner trapezoidal time parameterisation (flyable, conservative).
+// Geometric baselines: a collision-free polyline at clearance d_min, shortened
+// by OMPL's PathSimplifier, then flown through its corners (corner_blend.cpp).
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -10,6 +10,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "planner_internal.hpp"
@@ -41,6 +42,17 @@ bool position_valid(const ObstacleMap& map, const Box& box, double d, const Vec3
   return box.contains(p) && map.distance(p) >= d;
 }
 
+bool keeps_clearance(const Trajectory& t, const ObstacleMap& map, const Box& bounds, double d, double step) {
+  double v = 1e-3;
+  for (const auto& s : t.segments()) v = std::max({v, s.v0.norm(), s.end().v.norm()});
+  const double dt = step / v;
+  for (double tt = t.start_time();; tt += dt) {
+    const double at = std::min(tt, t.end_time());
+    if (!position_valid(map, bounds, d, t.sample(at).p)) return false;
+    if (at >= t.end_time()) return true;
+  }
+}
+
 bool braking_segment(const Vec3& p0, const Vec3& v0, double a_max, TrajectorySegment* s) {
   const double speed_axis = v0.cwiseAbs().maxCoeff();
   if (speed_axis < 1e-9) return false;
@@ -59,19 +71,29 @@ Outcome plan_geometric(const OmplConfig& cfg, const OmplRequest& req) {
   const Box box = planning_box(cfg, req);
   const double d_ok = inflated(cfg.d_min, cfg.check_resolution);
 
-  // A moving start first brakes to rest; the polyline starts where it stops.
-  Trajectory prefix(req.start_time);
-  Vec3 p_start = req.start_position;
-  TrajectorySegment brake;
-  if (braking_segment(req.start_position, req.start_velocity, cfg.a_max, &brake)) {
-    for (double t = 0; t <= brake.duration; t += cfg.check_resolution / std::max(1e-3, req.start_velocity.norm()))
-      if (!position_valid(*req.map, req.bounds, d_ok, brake.at(t).p)) {
-        out.status = OmplStatus::InvalidStart;
-        out.reason = "braking from the start velocity comes closer than d_min";
-        return out;
-      }
-    prefix.append(brake);
-    p_start = brake.end().p;
+  // A moving start keeps flying straight along its velocity: the polyline's
+  // first leg, up to twice its braking distance when that is clear (so the
+  // first corner can be flown through), its braking distance otherwise.
+  const Vec3 p0 = req.start_position, v0 = req.start_velocity;
+  Vec3 p_start = p0;
+  const double speed0 = v0.norm();
+  auto line_clear = [&](const Vec3& a, const Vec3& b) {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / cfg.check_resolution)) + 1;
+    for (int i = 0; i <= n; ++i)
+      if (!position_valid(*req.map, box, d_ok, a + (b - a) * (static_cast<double>(i) / n))) return false;
+    return true;
+  };
+  if (speed0 > 1e-9) {
+    const Vec3 dir = v0 / speed0;
+    const double brake = speed0 * speed0 * dir.cwiseAbs().maxCoeff() / (2 * cfg.a_max);
+    if (!line_clear(p0, p0 + dir * brake)) {
+      out.status = OmplStatus::InvalidStart;
+      out.reason = "braking from the start velocity comes closer than d_min";
+      return out;
+    }
+    // Not beyond the goal's foot on that line (no overshoot and return near the goal).
+    const double run = std::clamp((req.goal - p0).dot(dir), brake, 2 * brake);
+    p_start = p0 + dir * (line_clear(p0, p0 + dir * run) ? run : brake);
   }
   if (!position_valid(*req.map, box, d_ok, p_start)) {
     out.status = OmplStatus::InvalidStart;
@@ -83,9 +105,15 @@ Outcome plan_geometric(const OmplConfig& cfg, const OmplRequest& req) {
   space->setBounds(position_bounds(box));
   og::SimpleSetup ss(space);
   const ObstacleMap& map = *req.map;
-  ss.setStateValidityChecker([&map, box, d_ok](const ob::State* s) {
+  // The polyline keeps corner_margin more than d_min (tapering to none at its
+  // ends, where start and goal may be closer): room for the corner blends to
+  // cut inside the corners at speed.
+  const Vec3 g = req.goal;
+  const double margin = cfg.corner_margin;
+  ss.setStateValidityChecker([&map, box, d_ok, margin, p_start, g](const ob::State* s) {
     const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-    return position_valid(map, box, d_ok, Vec3(v->values[0], v->values[1], v->values[2]));
+    const Vec3 p(v->values[0], v->values[1], v->values[2]);
+    return position_valid(map, box, d_ok + std::min({margin, (p - p_start).norm(), (p - g).norm()}), p);
   });
   ss.getSpaceInformation()->setStateValidityCheckingResolution(cfg.check_resolution / space->getMaximumExtent());
   ob::ScopedState<> start(space), goal(space);
@@ -123,15 +151,33 @@ Outcome plan_geometric(const OmplConfig& cfg, const OmplRequest& req) {
       ss.simplifySolution(req.time_budget * cfg.simplify_fraction);
   }
   const og::PathGeometric& path = ss.getSolutionPath();
-  std::vector<Vec3> wp;
+  std::vector<Vec3> wp{p0};
   for (size_t i = 0; i < path.getStateCount(); ++i) {
     const auto* v = path.getState(i)->as<ob::RealVectorStateSpace::StateType>();
     wp.emplace_back(v->values[0], v->values[1], v->values[2]);
   }
   out.path_length = path.length();
-  const Trajectory legs = time_parameterise(wp, cfg.v_max, cfg.a_max, prefix.end_time());
-  out.trajectory = prefix;
-  for (const auto& s : legs.segments()) out.trajectory.append(s);
+  // Fly through the corners; a blend stays near the checked polyline (within
+  // its margin, or half of d_min) and is checked at d_min (inflated for the check step).
+  CornerLimits lim;
+  lim.v_max = cfg.v_max;
+  lim.a_max = cfg.a_max;
+  lim.max_deviation = std::max({cfg.corner_margin, 0.5 * cfg.d_min, cfg.check_resolution});
+  lim.check_step = cfg.check_resolution;
+  auto clear = [&](const Vec3& p) { return position_valid(map, box, d_ok, p); };
+  out.trajectory = corner_blended(wp, v0, lim, clear, req.start_time);
+  // Every sample of the result at the plugin's clearance; should a blend slip
+  // through, the vehicle stops at every corner instead (exactly the polyline).
+  if (!keeps_clearance(out.trajectory, map, req.bounds, cfg.d_min, cfg.check_resolution)) {
+    lim.max_deviation = 0.0;
+    out.trajectory = corner_blended(wp, v0, lim, clear, req.start_time);
+    if (!keeps_clearance(out.trajectory, map, req.bounds, cfg.d_min, cfg.check_resolution)) {
+      out.status = OmplStatus::Timeout;
+      out.reason = "the time-parameterised path comes closer than d_min";
+      out.trajectory = Trajectory();
+      return out;
+    }
+  }
   out.status = OmplStatus::Exact;
   return out;
 }

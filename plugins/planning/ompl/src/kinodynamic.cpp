@@ -1,17 +1,19 @@
-// Kinodynamic baseline: ompl::control (SST or KPIECE1) on the double integrator
+// Kinodynamic baseline: ompl::control SST on the double integrator
 // p' = v, v' = u with |u_i| <= a_max and |v_i| <= v_max; each control held for
-// whole propagation steps is one constant-acceleration trajectory segment.
-#include <ompl/base/ProjectionEvaluator.h>
+// whole propagation steps is one constant-acceleration trajectory segment. The
+// goal region is near the goal and slow; from there the vehicle brakes and hops
+// onto the goal, both checked: Exact only when both are clear.
 #include <ompl/base/goals/GoalRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/control/SimpleSetup.h>
-#include <ompl/control/planners/kpiece/KPIECE1.h>
 #include <ompl/control/planners/sst/SST.h>
 #include <ompl/control/spaces/RealVectorControlSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "planner_internal.hpp"
 
@@ -32,30 +34,22 @@ Vec3 vel(const ob::State* s) {
   return {v->values[3], v->values[4], v->values[5]};
 }
 
-// Near the goal and nearly at rest: |p - g| + |v| <= tolerance.
-class NearRestGoal : public ob::GoalRegion {
+// The goal region: within goal_tolerance of the goal AND slower than
+// goal_velocity_tolerance, as one scaled distance (<= 1 inside) so that the
+// planners' nearest-to-goal bookkeeping weighs both.
+class GoalAndSlow : public ob::GoalRegion {
  public:
-  NearRestGoal(const ob::SpaceInformationPtr& si, const Vec3& g, double tol) : ob::GoalRegion(si), g_(g) {
-    setThreshold(tol);
+  GoalAndSlow(const ob::SpaceInformationPtr& si, const Vec3& g, double tol_p, double tol_v)
+      : ob::GoalRegion(si), g_(g), tol_p_(tol_p), tol_v_(tol_v) {
+    setThreshold(1.0);
   }
-  double distanceGoal(const ob::State* s) const override { return (pos(s) - g_).norm() + vel(s).norm(); }
+  double distanceGoal(const ob::State* s) const override {
+    return std::max((pos(s) - g_).norm() / tol_p_, vel(s).norm() / tol_v_);
+  }
 
  private:
   Vec3 g_;
-};
-
-// KPIECE1's grid lives on the position: cells of 0.5 m.
-class PositionProjection : public ob::ProjectionEvaluator {
- public:
-  explicit PositionProjection(const ob::StateSpacePtr& s) : ob::ProjectionEvaluator(s) {}
-  unsigned int getDimension() const override { return 3; }
-  void defaultCellSizes() override { cellSizes_.assign(3, 0.5); }
-  void project(const ob::State* s, Eigen::Ref<Eigen::VectorXd> out) const override {
-    const Vec3 p = pos(s);
-    out[0] = p.x();
-    out[1] = p.y();
-    out[2] = p.z();
-  }
+  double tol_p_, tol_v_;
 };
 
 }  // namespace
@@ -72,15 +66,24 @@ Outcome plan_kinodynamic(const OmplConfig& cfg, const OmplRequest& req) {
     out.reason = "start is inside d_min of an obstacle";
     return out;
   }
+  // The double integrator's state space bounds every axis by v_max: a faster
+  // start is outside it, a bad request rather than a search that times out.
+  if (req.start_velocity.cwiseAbs().maxCoeff() > cfg.v_max + 1e-9) {
+    std::ostringstream m;
+    m << "start velocity " << req.start_velocity.cwiseAbs().maxCoeff() << " m/s on an axis exceeds v_max = " << cfg.v_max
+      << " m/s (the kinodynamic state space's bound)";
+    out.status = OmplStatus::InvalidStart;
+    out.reason = m.str();
+    return out;
+  }
 
   auto space = std::make_shared<ob::RealVectorStateSpace>(6);
   ob::RealVectorBounds b(6);
   for (unsigned i = 0; i < 3; ++i) {
     b.setLow(i, box.min[static_cast<int>(i)]);
     b.setHigh(i, box.max[static_cast<int>(i)]);
-    const double vlim = std::max(cfg.v_max, std::abs(req.start_velocity[static_cast<int>(i)]));
-    b.setLow(i + 3, -vlim);
-    b.setHigh(i + 3, vlim);
+    b.setLow(i + 3, -cfg.v_max);
+    b.setHigh(i + 3, cfg.v_max);
   }
   space->setBounds(b);
   auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, 3);
@@ -91,12 +94,9 @@ Outcome plan_kinodynamic(const OmplConfig& cfg, const OmplRequest& req) {
 
   oc::SimpleSetup ss(cspace);
   const ObstacleMap& map = *req.map;
-  const double vmax = cfg.v_max;
   auto si = ss.getSpaceInformation();
-  ss.setStateValidityChecker([&map, box, d_ok, vmax, si](const ob::State* s) {
-    // Velocities may start above v_max (state bounds allow it) but must not grow beyond it.
-    return si->satisfiesBounds(s) && vel(s).cwiseAbs().maxCoeff() <= vmax + 1e-9 &&
-           position_valid(map, box, d_ok, pos(s));
+  ss.setStateValidityChecker([&map, box, d_ok, si](const ob::State* s) {
+    return si->satisfiesBounds(s) && position_valid(map, box, d_ok, pos(s));
   });
   ss.setStatePropagator([](const ob::State* s, const oc::Control* c, double dt, ob::State* r) {
     const double* u = c->as<oc::RealVectorControlSpace::ControlType>()->values;
@@ -115,17 +115,12 @@ Outcome plan_kinodynamic(const OmplConfig& cfg, const OmplRequest& req) {
     start[i + 3] = req.start_velocity[static_cast<int>(i)];
   }
   ss.setStartState(start);
-  ss.setGoal(std::make_shared<NearRestGoal>(si, req.goal, cfg.goal_tolerance));
-  if (cfg.algorithm == OmplAlgorithm::KPIECE1) {
-    space->registerDefaultProjection(std::make_shared<PositionProjection>(space));
-    ss.setPlanner(std::make_shared<oc::KPIECE1>(si));
-  } else {
-    auto sst = std::make_shared<oc::SST>(si);
-    sst->setGoalBias(0.1);
-    sst->setSelectionRadius(0.5);  // [m + m/s] in the 6D state space
-    sst->setPruningRadius(0.1);
-    ss.setPlanner(sst);
-  }
+  ss.setGoal(std::make_shared<GoalAndSlow>(si, req.goal, cfg.goal_tolerance, cfg.goal_velocity_tolerance));
+  auto sst = std::make_shared<oc::SST>(si);
+  sst->setGoalBias(0.1);
+  sst->setSelectionRadius(0.5);  // [m + m/s] in the 6D state space
+  sst->setPruningRadius(0.1);
+  ss.setPlanner(sst);
   const ob::PlannerStatus st =
       req.iteration_budget > 0 ? ss.solve(iteration_limit(req.iteration_budget)) : ss.solve(req.time_budget);
   ob::PlannerData data(si);
@@ -137,35 +132,50 @@ Outcome plan_kinodynamic(const OmplConfig& cfg, const OmplRequest& req) {
     return out;
   }
   const oc::PathControl& path = ss.getSolutionPath();
-  Trajectory t(req.start_time);
-  for (size_t i = 0; i < path.getControlCount(); ++i) {
-    const double* u = path.getControl(i)->as<oc::RealVectorControlSpace::ControlType>()->values;
-    TrajectorySegment s;
-    s.p0 = pos(path.getState(i));
-    s.v0 = vel(path.getState(i));
-    s.u = Vec3(u[0], u[1], u[2]);
-    s.duration = path.getControlDuration(i);
-    t.append(s);
-  }
-  // Near rest near the goal: brake to rest, then a rest-to-rest move onto the goal if it is clear.
-  KinematicState e = t.empty() ? KinematicState{req.start_position, req.start_velocity, Vec3::Zero()}
-                               : t.segments().back().end();
-  TrajectorySegment brake;
-  if (braking_segment(e.p, e.v, cfg.a_max, &brake)) {
-    t.append(brake);
-    e = brake.end();
-  }
-  std::vector<Vec3> last{e.p, req.goal};
-  const Trajectory hop = time_parameterise(last, cfg.v_max, cfg.a_max, t.end_time());
-  bool clear = true;
-  for (double tt = hop.start_time(); tt <= hop.end_time(); tt += 0.02)
-    clear = clear && position_valid(map, req.bounds, cfg.d_min, hop.sample(tt).p);
-  if (clear)
-    for (const auto& s : hop.segments()) t.append(s);
-  if (t.empty()) t.append(TrajectorySegment{0.1, req.start_position, Vec3::Zero(), Vec3::Zero()});
-  out.trajectory = t;
   out.path_length = path.asGeometric().length();
-  out.status = OmplStatus::Exact;
+  // The controls up to state `last`, then braking to rest there: checked, as the
+  // planner checked none of it. Walks back along the path while the brake is blocked.
+  const double check = inflated(cfg.d_min, cfg.check_resolution);
+  auto safe = [&](const Trajectory& t) { return keeps_clearance(t, map, box, check, cfg.check_resolution); };
+  Trajectory t;
+  size_t last = path.getStateCount() - 1;
+  for (;; --last) {
+    t = Trajectory(req.start_time);
+    for (size_t i = 0; i < last; ++i) {
+      const double* u = path.getControl(i)->as<oc::RealVectorControlSpace::ControlType>()->values;
+      t.append(TrajectorySegment{path.getControlDuration(i), pos(path.getState(i)), vel(path.getState(i)),
+                                 Vec3(u[0], u[1], u[2])});
+    }
+    const ob::State* e = path.getState(last);
+    TrajectorySegment brake;
+    if (!braking_segment(pos(e), vel(e), cfg.a_max, &brake)) break;  // at rest already
+    Trajectory stop(t.end_time());
+    stop.append(brake);
+    if (safe(stop)) {
+      t.append(brake);
+      break;
+    }
+    if (last == 0) {
+      out.status = OmplStatus::Timeout;
+      out.reason = "every state of the solution brakes into d_min";
+      return out;
+    }
+  }
+  if (t.empty()) t.append(TrajectorySegment{0.0, req.start_position, req.start_velocity, Vec3::Zero()});
+  // At rest: a rest-to-rest hop onto the goal, if it is clear.
+  const Vec3 rest = t.segments().back().end().p;
+  const Trajectory hop = time_parameterise({rest, req.goal}, cfg.v_max, cfg.a_max, t.end_time());
+  const bool hop_clear = hop.empty() || safe(hop);
+  if (hop_clear)
+    for (const auto& s : hop.segments()) t.append(s);
+  out.trajectory = t;
+  std::ostringstream m;
+  if (last + 1 < path.getStateCount())
+    m << "braking in the goal region is blocked: stops " << (rest - req.goal).norm() << " m short of the goal";
+  else if (!hop_clear)
+    m << "the hop onto the goal is blocked: stops " << (rest - req.goal).norm() << " m from it";
+  out.reason = m.str();
+  out.status = out.reason.empty() ? OmplStatus::Exact : OmplStatus::Approximate;
   return out;
 }
 

@@ -16,9 +16,8 @@ OmplAlgorithm parse_algorithm(const std::string& n) {
   if (n == "informed_rrtstar") return OmplAlgorithm::InformedRRTstar;
   if (n == "bitstar") return OmplAlgorithm::BITstar;
   if (n == "sst") return OmplAlgorithm::SST;
-  if (n == "kpiece1") return OmplAlgorithm::KPIECE1;
   throw std::invalid_argument("ompl planner: unknown algorithm '" + n +
-                              "' (choose rrtconnect, rrtstar, informed_rrtstar, bitstar, sst, kpiece1)");
+                              "' (choose rrtconnect, rrtstar, informed_rrtstar, bitstar, sst)");
 }
 
 const char* to_string(OmplAlgorithm a) {
@@ -28,7 +27,6 @@ const char* to_string(OmplAlgorithm a) {
     case OmplAlgorithm::InformedRRTstar: return "informed_rrtstar";
     case OmplAlgorithm::BITstar: return "bitstar";
     case OmplAlgorithm::SST: return "sst";
-    case OmplAlgorithm::KPIECE1: return "kpiece1";
   }
   return "?";
 }
@@ -36,6 +34,7 @@ const char* to_string(OmplAlgorithm a) {
 const char* to_string(OmplStatus s) {
   switch (s) {
     case OmplStatus::Exact: return "exact";
+    case OmplStatus::Approximate: return "approximate";
     case OmplStatus::InvalidStart: return "invalid_start";
     case OmplStatus::InvalidGoal: return "invalid_goal";
     case OmplStatus::Timeout: return "timeout";
@@ -54,6 +53,8 @@ void OmplConfig::validate() const {
   req(bounds_margin > 0.0, "bounds_margin must be > 0");
   req(simplify_fraction >= 0.0 && simplify_fraction < 1.0, "simplify_fraction must be in [0, 1)");
   req(goal_tolerance > 0.0, "goal_tolerance must be > 0");
+  req(std::isfinite(corner_margin) && corner_margin >= 0.0, "corner_margin must be >= 0");
+  req(goal_velocity_tolerance > 0.0, "goal_velocity_tolerance must be > 0");
   req(std::isfinite(time_limit) && time_limit >= 0.0, "time_limit must be >= 0 (0: the request's budget)");
   req(propagation_step > 0.0 && propagation_step * v_max <= 0.25, "propagation_step * v_max must be <= 0.25 m");
 }
@@ -66,7 +67,7 @@ OmplResult OmplPlanner::plan(const OmplRequest& req) const {
   auto finish = [&](OmplStatus s, const std::string& why) {
     res.status = s;
     res.reason = why;
-    if (s != OmplStatus::Exact) res.trajectory = Trajectory();
+    if (s != OmplStatus::Exact && s != OmplStatus::Approximate) res.trajectory = Trajectory();
     res.plan_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
   };

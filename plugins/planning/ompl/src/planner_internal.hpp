@@ -29,6 +29,9 @@ inline double inflated(double d_min, double step) { return d_min > 0 ? d_min + s
 /// Valid positions: inside the box and at least d from every obstacle centre.
 bool position_valid(const ObstacleMap& map, const Box& box, double d, const Vec3& p);
 
+/// Every sample of t, at most `step` apart along it, inside bounds and at least d from every obstacle centre.
+bool keeps_clearance(const Trajectory& t, const ObstacleMap& map, const Box& bounds, double d, double step);
+
 /// A braking segment from v0 to rest at a_max (per axis, synchronised), or none if v0 = 0.
 bool braking_segment(const Vec3& p0, const Vec3& v0, double a_max, TrajectorySegment* s);
 

@@ -1,6 +1,8 @@
 // The OMPL baselines' core: time parameterisation, geometric and kinodynamic planning.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "kestrel/ompl_planning/ompl_planner.hpp"
 #include "support/checks.hpp"
 #include "support/worlds.hpp"
@@ -50,6 +52,7 @@ TEST(OmplConfig, RejectsBadValues) {
   EXPECT_THROW(OmplPlanner{c}, std::invalid_argument);
   EXPECT_THROW(parse_algorithm("prm"), std::invalid_argument);
   EXPECT_EQ(parse_algorithm("bitstar"), OmplAlgorithm::BITstar);
+  EXPECT_THROW(parse_algorithm("kpiece1"), std::invalid_argument);  // tried, dropped (ompl_planner.hpp)
 }
 
 class Geometric : public ::testing::TestWithParam<const char*> {};
@@ -67,7 +70,7 @@ TEST_P(Geometric, DoorwayWorldExactAndFeasible) {
   EXPECT_GE(r.path_length, (g - s).norm() - 1e-6);
 }
 
-TEST_P(Geometric, MovingStartBrakesFirst) {
+TEST_P(Geometric, MovingStartFliesOn) {
   OmplConfig c;
   c.algorithm = parse_algorithm(GetParam());
   const OmplPlanner p(c);
@@ -98,11 +101,82 @@ TEST_P(Kinodynamic, ReachesTheGoalOnTheDoubleIntegrator) {
   planning_test::Limits l = limits(c, true);
   l.bounds = r.bounds;
   EXPECT_EQ(planning_test::check_trajectory(res.trajectory, l, *map, &s), "");
-  EXPECT_LT((res.trajectory.sample(res.trajectory.end_time()).p - g).norm(), c.goal_tolerance + 1e-6);
+  // Exact: braked in the goal region and hopped onto the goal.
+  EXPECT_LT((res.trajectory.sample(res.trajectory.end_time()).p - g).norm(), 1e-6);
 }
 
-// KPIECE1 is selectable too, but finds no exact solution on this problem within 10 s: SST is the baseline.
 INSTANTIATE_TEST_SUITE_P(Ompl, Kinodynamic, ::testing::Values("sst"));
+
+namespace {
+// SST inside `bounds` by a fixed iteration budget (the plugin's 20000 per
+// second of a 4 s budget): the machine's load does not change the answer.
+OmplResult sst(OmplConfig c, const ObstacleMap& m, const Vec3& s, const Vec3& g, const Box& bounds,
+               const Vec3& v0 = Vec3::Zero()) {
+  c.algorithm = OmplAlgorithm::SST;
+  OmplRequest r = request(m, s, g, 4.0);
+  r.bounds = bounds;
+  r.start_velocity = v0;
+  r.iteration_budget = 80000;
+  return OmplPlanner(c).plan(r);
+}
+}  // namespace
+
+// The goal region is position AND speed: a solution's last state is slow and near the goal.
+TEST(Kinodynamic, GoalRegionBoundsPositionAndSpeed) {
+  const OmplConfig c;
+  const auto map = make_empty_obstacle_map();
+  const Vec3 s(0, 0, 1), g(4, 1, 1), v0(0.5, -0.5, 0);
+  const Box bounds{Vec3(-3, -3, -1), Vec3(7, 4, 3)};
+  const OmplResult res = sst(c, *map, s, g, bounds, v0);
+  ASSERT_EQ(res.status, OmplStatus::Exact) << res.reason;
+  // The first rest is where the hop onto the goal begins: braked from the goal
+  // region, so within goal_tolerance plus the braking distance from a speed of
+  // goal_velocity_tolerance (v^2 / 2 a_max = 6.25 cm). The former goal test
+  // (|p - g| + |v| <= 1) let it come to rest up to 1 m away.
+  const auto& segs = res.trajectory.segments();
+  size_t first_rest = 1;
+  while (first_rest < segs.size() && segs[first_rest].v0.norm() > 1e-9) ++first_rest;
+  ASSERT_LT(first_rest, segs.size());
+  EXPECT_LE((segs[first_rest].p0 - g).norm(), c.goal_tolerance + 0.0626);
+  planning_test::Limits l = limits(c, true);
+  l.bounds = bounds;
+  l.d_min = 0.0;
+  EXPECT_EQ(planning_test::check_trajectory(res.trajectory, l, *map, &s, &v0), "");
+}
+
+// The goal sits in a small closed box: the goal region reaches out through its
+// walls, so the planner ends outside, and the hop onto the goal is blocked:
+// Approximate, never Exact, stopped clear of the walls.
+TEST(Kinodynamic, BlockedHopOntoTheGoalIsApproximate) {
+  OmplConfig c;
+  c.d_min = 0.3;
+  c.goal_tolerance = 1.2;
+  planning_test::VoxelWorld w;
+  const Vec3 g(4.125, 0.125, 1.125);  // a voxel centre: 0.5 m from the walls' centres
+  w.add_box(g - Vec3(0.5, 0.5, 0.5), g + Vec3(0.5, 0.5, 0.5));
+  const auto map = w.map();
+  const Vec3 s(0, 0, 1);
+  const Box bounds{Vec3(-2, -3, -1), Vec3(8, 3, 3)};
+  const OmplResult res = sst(c, *map, s, g, bounds);
+  ASSERT_EQ(res.status, OmplStatus::Approximate) << res.reason;
+  EXPECT_NE(res.reason.find("hop"), std::string::npos) << res.reason;
+  ASSERT_FALSE(res.trajectory.empty());
+  planning_test::Limits l = limits(c, true);
+  l.bounds = bounds;
+  EXPECT_EQ(planning_test::check_trajectory(res.trajectory, l, *map, &s), "");
+  const double short_by = (res.trajectory.sample(res.trajectory.end_time()).p - g).norm();
+  EXPECT_GT(short_by, 0.5);
+  EXPECT_LE(short_by, c.goal_tolerance + 0.1);
+}
+
+TEST(Kinodynamic, StartFasterThanVmaxIsAnInvalidStart) {
+  const auto map = make_empty_obstacle_map();
+  const OmplResult res = sst(OmplConfig{}, *map, Vec3(0, 0, 1), Vec3(4, 0, 1), Box{Vec3(-3, -3, -1), Vec3(7, 3, 3)},
+                             Vec3(1.5, 0, 0));
+  EXPECT_EQ(res.status, OmplStatus::InvalidStart);
+  EXPECT_NE(res.reason.find("v_max"), std::string::npos) << res.reason;
+  EXPECT_TRUE(res.trajectory.empty());
+}
 
 TEST(Ompl, GoalInsideAnObstacleIsInvalid) {
   const OmplPlanner p(OmplConfig{});

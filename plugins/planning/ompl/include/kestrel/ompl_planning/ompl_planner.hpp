@@ -2,9 +2,11 @@
 // OMPL baselines for the planning slot: geometric planners (RRTConnect, RRT*,
 // InformedRRT*, BIT*) on the lattice's clearance d_min, time-parameterised
 // under the same v_max and a_max into a piecewise-constant-acceleration
-// trajectory, and a kinodynamic planner (ompl::control SST or KPIECE1) on the
-// double integrator with the same acceleration bounds. Only exact solutions count.
+// trajectory that flies through the corners, and a kinodynamic planner (ompl::control SST) on the
+// double integrator with the same acceleration bounds. Only solutions in OMPL's goal region count.
 #include <cstdint>
+#include <functional>
+#include <vector>
 #include <string>
 
 #include "kestrel/obstacle_map.hpp"
@@ -12,11 +14,14 @@
 
 namespace kestrel::ompl_planning {
 
-enum class OmplAlgorithm { RRTConnect, RRTstar, InformedRRTstar, BITstar, SST, KPIECE1 };
-/// Parses "rrtconnect", "rrtstar", "informed_rrtstar", "bitstar", "sst", "kpiece1"; throws std::invalid_argument.
+// KPIECE1 was tried and dropped: with a position projection (0.25-2 m cells),
+// goal bias up to 0.5 and control durations of 5-50 steps it found no exact
+// solution in 4 s on the double integrator where SST does.
+enum class OmplAlgorithm { RRTConnect, RRTstar, InformedRRTstar, BITstar, SST };
+/// Parses "rrtconnect", "rrtstar", "informed_rrtstar", "bitstar", "sst"; throws std::invalid_argument.
 OmplAlgorithm parse_algorithm(const std::string& name);
 const char* to_string(OmplAlgorithm a);
-inline bool kinodynamic(OmplAlgorithm a) { return a == OmplAlgorithm::SST || a == OmplAlgorithm::KPIECE1; }
+inline bool kinodynamic(OmplAlgorithm a) { return a == OmplAlgorithm::SST; }
 
 struct OmplConfig {
   OmplAlgorithm algorithm = OmplAlgorithm::RRTConnect;
@@ -26,7 +31,9 @@ struct OmplConfig {
   double check_resolution = 0.1;  ///< motion checking step [m], below the 25 cm voxels
   double bounds_margin = 10.0;    ///< without a finite geofence: box around start and goal grown by this [m]
   double simplify_fraction = 0.1; ///< geometric: share of the budget for path simplification
-  double goal_tolerance = 1.0;    ///< kinodynamic: |p - goal| + |v| accepted as reaching the goal
+  double corner_margin = 0.1;     ///< geometric: the path keeps d_min + this (room for corner blends) [m]
+  double goal_tolerance = 0.5;    ///< kinodynamic: the goal region's |p - goal| [m] ...
+  double goal_velocity_tolerance = 0.5;  ///< ... and |v| [m/s] there (then it brakes and hops onto the goal)
   double propagation_step = 0.1;  ///< kinodynamic: integration / checking step [s]
   uint32_t seed = 1;              ///< OMPL's RNG seed (deterministic runs)
   /// Caps each plan's compute time below the request's budget [s] (0: the budget).
@@ -36,7 +43,9 @@ struct OmplConfig {
   void validate() const;          ///< throws std::invalid_argument naming the field
 };
 
-enum class OmplStatus { Exact, InvalidStart, InvalidGoal, Timeout };
+/// Approximate: kinodynamic only, a flyable trajectory that ends short of the
+/// goal (the last hop onto it, or braking in the goal region, was blocked).
+enum class OmplStatus { Exact, Approximate, InvalidStart, InvalidGoal, Timeout };
 const char* to_string(OmplStatus s);
 
 struct OmplRequest {
@@ -55,7 +64,7 @@ struct OmplRequest {
 struct OmplResult {
   OmplStatus status = OmplStatus::Timeout;
   std::string reason;
-  Trajectory trajectory;  ///< empty unless Exact; at rest at the goal at its end
+  Trajectory trajectory;  ///< empty unless Exact or Approximate; at rest at its end (at the goal if Exact)
   double plan_time_s = 0.0;
   int64_t iterations = 0;   ///< states in the planner's data (tree size)
   double path_length = 0.0; ///< geometric path length [m]
@@ -74,5 +83,23 @@ class OmplPlanner {
 /// Rest-to-rest trapezoidal velocity profile along each straight leg of a
 /// polyline (stops at every corner), |v| <= v_max, |u_i| <= a_max.
 Trajectory time_parameterise(const std::vector<Vec3>& waypoints, double v_max, double a_max, double start_time);
+
+struct CornerLimits {
+  double v_max = 1.0;          ///< |v| along the path [m/s]
+  double a_max = 2.0;          ///< per axis [m/s^2], in the straights and the corner blends
+  double max_deviation = 0.5;  ///< a corner blend stays this close to the polyline [m] (0: stop at every corner)
+  double check_step = 0.1;     ///< corner blends are checked at samples this far apart [m]
+};
+
+/// Flies the polyline without stopping at its corners: each corner is rounded
+/// by one constant-acceleration blend whose speed is bounded by the turn angle,
+/// a_max and the blend's room, the straights get acceleration-limited profiles
+/// from a backward and a forward pass (a path-velocity decomposition).
+/// waypoints[0] is the start, moving at v_start along waypoints[1] - waypoints[0]
+/// (the first leg must be long enough to brake from it); ends at rest at the
+/// last waypoint. A blend with a sample `clear` refuses is cut shorter, and
+/// after three tries the vehicle stops at that corner.
+Trajectory corner_blended(const std::vector<Vec3>& waypoints, const Vec3& v_start, const CornerLimits& lim,
+                          const std::function<bool(const Vec3&)>& clear, double start_time);
 
 }  // namespace kestrel::ompl_planning
