@@ -12,6 +12,10 @@ namespace kestrel {
 const ParamSchema& compare_protocol_schema() {
   static const ParamSchema s = ParamSchema()
       .add_string("name", "compare", "name for tables and plots")
+      .add_enum("slot", "planning", {"planning", "odometry", "mapping", "estimation", "tracking", "control"},
+                "the slot the variants fill. planning: planners on planning problems (and missions); any other "
+                "slot: the variants flown on the missions at every seed, the rest of each pipeline unchanged "
+                "(the hardware slot is not compared: it is what keeps the flights the same)")
       .add_vector("seeds", {1}, "", std::nullopt, 0, 1e9, "seeds: random goals, planner randomness; each mission is flown at every seed")
       .add_double("replan_ahead", 1.0, "s", 0.05, 10, "replan from the state this far ahead on the current trajectory (ICRA protocol)")
       .add_double("budget", 1.0, "s", 0.001, 60, "time budget of each plan")
@@ -42,6 +46,40 @@ const ParamSchema& compare_problem_schema() {
   return s;
 }
 
+namespace {
+
+// The variants: `variants:` for any slot, `planners:` (its older name) for the
+// planning slot. Each is a slot section of the compared slot, so a plugin of
+// another slot is refused by the registry's lookup, which names the slot it has.
+void read_variants(const TreeNode& root, const std::string& slot, const PluginRegistry& reg,
+                   std::vector<SlotVariant>* out, std::vector<ConfigIssue>& issues) {
+  const TreeNode* planners = root.child("planners");
+  const TreeNode* variants = root.child("variants");
+  if (planners && variants) {
+    issues.push_back({variants->key_loc, "give the variants once: 'variants:' or 'planners:' (its name for the "
+                                       "planning slot), not both"});
+    return;
+  }
+  if (planners && slot != "planning") {
+    issues.push_back({planners->key_loc, "'planners:' are planning variants, but this compare's slot is '" + slot +
+                                           "': list its variants under 'variants:'"});
+    return;
+  }
+  const TreeNode* v = planners ? planners : variants;
+  const std::string key = planners ? "planners" : "variants";
+  if (!v || !v->is_map || v->order.empty()) {
+    issues.push_back({v ? v->loc() : root.loc(), "'" + key + "': expected a map of label: {plugin: ..., params: ...}"});
+    return;
+  }
+  for (const auto& label : v->order) {
+    SlotVariant sv;
+    sv.label = label;
+    if (read_slot_section(slot, v->children.at(label), reg, &sv.slot, issues)) out->push_back(sv);
+  }
+}
+
+}  // namespace
+
 CompareConfig load_compare(const std::string& path, const PluginRegistry& reg) {
   std::vector<ConfigIssue> issues;
   TreeNode root = load_tree(path, issues);
@@ -50,24 +88,15 @@ CompareConfig load_compare(const std::string& path, const PluginRegistry& reg) {
   c.file = fs::weakly_canonical(fs::absolute(path)).string();
   c.dir = fs::path(c.file).parent_path().string();
   TreeNode head = root;
-  for (const char* k : {"planners", "problems", "missions"}) {
+  for (const char* k : {"planners", "variants", "problems", "missions"}) {
     head.children.erase(k);
     head.order.erase(std::remove(head.order.begin(), head.order.end(), k), head.order.end());
   }
   c.protocol = validate_map(&head, compare_protocol_schema(), "compare config", root.loc(), issues);
   c.name = c.protocol.get_string("name");
+  c.slot = c.protocol.get_string("slot");
   for (double s : c.protocol.get_vector("seeds")) c.seeds.push_back(static_cast<uint64_t>(s));
-
-  const TreeNode* pl = root.child("planners");
-  if (!pl || !pl->is_map || pl->order.empty()) {
-    issues.push_back({pl ? pl->loc() : root.loc(), "'planners': expected a map of label: {plugin: ..., params: ...}"});
-  } else {
-    for (const auto& label : pl->order) {
-      PlannerVariant v;
-      v.label = label;
-      if (read_slot_section("planning", pl->children.at(label), reg, &v.slot, issues)) c.planners.push_back(v);
-    }
-  }
+  read_variants(root, c.slot, reg, &c.variants, issues);
   if (const TreeNode* pr = root.child("problems")) {
     if (!pr->yaml.IsSequence()) issues.push_back({pr->loc(), "'problems': expected a list of problems"});
     else
@@ -97,8 +126,16 @@ CompareConfig load_compare(const std::string& path, const PluginRegistry& reg) {
         c.missions.push_back(f.lexically_normal().string());
       }
   }
-  if (c.problems.empty() && c.missions.empty())
+  if (c.slot != "planning") {
+    // Planning problems exercise a planner alone; the other slots need flights.
+    if (const TreeNode* pr = root.child("problems"))
+      issues.push_back({pr->key_loc, "'problems:' are planning problems; a compare of the " + c.slot +
+                                       " slot flies its variants on 'missions:' only"});
+    if (c.missions.empty())
+      issues.push_back({root.loc(), "a compare of the " + c.slot + " slot needs 'missions:' (pipeline files)"});
+  } else if (c.problems.empty() && c.missions.empty()) {
     issues.push_back({root.loc(), "a compare config needs 'problems:' or 'missions:' (or both)"});
+  }
   if (!issues.empty()) throw ConfigErrors(issues);
   return c;
 }

@@ -105,6 +105,7 @@ void print_summary_table(const Json& s, std::ostream& os) {
   num("max_tracking_error_m", "m");
   num("odometry_ate_rmse_m", "m", 3);
   num("velocity_rmse_mps", "m/s", 3);
+  num("estimate_position_rmse_m", "m", 3);
   num("replans", "", 0);
   auto dist = [&](const char* k, const char* unit, const char* tail) {
     if (!s.contains(k)) return;

@@ -35,6 +35,7 @@ void FlightMetrics::truth(const TruthState& s, double clearance, int collisions)
 void FlightMetrics::estimate(const VehicleState& est, const TruthState& truth) {
   if (!est.valid) return;
   vel_sq_ += (est.velocity - truth.velocity).squaredNorm();
+  pos_sq_ += (est.position - truth.pose.position).squaredNorm();
   ++vel_n_;
 }
 
@@ -78,6 +79,8 @@ Json FlightMetrics::summary() const {
   j["plan_time_ms"] = to_json(percentiles(ms));
   j["plan_failures"] = plan_failures_;
   j["velocity_rmse_mps"] = vel_n_ ? Json(std::sqrt(vel_sq_ / static_cast<double>(vel_n_))) : Json(nullptr);
+  // The state estimate's own position error (the estimation slot's figure; the ATE is the odometry's).
+  j["estimate_position_rmse_m"] = vel_n_ ? Json(std::sqrt(pos_sq_ / static_cast<double>(vel_n_))) : Json(nullptr);
   // The odometry's map frame is anchored at the known start pose, so no alignment is needed.
   j["odometry_ate_rmse_m"] = ate_n_ ? Json(std::sqrt(ate_sq_ / static_cast<double>(ate_n_))) : Json(nullptr);
   j["distance_flown_m"] = distance_flown_;

@@ -39,7 +39,7 @@ class FlightMetrics {
   int collisions_ = 0;
   double min_clearance_ = std::numeric_limits<double>::infinity();
   double max_tracking_ = 0;
-  double vel_sq_ = 0;
+  double vel_sq_ = 0, pos_sq_ = 0;  ///< squared velocity and position errors of the state estimate
   size_t vel_n_ = 0;
   double ate_sq_ = 0;
   size_t ate_n_ = 0;

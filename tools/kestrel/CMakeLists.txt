@@ -19,6 +19,9 @@ add_executable(kestrel
   cmd_docs.cpp
   cmd_report.cpp
   cmd_compare.cpp
+  cmd_compare_slot.cpp
+  compare_flights.cpp
+  compare_slot.cpp
   compare_maps.cpp
   compare_runner.cpp
   compare_statistics.cpp

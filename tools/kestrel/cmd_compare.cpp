@@ -1,7 +1,8 @@
 // `kestrel compare CONFIG --out DIR`: planners x planning problems x seeds
 // (and, optionally, full simulated missions per planner and seed). Tables on
 // the terminal, compare.csv, compare.json and compare_statistics.csv, OMPL
-// benchmark logs (ompl/<problem>.log), and box plots. docs/comparisons.md.
+// benchmark logs (ompl/<problem>.log), and box plots. A config of another
+// slot goes to compare_slot (cmd_compare_slot.cpp). docs/comparisons.md.
 #include <sys/wait.h>
 
 #include <chrono>
@@ -16,6 +17,7 @@
 #include "compare_maps.hpp"
 #include "compare_ompl_log.hpp"
 #include "compare_runner.hpp"
+#include "compare_slot.hpp"
 #include "compare_statistics.hpp"
 #include "kestrel/compare_config.hpp"
 #include "kestrel/executive.hpp"
@@ -125,16 +127,25 @@ int cmd_compare(const Args& in) {
   Args args = in;
   const std::string out = take_option(args, "--out", "out/compare");
   const bool plots = !take_flag(args, "--no-plots");
-  if (args.size() != 1) throw std::invalid_argument("usage: kestrel compare CONFIG --out DIR");
+  const bool dry_run = take_flag(args, "--dry-run");
+  if (args.size() != 1) throw std::invalid_argument("usage: kestrel compare CONFIG --out DIR [--no-plots] [--dry-run]");
   PluginRegistry reg;
   CompareConfig cfg;
   try {
     cfg = load_compare(args[0], reg);
+    check_missions(cfg, reg);
   } catch (const ConfigErrors& e) {
     for (const auto& i : e.issues) std::cerr << i.format() << "\n";
     return 2;
   }
+  if (dry_run) {  // the config and its missions are valid: say what a run would do
+    std::cout << cfg.name << ": " << cfg.variants.size() << " " << cfg.slot << " variants, " << cfg.problems.size()
+              << " problems, " << cfg.missions.size() << " missions, " << cfg.seeds.size() << " seeds: "
+              << cfg.variants.size() * cfg.missions.size() * std::max<size_t>(1, cfg.seeds.size()) << " flights\n";
+    return 0;
+  }
   fs::create_directories(out);
+  if (cfg.slot != "planning") return compare_slot(cfg, reg, out, plots);
   ProtocolSettings ps;
   ps.replan_ahead = cfg.protocol.get_double("replan_ahead");
   ps.budget = cfg.protocol.get_double("budget");
@@ -159,7 +170,7 @@ int cmd_compare(const Args& in) {
       const int n = static_cast<int>(prob.params.get_int("random_goals"));
       if (n > 0) goals = random_free(map, n, prob.params.get_double("goal_height"), prob.params.get_double("goal_clearance"), seed);
       else goals.push_back(vec3(prob.params.get_vector("goal")));
-      for (const auto& v : cfg.planners) {
+      for (const auto& v : cfg.variants) {
         std::shared_ptr<Planner> planner = reg.create<Planner>("planning", v.slot.plugin);
         CompareContext ctx(seed, cfg.dir);
         planner->configure(v.slot.params, ctx);
@@ -179,10 +190,10 @@ int cmd_compare(const Args& in) {
   }
   Json result = {{"name", cfg.name}, {"config", cfg.file}};
   Json agg = Json::array();
-  for (const auto& v : cfg.planners) agg.push_back(aggregate(rows, v.label));
+  for (const auto& v : cfg.variants) agg.push_back(aggregate(rows, v.label));
   result["planners"] = agg;
   std::vector<std::string> labels;
-  for (const auto& v : cfg.planners) labels.push_back(v.label);
+  for (const auto& v : cfg.variants) labels.push_back(v.label);
   result["statistics"] = compare_statistics(rows, labels);
   std::ofstream(out + "/compare_statistics.csv") << [&] {
     std::ostringstream os;
@@ -214,25 +225,12 @@ int cmd_compare(const Args& in) {
   result["tasks"] = jrows;
   // Full missions, per planner and seed (the seed draws the sensor noise and wind).
   Json missions = Json::array();
-  const std::vector<uint64_t> mission_seeds = cfg.seeds.empty() ? std::vector<uint64_t>{1} : cfg.seeds;
-  for (const auto& mfile : cfg.missions) {
-    for (const auto& v : cfg.planners) {
-      for (const uint64_t seed : mission_seeds) {
-        PipelineConfig pc = load_pipeline(mfile, reg);
-        pc.slots["planning"] = v.slot;
-        RunOptions o;
-        o.progress = false;
-        o.seed = seed;
-        o.out_dir = out + "/missions/" + v.label + "/" + fs::path(mfile).stem().string() + "/" + std::to_string(seed);
-        const RunResult r = run_pipeline(pc, reg, o);
-        std::cerr << "mission " << fs::path(mfile).stem().string() << " with " << v.label << " seed " << seed << ": "
-                  << (r.success ? "success" : "FAILED " + r.failure) << "\n";
-        missions.push_back({{"planner", v.label}, {"mission", pc.mission.name}, {"seed", seed}, {"success", r.success},
-                            {"mission_time_s", r.summary["mission_time_s"]}, {"collisions", r.summary["collisions"]},
-                            {"plan_time_ms", r.summary["plan_time_ms"]}, {"min_clearance_m", r.summary["min_clearance_m"]},
-                            {"max_tracking_error_m", r.summary["max_tracking_error_m"]}});
-      }
-    }
+  for (const Flight& f : fly_variants(cfg, reg, out)) {
+    const Json& s = f.result.summary;
+    missions.push_back({{"planner", f.variant}, {"mission", f.mission}, {"seed", f.seed}, {"success", f.result.success},
+                        {"mission_time_s", s["mission_time_s"]}, {"collisions", s["collisions"]},
+                        {"plan_time_ms", s["plan_time_ms"]}, {"min_clearance_m", s["min_clearance_m"]},
+                        {"max_tracking_error_m", s["max_tracking_error_m"]}});
   }
   result["missions"] = missions;
   result["statistics"]["missions"] = mission_statistics(missions, labels);
@@ -246,14 +244,7 @@ int cmd_compare(const Args& in) {
   std::cout << "  results in " << out << "/compare.csv, compare.json, compare_statistics.csv";
   if (!ompl_logs.empty()) std::cout << ", ompl/*.log (OMPL benchmark logs)";
   std::cout << "\n";
-  if (plots) {
-    const std::string script = report_script();
-    const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    if (!script.empty()) {
-      const std::string cmd = py + " '" + (fs::path(script).parent_path() / "compare_plots.py").string() + "' '" + out + "'";
-      if (std::system(cmd.c_str()) != 0) std::cerr << "kestrel compare: warning: plots could not be made\n";
-    }
-  }
+  if (plots) make_compare_plots(out);
   return 0;
 }
 

@@ -105,9 +105,11 @@ std::string configuration_reference(const PluginRegistry& reg) {
     }
     if (!any) os << "(none built)\n\n";
   }
-  os << "## kestrel compare\n\nA compare config (`kestrel compare CONFIG`) holds these protocol keys, `planners:` "
-        "(a map of name to `plugin:` and `params:`, the planning plugins' keys above) and `problems:`, a list of maps "
-        "with the keys below.\n\n";
+  os << "## kestrel compare\n\nA compare config (`kestrel compare CONFIG`) holds these protocol keys, the variants "
+        "and `problems:`, a list of maps with the keys below. The variants are `variants:` (or, for the planning slot, "
+        "`planners:`), a map of name to a section of the compared `slot` (`plugin:`, `params:`, `latency:`, that "
+        "slot's plugins' keys above). A compare of a slot other than planning takes no `problems:`; it flies its "
+        "variants on `missions:` (pipeline files).\n\n";
   table(os, compare_protocol_schema());
   os << "### problem\n\n";
   table(os, compare_problem_schema());

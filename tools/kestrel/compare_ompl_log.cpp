@@ -155,7 +155,7 @@ std::vector<std::string> write_compare_ompl_logs(const std::string& dir, const C
     e.memory_limit_mb = 0;  // none
     e.total_time_s = prob.seconds;
     e.enums = {ompl_status_enum()};
-    for (const PlannerVariant& v : cfg.planners) {
+    for (const SlotVariant& v : cfg.variants) {
       OmplPlanner p;
       p.name = v.label;
       p.common.emplace_back("plugin", v.slot.plugin);

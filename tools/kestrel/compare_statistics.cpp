@@ -17,10 +17,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-Json median_json(const MedianEstimate& m) {
-  return {{"n", m.n}, {"median", number(m.median)}, {"ci95", {number(m.ci.lo), number(m.ci.hi)}}};
-}
-
 // A per-task figure of merit; a failed task's is +inf.
 struct Figure {
   const char* key;
@@ -38,6 +34,20 @@ const Figure kTaskFigures[] = {
 using TaskKey = std::tuple<std::string, uint64_t, int>;  // problem, seed, goal
 
 }  // namespace
+
+Json median_json(const MedianEstimate& m) {
+  return {{"n", m.n}, {"median", number(m.median)}, {"ci95", {number(m.ci.lo), number(m.ci.hi)}}};
+}
+
+Json paired_json(const PairedComparison& c) {
+  return {{"pairs", c.pairs},
+          {"reference_better", c.a_better},
+          {"variant_better", c.b_better},
+          {"ties", c.ties},
+          {"median_difference", number(c.difference.median)},
+          {"ci95", {number(c.difference.ci.lo), number(c.difference.ci.hi)}},
+          {"sign_test_p", c.sign_test_p}};
+}
 
 Json compare_statistics(const std::vector<CompareTask>& tasks, const std::vector<std::string>& variants) {
   Json out = {{"method",
@@ -76,33 +86,13 @@ Json compare_statistics(const std::vector<CompareTask>& tasks, const std::vector
   out["variants"] = per;
 
   // Each variant against the reference, on the problems both flew.
-  Json paired = Json::array();
-  if (!variants.empty()) {
-    const auto& ref = by_variant[variants.front()];
-    for (size_t i = 1; i < variants.size(); ++i) {
-      const auto& other = by_variant[variants[i]];
-      Json j = {{"reference", variants.front()}, {"variant", variants[i]}};
-      for (const Figure& f : kTaskFigures) {
-        std::vector<double> a, b;
-        for (const auto& [key, r] : ref) {
-          const auto it = other.find(key);
-          if (it == other.end()) continue;
-          a.push_back(f.of(*r));
-          b.push_back(f.of(*it->second));
-        }
-        const PairedComparison c = compare_paired(a, b);
-        j[f.key] = {{"pairs", c.pairs},
-                    {"reference_better", c.a_better},
-                    {"variant_better", c.b_better},
-                    {"ties", c.ties},
-                    {"median_difference", number(c.difference.median)},
-                    {"ci95", {number(c.difference.ci.lo), number(c.difference.ci.hi)}},
-                    {"sign_test_p", c.sign_test_p}};
-      }
-      paired.push_back(j);
-    }
-  }
-  out["paired"] = paired;
+  out["paired"] = paired_against_reference(by_variant, variants, kTaskFigures,
+                                           [](const Figure& f, const TaskResult* r, const TaskResult* o, double* x,
+                                              double* y) {
+                                             *x = f.of(*r);
+                                             *y = f.of(*o);
+                                             return true;
+                                           });
   return out;
 }
 
@@ -136,24 +126,46 @@ Json mission_statistics(const Json& missions, const std::vector<std::string>& va
   return out;
 }
 
-void write_statistics_csv(const Json& s, std::ostream& os) {
-  auto val = [](const Json& j) {
-    if (j.is_null()) return std::string("inf");
-    std::ostringstream o;
-    o << std::setprecision(10) << j.get<double>();
-    return o.str();
-  };
-  os << "kind,variant,reference,figure,n,estimate,ci95_lo,ci95_hi,reference_better,variant_better,ties,sign_test_p\n";
+namespace {
+
+std::string csv_value(const Json& j) {
+  if (j.is_null()) return std::string("inf");
+  std::ostringstream o;
+  o << std::setprecision(10) << j.get<double>();
+  return o.str();
+}
+
+// The variants and paired rows of one statistics block; `prefix` (a
+// mission's "name:") before each figure.
+void write_block_csv(const Json& s, const std::string& prefix, std::ostream& os) {
+  const auto& val = csv_value;
   for (const Json& v : s["variants"]) {
     const std::string name = v["variant"];
-    os << "variant," << name << ",,success_rate," << v["tasks"] << "," << val(v["success_rate"]) << ","
+    const Json& n = v.contains("flights") ? v["flights"] : v["tasks"];
+    os << "variant," << name << ",," << prefix << "success_rate," << n << "," << val(v["success_rate"]) << ","
        << val(v["success_ci95"][0]) << "," << val(v["success_ci95"][1]) << ",,,,\n";
     for (const auto& [key, m] : v.items()) {
       if (!m.is_object() || !m.contains("median")) continue;
-      os << "variant," << name << ",," << key << "," << m["n"] << "," << val(m["median"]) << "," << val(m["ci95"][0])
-         << "," << val(m["ci95"][1]) << ",,,,\n";
+      os << "variant," << name << ",," << prefix << key << "," << m["n"] << "," << val(m["median"]) << ","
+         << val(m["ci95"][0]) << "," << val(m["ci95"][1]) << ",,,,\n";
     }
   }
+  for (const Json& p : s["paired"])
+    for (const auto& [key, m] : p.items()) {
+      if (!m.is_object()) continue;
+      os << "paired," << p["variant"].get<std::string>() << "," << p["reference"].get<std::string>() << "," << prefix
+         << key << "," << m["pairs"] << "," << val(m["median_difference"]) << "," << val(m["ci95"][0]) << ","
+         << val(m["ci95"][1]) << "," << m["reference_better"] << "," << m["variant_better"] << "," << m["ties"] << ","
+         << val(m["sign_test_p"]) << "\n";
+    }
+}
+
+}  // namespace
+
+void write_statistics_csv(const Json& s, std::ostream& os) {
+  const auto& val = csv_value;
+  os << "kind,variant,reference,figure,n,estimate,ci95_lo,ci95_hi,reference_better,variant_better,ties,sign_test_p\n";
+  write_block_csv(s, "", os);
   for (const Json& m : s.value("missions", Json::array())) {
     const std::string what = m["mission"].get<std::string>() + ":";
     os << "mission," << m["variant"].get<std::string>() << ",," << what << "success_rate," << m["flights"] << ","
@@ -163,14 +175,9 @@ void write_statistics_csv(const Json& s, std::ostream& os) {
     os << "mission," << m["variant"].get<std::string>() << ",," << what << "mission_time_s," << t["n"] << ","
        << val(t["median"]) << "," << val(t["ci95"][0]) << "," << val(t["ci95"][1]) << ",,,,\n";
   }
-  for (const Json& p : s["paired"])
-    for (const auto& [key, m] : p.items()) {
-      if (!m.is_object()) continue;
-      os << "paired," << p["variant"].get<std::string>() << "," << p["reference"].get<std::string>() << "," << key
-         << "," << m["pairs"] << "," << val(m["median_difference"]) << "," << val(m["ci95"][0]) << ","
-         << val(m["ci95"][1]) << "," << m["reference_better"] << "," << m["variant_better"] << "," << m["ties"] << ","
-         << val(m["sign_test_p"]) << "\n";
-    }
+  // A slot compare's blocks per mission.
+  for (const Json& m : s.value("per_mission", Json::array()))
+    write_block_csv(m, m["mission"].get<std::string>() + ":", os);
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Box plots of `kestrel compare` results: planning time and trajectory duration per planner."""
+"""Box plots of `kestrel compare` results: planning time and trajectory duration per planner; for a compare of
+another slot, each of the slot's figures per variant over its flights."""
 import json
 import os
 import sys
@@ -10,9 +11,31 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def slot_plots(d, res):
+    """One box per variant for each of the slot's figures, over the flights that measured it."""
+    labels = [v["variant"] for v in res["variants"]]
+    figures = [f for f in res["figures"] if f["key"] != "collisions"]
+    fig, axes = plt.subplots(1, len(figures), figsize=(3.2 * len(figures), 4.5), squeeze=False)
+    for ax, f in zip(axes[0], figures):
+        data = [[r[f["key"]] for r in res["flights"] if r["variant"] == l and r[f["key"]] is not None] for l in labels]
+        ax.boxplot([x or [0] for x in data], labels=labels, showfliers=True)
+        ax.set_title(f["key"], fontsize=9)
+        ax.set_ylabel(f["unit"])
+        ax.tick_params(axis="x", rotation=30)
+        ax.grid(True, lw=0.3)
+    fig.suptitle(f"{res.get('name', 'compare')}: the {res['slot']} slot, per flight")
+    fig.tight_layout()
+    out = os.path.join(d, "compare.png")
+    fig.savefig(out, dpi=110)
+    print(f"plots: {out}")
+
+
 def main(d):
     with open(os.path.join(d, "compare.json")) as f:
         res = json.load(f)
+    if res.get("slot", "planning") != "planning":
+        slot_plots(d, res)
+        return
     labels = [p["planner"] for p in res["planners"]]
     times = {l: [] for l in labels}
     maxrep = {l: [] for l in labels}

@@ -1,8 +1,10 @@
 #pragma once
-// `kestrel compare` configuration: planners (label -> planning slot section)
-// x planning problems (start and goals in a map) x seeds, plus optional full
-// missions flown per planner and seed. Validated like a pipeline: every error as
-// FILE:LINE:COL with a suggestion.
+// `kestrel compare` configuration: the variants of one slot (label -> slot
+// section). For the planning slot: planners x planning problems (start and
+// goals in a map) x seeds, plus optional full missions flown per planner and
+// seed. For any other slot: the variants flown on the missions at every seed,
+// the rest of each pipeline unchanged. Validated like a pipeline: every error
+// as FILE:LINE:COL with a suggestion.
 #include <map>
 #include <string>
 #include <vector>
@@ -11,7 +13,7 @@
 
 namespace kestrel {
 
-struct PlannerVariant {
+struct SlotVariant {
   std::string label;
   SlotConfig slot;  ///< plugin, params, latency
 };
@@ -23,7 +25,8 @@ struct PlanningProblem {
 
 struct CompareConfig {
   std::string file, dir, name;
-  std::vector<PlannerVariant> planners;
+  std::string slot = "planning";     ///< the slot the variants fill
+  std::vector<SlotVariant> variants;  ///< `planners:` or `variants:`, in the file's order (the first is the reference)
   std::vector<PlanningProblem> problems;
   std::vector<std::string> missions;  ///< pipeline files (resolved)
   std::vector<uint64_t> seeds;
