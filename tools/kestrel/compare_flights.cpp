@@ -29,7 +29,15 @@ std::vector<Flight> fly_variants(const CompareConfig& cfg, const PluginRegistry&
         Flight f{v.label, pc.mission.name, seed, run_pipeline(pc, reg, o)};
         std::cerr << "mission " << stem << " with " << v.label << " seed " << seed << ": "
                   << (f.result.success ? "success" : "FAILED " + f.result.failure) << "\n";
+        const bool stopped = f.result.summary.contains("stopped_by_signal");
         flights.push_back(std::move(f));
+        // A signal lands the flight and ends it; the compare ends with it
+        // (the flights so far are reported) instead of flying the next one.
+        if (stopped) {
+          std::cerr << "kestrel compare: stopped by " << flights.back().result.summary["stopped_by_signal"].get<std::string>()
+                    << " after " << flights.size() << " flights\n";
+          return flights;
+        }
       }
     }
   }

@@ -25,7 +25,8 @@ void check_missions(const CompareConfig& cfg, const PluginRegistry& reg);
 
 /// Flies cfg.variants x cfg.missions x cfg.seeds (seed 1 if none), each
 /// recorded under OUT/missions/<variant>/<mission file>/<seed>, and says on
-/// stderr how each went.
+/// stderr how each went. A flight stopped by SIGINT or SIGTERM ends the
+/// flying: the flights so far are returned.
 std::vector<Flight> fly_variants(const CompareConfig& cfg, const PluginRegistry& reg, const std::string& out);
 
 /// compare_plots.py on OUT (a warning if it cannot run).
