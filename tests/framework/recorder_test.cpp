@@ -220,6 +220,11 @@ const RecordLayout kTestLayout{"probe",
 const RecordLayout kTestTiming{"probe_time", {{"s", 1}}, /*timing=*/true};
 }  // namespace
 
+// The replacement pair below is malloc and free on purpose; GCC cannot see
+// that operator new is replaced and warns at every inlined delete.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(size_t n) {
   if (counting) ++allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
