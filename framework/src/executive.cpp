@@ -91,14 +91,14 @@ RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry
 
 void print_summary_table(const Json& s, std::ostream& os) {
   auto num = [&](const char* k, const char* unit, int prec = 2) {
-    os << "  " << std::left << std::setw(24) << k << std::right;
+    os << "  " << std::left << std::setw(26) << k << std::right;
     if (!s.contains(k) || s[k].is_null()) os << "n/a\n";
     else if (s[k].is_number()) os << std::fixed << std::setprecision(prec) << s[k].get<double>() << " " << unit << "\n";
     else os << s[k].dump() << "\n";
   };
   os << "\n=== Kestrel flight summary: " << s.value("mission", std::string()) << " ===\n";
-  os << "  " << std::left << std::setw(24) << "success" << (s.value("success", false) ? "yes" : "NO") << "\n";
-  if (!s.value("failure", std::string()).empty()) os << "  " << std::setw(24) << "failure" << s["failure"].get<std::string>() << "\n";
+  os << "  " << std::left << std::setw(26) << "success" << (s.value("success", false) ? "yes" : "NO") << "\n";
+  if (!s.value("failure", std::string()).empty()) os << "  " << std::setw(26) << "failure" << s["failure"].get<std::string>() << "\n";
   num("mission_time_s", "s", 1);
   num("collisions", "", 0);
   num("min_clearance_m", "m");
@@ -110,7 +110,7 @@ void print_summary_table(const Json& s, std::ostream& os) {
   auto dist = [&](const char* k, const char* unit, const char* tail) {
     if (!s.contains(k)) return;
     const Json& p = s[k];
-    os << "  " << std::left << std::setw(24) << k << std::right << std::fixed << std::setprecision(1) << "median "
+    os << "  " << std::left << std::setw(26) << k << std::right << std::fixed << std::setprecision(1) << "median "
        << p.value("median", 0.0) << ", " << tail << " " << p.value(tail, 0.0) << ", max " << p.value("max", 0.0)
        << " " << unit << "\n";
   };
