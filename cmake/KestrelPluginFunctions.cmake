@@ -1,5 +1,16 @@
 # Functions shared by the in-tree build and by out-of-tree plugins (installed with find_package(Kestrel)).
 
+# kestrel_test_timeout(TEST SECONDS): the test's CTest timeout, five times
+# longer in a sanitizer build (KESTREL_SANITIZE), where a flight runs 5-15
+# times slower than in a release build (docs/sanitizers.md). A property set
+# here wins over `ctest --timeout`, which only covers tests without one.
+function(kestrel_test_timeout test seconds)
+  if(KESTREL_SANITIZE)
+    math(EXPR seconds "${seconds} * 5")
+  endif()
+  set_tests_properties(${test} PROPERTIES TIMEOUT ${seconds})
+endfunction()
+
 # kestrel_add_plugin(NAME SLOT SOURCES src... [LIBS lib...] [NO_INSTALL])
 # Builds plugins/<slot>/<name> as a loadable module named kestrel_<slot>_<name>.so
 # in the plugin folder; only the extern "C" descriptor is exported.
@@ -100,5 +111,6 @@ function(kestrel_add_conformance_test plugin slot)
     list(APPEND args --real-lidar ${KESTREL_REAL_LIDAR_DIR})
   endif()
   add_test(NAME conformance_${slot}_${plugin} COMMAND Kestrel::conformance ${args})
-  set_tests_properties(conformance_${slot}_${plugin} PROPERTIES LABELS conformance TIMEOUT 900)
+  set_tests_properties(conformance_${slot}_${plugin} PROPERTIES LABELS conformance)
+  kestrel_test_timeout(conformance_${slot}_${plugin} 900)
 endfunction()

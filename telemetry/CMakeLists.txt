@@ -41,16 +41,12 @@ endif()
 if(KESTREL_BUILD_TESTS)
   find_program(KESTREL_NODE node)
   if(KESTREL_NODE)
-    # Under a sanitizer (docs/sanitizers.md) each flight runs several times slower.
-    set(_js_timeout 300)
-    if(KESTREL_SANITIZE)
-      set(_js_timeout 1500)
-    endif()
     foreach(_t live_console stalled_client mcap_log)
       add_test(NAME telemetry_js_${_t} COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/${_t}.test.js
         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
-      set_tests_properties(telemetry_js_${_t} PROPERTIES TIMEOUT ${_js_timeout}
+      set_tests_properties(telemetry_js_${_t} PROPERTIES
         ENVIRONMENT "KESTREL=$<TARGET_FILE:kestrel>;KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+      kestrel_test_timeout(telemetry_js_${_t} 300)
     endforeach()
   else()
     message(STATUS "node not found: the JavaScript operator-console tests are not registered (tools/setup.sh installs nodejs)")

@@ -44,7 +44,7 @@ if(KESTREL_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
       -DWORK_DIR=${CMAKE_BINARY_DIR}/tests/oot -DCTEST=${CMAKE_CTEST_COMMAND} -DTEST_PLUGINS=${KESTREL_TEST_PLUGIN_DIR}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/oot/run_oot_test.cmake)
-  set_tests_properties(framework_out_of_tree_plugin PROPERTIES TIMEOUT 600)
+  kestrel_test_timeout(framework_out_of_tree_plugin 600)
 endif()
 
 # Campaign shards as an array job on a real single-node Slurm (munged,
@@ -54,6 +54,7 @@ if(KESTREL_BUILD_TESTS AND TARGET kestrel_planning_lattice AND TARGET kestrel_ma
   add_test(NAME framework_campaign_slurm
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/campaign_slurm.sh $<TARGET_FILE:kestrel> ${CMAKE_SOURCE_DIR}
       ${CMAKE_BINARY_DIR}/tests/campaign_slurm)
-  set_tests_properties(framework_campaign_slurm PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+  set_tests_properties(framework_campaign_slurm PROPERTIES RUN_SERIAL TRUE
     ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+  kestrel_test_timeout(framework_campaign_slurm 900)
 endif()

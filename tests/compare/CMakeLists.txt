@@ -9,7 +9,8 @@ function(kestrel_compare_check name script config)
   add_test(NAME ${name}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:kestrel>
       ${CMAKE_CURRENT_SOURCE_DIR}/${config} ${CMAKE_BINARY_DIR}/tests/${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+  kestrel_test_timeout(${name} 300)
 endfunction()
 
 # OMPL's own ompl_benchmark_statistics reads the logs a real compare writes.

@@ -26,6 +26,7 @@ if(_have_all AND KESTREL_BUILD_TESTS)
   add_test(NAME missions_attitude_probe_campaign
     COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
       -DWORK=${CMAKE_BINARY_DIR}/tests/attitude_probe -P ${CMAKE_CURRENT_SOURCE_DIR}/check_attitude_probe.cmake)
-  set_tests_properties(missions_attitude_probe_campaign PROPERTIES TIMEOUT 1200
+  set_tests_properties(missions_attitude_probe_campaign PROPERTIES
     ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+  kestrel_test_timeout(missions_attitude_probe_campaign 1200)
 endif()

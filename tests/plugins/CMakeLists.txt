@@ -26,7 +26,8 @@ if(TARGET kestrel_conformance AND TARGET kestrel)
   add_test(NAME conformance_fails_careless_planner
     COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:kestrel_conformance> -DKESTREL=$<TARGET_FILE:kestrel>
       -DPLUGIN=$<TARGET_FILE:kestrel_planning_careless> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_careless_conformance.cmake)
-  set_tests_properties(conformance_fails_careless_planner PROPERTIES LABELS conformance TIMEOUT 600)
+  set_tests_properties(conformance_fails_careless_planner PROPERTIES LABELS conformance)
+  kestrel_test_timeout(conformance_fails_careless_planner 600)
 endif()
 
 # The framework split (issue 24): plugins link libkestrel_plugin, not the executive.

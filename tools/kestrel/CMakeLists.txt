@@ -95,5 +95,5 @@ if(KESTREL_BUILD_TESTS AND TARGET kestrel_planning_lattice AND TARGET kestrel_ma
   add_test(NAME framework_campaign_shards_merge
     COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
       -DWORK=${CMAKE_BINARY_DIR}/tests/campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign.cmake)
-  set_tests_properties(framework_campaign_shards_merge PROPERTIES TIMEOUT 900)
+  kestrel_test_timeout(framework_campaign_shards_merge 900)
 endif()

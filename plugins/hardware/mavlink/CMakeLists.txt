@@ -31,18 +31,21 @@ if(KESTREL_BUILD_TESTS)
   if(KESTREL_NODE)
     add_test(NAME mavlink_codec_js COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/mavlink_codec.test.js
       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
-    set_tests_properties(mavlink_codec_js PROPERTIES TIMEOUT 120 ENVIRONMENT "MAVLINK_PROBE=$<TARGET_FILE:mavlink_probe>")
+    set_tests_properties(mavlink_codec_js PROPERTIES ENVIRONMENT "MAVLINK_PROBE=$<TARGET_FILE:mavlink_probe>")
+    kestrel_test_timeout(mavlink_codec_js 120)
     # The closed loop: `kestrel run --realtime` flies node-mavlink's PX4
     # stand-in (tests/js/px4_standin.js) over loopback UDP.
     add_test(NAME mavlink_autopilot_js COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/mavlink_autopilot.test.js
       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
-    set_tests_properties(mavlink_autopilot_js PROPERTIES TIMEOUT 400 ENVIRONMENT
+    set_tests_properties(mavlink_autopilot_js PROPERTIES ENVIRONMENT
       "KESTREL=$<TARGET_FILE:kestrel>;KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR};KESTREL_TEST_PLUGIN_DIR=${KESTREL_TEST_PLUGIN_DIR}")
+    kestrel_test_timeout(mavlink_autopilot_js 400)
     # The same against ArduPilot Copter's rules (tests/js/ardupilot_standin.js).
     add_test(NAME mavlink_ardupilot_js COMMAND ${KESTREL_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/mavlink_ardupilot.test.js
       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/js)
-    set_tests_properties(mavlink_ardupilot_js PROPERTIES TIMEOUT 300 ENVIRONMENT
+    set_tests_properties(mavlink_ardupilot_js PROPERTIES ENVIRONMENT
       "KESTREL=$<TARGET_FILE:kestrel>;KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR};KESTREL_TEST_PLUGIN_DIR=${KESTREL_TEST_PLUGIN_DIR}")
+    kestrel_test_timeout(mavlink_ardupilot_js 300)
   endif()
 endif()
 
