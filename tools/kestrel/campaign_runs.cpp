@@ -80,7 +80,11 @@ std::string run_config(const CampaignConfig& c, const CampaignWorld& w, uint64_t
     y << "supervisor: {geofence_min: " << vec(spec.bounds.min) << ", geofence_max: " << vec(fence_max) << "}\n";
     y << "mission:\n  name: " << w.name << "\n  max_time: " << num(c.max_time) << "\n  tasks:\n";
     y << "    - {type: takeoff, altitude: 1.5}\n";
-    y << "    - {type: goto, position: " << vec(goal.position) << ", yaw: " << num(s.yaw()) << ", tolerance: 0.3}\n";
+    // The goto may take the whole mission's time: its own default (120 s) is
+    // shorter than the flight through a 120 m tunnel at 1 m/s, which failed
+    // as "timeout" metres before the goal with the estimate 0.2 m off.
+    y << "    - {type: goto, position: " << vec(goal.position) << ", yaw: " << num(s.yaw())
+      << ", tolerance: 0.3, timeout: " << num(c.max_time) << "}\n";
     y << "    - {type: land}\n";
   }
   // The campaign keeps summaries and logs, not sweeps.

@@ -39,6 +39,10 @@ foreach(shard 0 1)
     if(NOT cfg MATCHES "geofence_max: \\[[^]]*, 3\\]")
       message(FATAL_ERROR "the rooms run is not fenced under its 4 m ceiling:\n${cfg}")
     endif()
+    # Its goto may take the mission's whole max_time (smoke.yaml: 120 s), whatever the goto's default.
+    if(NOT cfg MATCHES "type: goto, [^}]*timeout: 120}")
+      message(FATAL_ERROR "the rooms run's goto does not carry the campaign's max_time as its timeout:\n${cfg}")
+    endif()
   endif()
 endforeach()
 # --resume: a finished run with the same config is kept, not flown again.

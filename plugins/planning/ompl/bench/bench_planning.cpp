@@ -70,6 +70,17 @@ lattice::LatticeConfig icra_flown() {
   return c;
 }
 
+// The flown planner with the three knobs that trade optimality for search
+// time set from a benchmark's arguments: {10 w, 10 level_weight, level_cells}
+// (ReferenceGapSweep, Replan128Sweep).
+lattice::LatticeConfig icra_flown_with(const benchmark::State& st) {
+  lattice::LatticeConfig c = icra_flown();
+  c.heuristic_weight = 0.1 * static_cast<double>(st.range(0));
+  c.level_weight = 0.1 * static_cast<double>(st.range(1));
+  c.level_cells = static_cast<int>(st.range(2));
+  return c;
+}
+
 // Thread CPU seconds: the machine is shared, so wall-clock plan times (plan_time_s) are inflated by load.
 double cpu_now() {
   timespec ts{};
@@ -207,11 +218,7 @@ bool receding_horizon(const lattice::LatticePlanner& p, const ObstacleMap& map, 
   return (traj.sample(traj.end_time()).p - goal).norm() < 0.5;
 }
 
-void BM_Replan128(benchmark::State& st) {
-  const bool multires = st.range(0) != 0;
-  const double v_max = static_cast<double>(st.range(1));
-  lattice::LatticeConfig c = lattice_cfg(multires, 1.5, 3.0, v_max);
-  if (v_max > 1.0) c = icra_flown();
+void replan128(benchmark::State& st, const lattice::LatticeConfig& c) {
   const lattice::LatticePlanner p(c);
   Stats s;
   std::vector<double> max_times, max_cpu;
@@ -235,36 +242,72 @@ void BM_Replan128(benchmark::State& st) {
   st.counters["mean_max_replan_cpu_ms"] = 1e3 * mean_cpu / std::max<size_t>(1, max_cpu.size());
 }
 
+void BM_Replan128(benchmark::State& st) {
+  const bool multires = st.range(0) != 0;
+  const double v_max = static_cast<double>(st.range(1));
+  replan128(st, v_max > 1.0 ? icra_flown() : lattice_cfg(multires, 1.5, 3.0, v_max));
+}
+
+void BM_Replan128Sweep(benchmark::State& st) { replan128(st, icra_flown_with(st)); }
+
 // The flown planner's receding-horizon trajectories against the optimum on
 // the same lattice (the reference search: uniform, plain A*, w = 1, no budget),
 // in the planner's own cost terms and in duration: means of the ratios over
 // the goals (the target: within 5 %). The reference takes tens of
 // seconds per goal at 4 m/s.
-void BM_ReferenceGap(benchmark::State& st) {
-  const lattice::LatticePlanner flown(icra_flown());
-  const lattice::LatticePlanner reference(icra_flown().reference_search());
-  Stats s;
-  std::vector<double> cost_ratio, duration_ratio;
-  // Goals 12-25 m from the centre: beyond, the reference at 4 m/s needs more
-  // than 10 GB of states and edges (its searched volume grows with the cube of
-  // the distance).
-  std::vector<Vec3> near;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-25, 25);
-  while (static_cast<int>(near.size()) < tasks_count()) {
-    const Vec3 p(u(rng), u(rng), 2.0);
-    if (p.head<2>().norm() < 12 || p.head<2>().norm() > 25 || city()->distance(p) < 2.0) continue;
-    near.push_back(p);
-  }
-  for (auto _ : st) {
-    for (const Vec3& g : near) {
+// Goals 12-25 m from the centre: beyond, the reference at 4 m/s needs more
+// than 10 GB of states and edges (its searched volume grows with the cube of
+// the distance).
+const std::vector<Vec3>& near_goals() {
+  static const std::vector<Vec3> near = [] {
+    std::vector<Vec3> out;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-25, 25);
+    while (static_cast<int>(out.size()) < tasks_count()) {
+      const Vec3 p(u(rng), u(rng), 2.0);
+      if (p.head<2>().norm() < 12 || p.head<2>().norm() > 25 || city()->distance(p) < 2.0) continue;
+      out.push_back(p);
+    }
+    return out;
+  }();
+  return near;
+}
+
+// The reference's optimum per near goal, and its CPU seconds, searched once
+// per process: the sweep's configurations share the lattice, so they share it.
+struct ReferencePlan {
+  lattice::LatticeResult result;
+  double cpu_s = 0;
+};
+const std::vector<ReferencePlan>& reference_plans() {
+  static const std::vector<ReferencePlan> plans = [] {
+    const lattice::LatticePlanner reference(icra_flown().reference_search());
+    std::vector<ReferencePlan> out;
+    for (const Vec3& g : near_goals()) {
       lattice::LatticeRequest r;
       r.map = city().get();
       r.start_position = Vec3(0, 0, 2);
       r.goal = g;
       const double c0 = cpu_now();
-      const auto opt = reference.plan(r);
-      s.cpu.push_back(cpu_now() - c0);
+      ReferencePlan rp;
+      rp.result = reference.plan(r);
+      rp.cpu_s = cpu_now() - c0;
+      out.push_back(std::move(rp));
+    }
+    return out;
+  }();
+  return plans;
+}
+
+void reference_gap(benchmark::State& st, const lattice::LatticeConfig& c) {
+  const lattice::LatticePlanner flown(c);
+  Stats s;
+  std::vector<double> cost_ratio, duration_ratio;
+  for (auto _ : st) {
+    for (size_t i = 0; i < near_goals().size(); ++i) {
+      const Vec3& g = near_goals()[i];
+      const lattice::LatticeResult& opt = reference_plans()[i].result;
+      s.cpu.push_back(reference_plans()[i].cpu_s);
       ++s.total;
       if (opt.status != lattice::LatticeStatus::Exact) continue;  // the reference hit max_nodes
       double mx = 0, mc = 0, dur = 0;
@@ -288,6 +331,10 @@ void BM_ReferenceGap(benchmark::State& st) {
   st.counters["duration_ratio_mean"] = mean(duration_ratio);
   st.counters["duration_ratio_max"] = quantile(duration_ratio, 1.0);
 }
+
+void BM_ReferenceGap(benchmark::State& st) { reference_gap(st, icra_flown()); }
+
+void BM_ReferenceGapSweep(benchmark::State& st) { reference_gap(st, icra_flown_with(st)); }
 
 void BM_ReplanWorld(benchmark::State& st) {
   const int world = static_cast<int>(st.range(0));
@@ -314,6 +361,15 @@ BENCHMARK(BM_FirstPlanLattice)->ArgName("multires")->Arg(0)->Arg(1)->Iterations(
 BENCHMARK(BM_FirstPlanOmpl)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Replan128)->ArgNames({"multires", "v_max"})->Args({1, 1})->Args({1, 4})->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceGap)->Iterations(1)->Unit(benchmark::kMillisecond);
+// What the search's three optimality knobs trade: {10 w, 10 level_weight,
+// level_cells}, the flown setting first. Filter with --benchmark_filter=Sweep.
+#define KESTREL_OPTIMALITY_SWEEP(b)                                                                                \
+  BENCHMARK(b)->ArgNames({"w10", "lw10", "cells"})->Args({15, 15, 16})->Args({10, 15, 16})->Args({12, 15, 16})     \
+      ->Args({15, 10, 16})->Args({10, 10, 16})->Args({15, 15, 24})->Args({10, 10, 24})->Args({10, 10, 20})        \
+      ->Args({12, 12, 24})->Args({10, 15, 24})->Args({10, 10, 32})->Iterations(1)                                  \
+      ->Unit(benchmark::kMillisecond)
+KESTREL_OPTIMALITY_SWEEP(BM_ReferenceGapSweep);
+KESTREL_OPTIMALITY_SWEEP(BM_Replan128Sweep);
 BENCHMARK(BM_ReplanWorld)->ArgNames({"world", "multires"})->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
     ->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
