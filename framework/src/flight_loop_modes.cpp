@@ -61,6 +61,12 @@ bool FlightLoop::start_blind_descent(double t) {
   fire(t, FlightEvent::EstimateLost, unresponsive ? "estimate_unresponsive" : "estimator_stale");
   if (modes_.mode() != FlightMode::BlindDescent) return false;  // refused (not in the air)
   if (was_nominal) enter_failsafe(t);  // before the supervisor's own step sees the fault (10 Hz)
+  // The supervisor lands with it, whatever the fault does next: the check
+  // that raised it watches the commands, which change once braking starts,
+  // and a fault gone before the supervisor's step left the supervisor
+  // nominal, so the touchdown never disarmed and the flight sat on the
+  // ground armed until max_time, its cause unrecorded (a tunnel run).
+  sup_.request_land(t, sup_.cause_of(unresponsive ? Fault::EstimateUnresponsive : Fault::EstimatorStale));
   const Eigen::Vector2d v = state_.velocity.head<2>() + sup_.velocity_error();
   blind_.emplace(v.allFinite() ? v : Eigen::Vector2d::Zero(), std::isfinite(state_.yaw()) ? state_.yaw() : 0.0);
   record_log(rec_, t, "warn", "supervisor",

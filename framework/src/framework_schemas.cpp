@@ -36,10 +36,12 @@ const ParamSchema& supervisor_schema() {
       .add_double("odometry_jump", 0.5, "m", 0.05, 100,
                   "an odometry pose farther than this from the last accepted one, beyond what the vehicle can have "
                   "flown in between (estimated speed + 1 m/s), is a jump: rejected, and the vehicle holds")
-      .add_double("degenerate_timeout", 20.0, "s", 0, 600,
+      .add_double("degenerate_timeout", 60.0, "s", 0, 600,
                   "odometry that reports degenerate geometry (a direction its scans leave unconstrained, so the pose "
-                  "drifts along it) this long without a break trips a fault: hold, then land; short spells, such as "
-                  "an open yard at take-off, are normal (0 disables)")
+                  "may drift along it) this long without a break trips a fault: hold, then land. Shorter spells are "
+                  "flown on: an estimate that sticks meanwhile is caught by the command-response check "
+                  "(estimate_unresponsive) within seconds; this bound is for a slow drift no command shows, as in a "
+                  "hover (docs/faults.md; 0 disables)")
       .add_double("command_response_window", 4.0, "s", 0, 60,
                   "window over which the estimated velocity must follow the commanded tilt (g tan(tilt) "
                   "integrated); an estimate that does not has come loose from the vehicle, as a LiDAR "

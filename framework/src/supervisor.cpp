@@ -123,6 +123,11 @@ void Supervisor::set_fault(double t, Fault f, bool on, const std::string& detail
   }
 }
 
+std::string Supervisor::cause_of(Fault f) const {
+  const auto it = active_.find(f);
+  return it == active_.end() ? to_string(f) : std::string(to_string(f)) + ": " + it->second;
+}
+
 void Supervisor::request_land(double t, const std::string& cause) {
   if (mode_ == SafetyMode::Nominal || mode_ == SafetyMode::Hold) set_mode(t, SafetyMode::Land, cause);
 }

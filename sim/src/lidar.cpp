@@ -348,16 +348,32 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
   if (R > kStack) mixed_heap.resize(R), mixed = mixed_heap.data();
   if (config_.mixed_pixel_prob > 0) {
     const float edge = float(config_.mixed_pixel_edge), prob = float(config_.mixed_pixel_prob);
+    // A depth edge is a jump no continuous surface makes between two beams:
+    // on a plane seen at incidence i, beams d apart range r d tan(i) apart
+    // (twice that allowed for the change of i between them). A floor seen
+    // far off jumps metres from ring to ring without any edge in a
+    // footprint; mixing there put points under the floor, the farther the
+    // more, which pitched the odometry's map in a tunnel (docs/simulator.md).
+    const float d_column = float(2 * M_PI / config_.columns);
+    const float d_ring = R > 1 ? float((config_.fov_up - config_.fov_down) / (R - 1)) : 0.f;
+    const auto is_edge = [&](int k, float other, float step) {
+      if (!std::isfinite(other)) return false;
+      const float ci = cosi[k] < 0.f ? 1.f : std::max(cosi[k], 0.05f);  // a smoke return: no surface
+      const float continuous = 2.f * ranges[k] * step * std::sqrt(1.f - ci * ci) / ci;
+      return std::abs(other - ranges[k]) > edge + continuous;
+    };
     for (int k = 0; k < n; ++k) {
       mixed[k] = ranges[k];
       if (!std::isfinite(ranges[k])) continue;
       const int r = ring_of[k];
       float other = last_range[size_t(r)];  // the previous column, same ring
-      if (!(std::isfinite(other) && std::abs(other - ranges[k]) > edge) && k + 1 < n && ring_of[k + 1] == r + 1)
+      bool at_edge = is_edge(k, other, d_column);
+      if (!at_edge && k + 1 < n && ring_of[k + 1] == r + 1) {
         other = ranges[k + 1];  // the next ring, same column
+        at_edge = is_edge(k, other, d_ring);
+      }
       // Drawn at edges only: the stream is the artefacts' own, so the classic one stays put.
-      if (std::isfinite(other) && std::abs(other - ranges[k]) > edge && artefacts.uniform() < prob)
-        mixed[k] = ranges[k] + artefacts.uniform() * (other - ranges[k]);
+      if (at_edge && artefacts.uniform() < prob) mixed[k] = ranges[k] + artefacts.uniform() * (other - ranges[k]);
     }
     std::fill(last_range.begin(), last_range.end(), INFINITY);
     for (int k = 0; k < n; ++k) last_range[size_t(ring_of[k])] = ranges[k];

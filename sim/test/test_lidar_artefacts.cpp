@@ -109,6 +109,33 @@ TEST(LidarArtefacts, MixedPixelsFallBetweenTheEdgesAtTheirRate) {
   EXPECT_NEAR(double(half) / double(all), 0.5, 0.1);
 }
 
+TEST(LidarArtefacts, AContinuousFloorSeenFarOffHasNoMixedPixels) {
+  // Open ground 1 m under the sensor, nothing else. Far off, neighbouring
+  // rings hit it metres apart, far past mixed_pixel_edge, but no footprint
+  // straddles an edge: every return stays on the floor.
+  WorldSpec spec;
+  spec.name = "floor";
+  spec.ground_z = -1.0;
+  const auto world = std::make_shared<World>(spec);
+  LidarConfig c = ideal();
+  c.mixed_pixel_prob = 1.0;
+  Rng a(5), b(5);
+  const auto truth = ranges(LidarModel(ideal()).sweep(*world, origin, 0.0, a));
+  const Scan s = LidarModel(c).sweep(*world, origin, 0.0, b);
+  long far = 0, jumps = 0;
+  double worst = 0.0;
+  for (const LidarPoint& p : s.points) {
+    worst = std::max(worst, std::abs(range(p) - truth.at({p.ring, p.column})));
+    far += range(p) > 10.0;
+    const auto up = truth.find({p.ring + 1, p.column});
+    jumps += up != truth.end() && std::abs(up->second - range(p)) > c.mixed_pixel_edge;
+  }
+  std::printf("open floor: %zu returns, %ld beyond 10 m, %ld ring-to-ring jumps over %.1f m; worst shift %.4f m\n",
+              s.points.size(), far, jumps, c.mixed_pixel_edge, worst);
+  EXPECT_GT(jumps, 1000) << "the floor must jump from ring to ring for the test to mean anything";
+  EXPECT_LT(worst, 1e-3) << "a return mixed on a continuous surface";
+}
+
 TEST(LidarArtefacts, DetectionFadesWithRangeAndIncidence) {
   const auto world = closed_room();
   LidarConfig c = ideal();

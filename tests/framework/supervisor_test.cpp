@@ -100,11 +100,11 @@ TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
     s.odometry(t, true, k % 100 != 0);
     EXPECT_EQ(s.update(t, Vec3(0, 0, 1), false), SafetyMode::Nominal) << "t " << t;
   }
-  // Then degenerate without a break: hold after degenerate_timeout (20 s), land 3 s later.
+  // Then degenerate without a break: hold after degenerate_timeout (60 s), land 3 s later.
   s.odometry(t, true, false);  // the last good scan
   t += 0.1;
   const double from = t;
-  for (; t < from + 30; t += 0.1) {
+  for (; t < from + 70; t += 0.1) {
     s.imu(t, true);
     s.estimator(t, true);
     s.odometry(t, true, true);
@@ -112,10 +112,10 @@ TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
   }
   ASSERT_EQ(s.events().size(), 2u);
   EXPECT_EQ(s.events()[0].to, SafetyMode::Hold);
-  EXPECT_NEAR(s.events()[0].t, from + 20.0, 0.15);
+  EXPECT_NEAR(s.events()[0].t, from + 60.0, 0.15);
   EXPECT_NE(s.events()[0].cause.find("odometry_degenerate"), std::string::npos) << s.events()[0].cause;
   EXPECT_EQ(s.events()[1].to, SafetyMode::Land);
-  EXPECT_NEAR(s.events()[1].t, from + 23.0, 0.15);
+  EXPECT_NEAR(s.events()[1].t, from + 63.0, 0.25);  // two 0.1 s steps past each bound
 }
 
 TEST(Supervisor, RepeatedPlannerFailuresHold) {
@@ -274,6 +274,21 @@ TEST(Supervisor, AnEstimateStuckWhileTheVehicleIsTiltedLands) {
   // A full window (4 s) is needed before it can say; 2 m/s at 0.98 m/s^2 is reached within it.
   EXPECT_GE(s.events()[0].t, 4.0 - 1e-9);
   EXPECT_LT(s.events()[0].t, 4.1);
+}
+
+TEST(Supervisor, AFaultsCauseNamesItAsItsFailsafeWould) {
+  Supervisor s = make();
+  EXPECT_EQ(s.cause_of(Fault::EstimateUnresponsive), "estimate_unresponsive");  // not active: the name alone
+  s.raise(1.0, Fault::PluginThrew, "control: boom");
+  EXPECT_EQ(s.cause_of(Fault::PluginThrew), "plugin_threw: control: boom");
+  // The flight loop's blind descent lands the supervisor with it (request_land),
+  // so the landing and its cause stay when the fault clears.
+  s.request_land(1.0, s.cause_of(Fault::PluginThrew));
+  s.clear(Fault::PluginThrew);
+  s.update(1.1, Vec3(0, 0, 2), false);
+  ASSERT_FALSE(s.events().empty());
+  EXPECT_EQ(s.mode(), SafetyMode::Land);
+  EXPECT_EQ(s.events()[0].cause, "plugin_threw: control: boom");
 }
 
 TEST(Supervisor, OnTheGroundATiltCommandIsNoFault) {

@@ -29,4 +29,11 @@ if(_have_all AND KESTREL_BUILD_TESTS)
   set_tests_properties(missions_attitude_probe_campaign PROPERTIES
     ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
   kestrel_test_timeout(missions_attitude_probe_campaign 1200)
+  # The tunnel, 2 seeds: degenerate odometry flown on, a stuck estimate landed (issue 23, item 7).
+  add_test(NAME missions_tunnel_probe_campaign
+    COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
+      -DWORK=${CMAKE_BINARY_DIR}/tests/tunnel_probe -P ${CMAKE_CURRENT_SOURCE_DIR}/check_tunnel_probe.cmake)
+  set_tests_properties(missions_tunnel_probe_campaign PROPERTIES
+    ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+  kestrel_test_timeout(missions_tunnel_probe_campaign 900)
 endif()

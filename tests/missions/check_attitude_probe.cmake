@@ -1,16 +1,8 @@
 # Issue 29's probe: the robustness randomisation (1-2 deg attitude error,
 # flight-controller biases, wind, LiDAR noise) over the three paper missions,
 # 5 seeds each, flown with `kestrel campaign`: every run succeeds, none collides.
-file(REMOVE_RECURSE ${WORK})
-execute_process(COMMAND ${KESTREL} campaign ${SOURCE}/configs/campaign/attitude_probe.yaml --seeds 5 --jobs 2
-  --out ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-message("${out}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "kestrel campaign failed (${rc}):\n${err}")
-endif()
-file(STRINGS ${WORK}/campaign.csv rows)
-list(REMOVE_AT rows 0)  # the header
-list(LENGTH rows n)
+include(${CMAKE_CURRENT_LIST_DIR}/run_campaign.cmake)
+kestrel_run_campaign(${SOURCE}/configs/campaign/attitude_probe.yaml 5)
 set(good 0)
 foreach(row IN LISTS rows)
   # world,kind,seed,success,failure,collisions,...

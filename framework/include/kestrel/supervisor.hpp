@@ -77,6 +77,8 @@ class Supervisor {
   /// The operator or mission ends the flight: land now.
   void request_land(double t, const std::string& cause);
   bool active(Fault f) const { return active_.count(f) != 0; }
+  /// "<fault>: <detail>" of an active fault, as a failsafe event names it (the fault's name alone if inactive).
+  std::string cause_of(Fault f) const;
   /// The geofence (supervisor.geofence_min / geofence_max): also the planner's bounds and the operator's goal check.
   const Box& geofence() const { return geofence_; }
   /// The planner's bounds: the geofence shrunk by geofence_margin, with its floor raised to min_plan_altitude

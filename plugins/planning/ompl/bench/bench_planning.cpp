@@ -366,7 +366,8 @@ BENCHMARK(BM_ReferenceGap)->Iterations(1)->Unit(benchmark::kMillisecond);
 #define KESTREL_OPTIMALITY_SWEEP(b)                                                                                \
   BENCHMARK(b)->ArgNames({"w10", "lw10", "cells"})->Args({15, 15, 16})->Args({10, 15, 16})->Args({12, 15, 16})     \
       ->Args({15, 10, 16})->Args({10, 10, 16})->Args({15, 15, 24})->Args({10, 10, 24})->Args({10, 10, 20})        \
-      ->Args({12, 12, 24})->Args({10, 15, 24})->Args({10, 10, 32})->Iterations(1)                                  \
+      ->Args({12, 12, 24})->Args({10, 15, 24})->Args({10, 10, 32})->Args({12, 15, 24})->Args({13, 13, 24})        \
+      ->Args({12, 12, 20})->Args({12, 12, 28})->Iterations(1)                                                      \
       ->Unit(benchmark::kMillisecond)
 KESTREL_OPTIMALITY_SWEEP(BM_ReferenceGapSweep);
 KESTREL_OPTIMALITY_SWEEP(BM_Replan128Sweep);

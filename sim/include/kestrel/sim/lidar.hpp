@@ -46,8 +46,9 @@ struct LidarConfig {
   /// range by r * divergence / 2 * tan(incidence) on an oblique surface. OS0: 0.0061 (0.35 deg).
   double beam_divergence = 0.0;
   /// Probability that a beam whose neighbour (the next ring, the previous
-  /// column) ranges mixed_pixel_edge farther or nearer returns in between:
-  /// its footprint straddles the edge. OS0: 0.5.
+  /// column) ranges mixed_pixel_edge farther or nearer than a continuous
+  /// surface at its incidence would returns in between: its footprint
+  /// straddles the edge. OS0: 0.5.
   double mixed_pixel_prob = 0.0;
   double mixed_pixel_edge = 0.3;  ///< m
   /// m: range at which a surface of reflectivity 1 at normal incidence is

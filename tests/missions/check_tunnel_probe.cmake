@@ -1,0 +1,29 @@
+# The tunnel (configs/campaign/tunnel_probe.yaml), 2 seeds: the odometry is
+# degenerate along the axis for most of the 120 m. The supervisor's policy
+# (docs/faults.md) flies degenerate spells on and lands an estimate that
+# sticks: no run collides, a failed run ends in a named failsafe, and the
+# degeneracy bound does not cut a flight whose estimate holds (the 20 s
+# bound stopped every one of them 36-96 m in).
+include(${CMAKE_CURRENT_LIST_DIR}/run_campaign.cmake)
+kestrel_run_campaign(${SOURCE}/configs/campaign/tunnel_probe.yaml 2)
+set(good 0)
+foreach(row IN LISTS rows)
+  # world,kind,seed,success,failure,collisions,...
+  if(row MATCHES "^\"tunnel\",\"[a-z_]+\",[0-9]+,true,\"\",0,")
+    math(EXPR good "${good} + 1")
+  elseif(NOT row MATCHES "^\"tunnel\",\"[a-z_]+\",[0-9]+,false,\"[^\"]+\",0,")
+    message(SEND_ERROR "a tunnel run collided or failed without a cause: ${row}")
+  endif()
+endforeach()
+foreach(s 1 2)
+  file(READ ${WORK}/runs/tunnel/${s}/summary.json summary)
+  string(JSON events LENGTH "${summary}" failsafes)
+  string(JSON ok GET "${summary}" success)
+  if(NOT ok AND events EQUAL 0)
+    message(SEND_ERROR "tunnel seed ${s} failed without a failsafe:\n${summary}")
+  endif()
+endforeach()
+if(NOT n EQUAL 2 OR good LESS 1)
+  message(FATAL_ERROR "${good} of ${n} tunnel runs reached the goal (at least 1 expected)")
+endif()
+file(REMOVE_RECURSE ${WORK}/runs)
