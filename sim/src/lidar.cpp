@@ -169,7 +169,7 @@ LidarModel::SweepInProgress::SweepInProgress(const LidarModel& model, double t_s
   const uint64_t seed = rng();
   noise_ = NoiseStream(seed);
   artefacts_ = NoiseStream(seed ^ 0x6A09E667F3BCC909ull);
-  if (model.config_.mixed_pixel_prob > 0) last_range_.assign(size_t(model.config_.rings), INFINITY);
+  if (model.config_.mixed_pixel_prob > 0) last_hit_.assign(size_t(model.config_.rings), PreviousHit{});
   t_start_ = t_start;
   const LidarConfig& c = model.config_;
   if (c.sweep_loss > 0) lost_ = artefacts_.uniform() < float(c.sweep_loss);
@@ -198,7 +198,7 @@ void LidarModel::SweepInProgress::cast_before(const World& world, const PoseFn& 
     if (packet_lost_) continue;
     const Iso3 T = lidar_pose_at(t_fire);
     if (!T.matrix().allFinite()) throw std::invalid_argument("LidarModel::sweep: pose function returned a non-finite pose");
-    model_->fire_column(next_column_, world, T, t_start_, noise_, artefacts_, last_range_, *scan_);
+    model_->fire_column(next_column_, world, T, t_start_, noise_, artefacts_, last_hit_, *scan_);
   }
 }
 
@@ -292,7 +292,7 @@ void LidarModel::smoke_column(const std::vector<SmokeSpec>& smoke, const Vec3f& 
 }
 
 void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise,
-                             NoiseStream& artefacts, std::vector<float>& last_range, Scan& scan) const {
+                             NoiseStream& artefacts, std::vector<PreviousHit>& last_hit, Scan& scan) const {
   const int R = config_.rings;
   // Per-column scratch, on the stack for the usual ring counts.
   constexpr int kStack = 256;
@@ -349,34 +349,38 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
   if (config_.mixed_pixel_prob > 0) {
     const float edge = float(config_.mixed_pixel_edge), prob = float(config_.mixed_pixel_prob);
     // A depth edge is a jump no continuous surface makes between two beams:
-    // on a plane seen at incidence i, beams d apart range r d tan(i) apart
+    // on a plane, beams d apart range about r d tan(i) apart, r and i (the
+    // incidence) those of the farther beam, which is the more oblique one
     // (twice that allowed for the change of i between them). A floor seen
     // far off jumps metres from ring to ring without any edge in a
     // footprint; mixing there put points under the floor, the farther the
     // more, which pitched the odometry's map in a tunnel (docs/simulator.md).
+    // At a silhouette the farther beam meets the background head-on: an edge.
     const float d_column = float(2 * M_PI / config_.columns);
     const float d_ring = R > 1 ? float((config_.fov_up - config_.fov_down) / (R - 1)) : 0.f;
-    const auto is_edge = [&](int k, float other, float step) {
+    const auto is_edge = [&](int k, float other, float other_cosi, float step) {
       if (!std::isfinite(other)) return false;
-      const float ci = cosi[k] < 0.f ? 1.f : std::max(cosi[k], 0.05f);  // a smoke return: no surface
-      const float continuous = 2.f * ranges[k] * step * std::sqrt(1.f - ci * ci) / ci;
+      const bool farther = other > ranges[k];
+      const float c = farther ? other_cosi : cosi[k];
+      const float ci = c < 0.f ? 1.f : std::clamp(c, 0.05f, 1.f);  // a smoke return: no surface
+      const float continuous = 2.f * std::max(other, ranges[k]) * step * std::sqrt(1.f - ci * ci) / ci;
       return std::abs(other - ranges[k]) > edge + continuous;
     };
     for (int k = 0; k < n; ++k) {
       mixed[k] = ranges[k];
       if (!std::isfinite(ranges[k])) continue;
       const int r = ring_of[k];
-      float other = last_range[size_t(r)];  // the previous column, same ring
-      bool at_edge = is_edge(k, other, d_column);
+      float other = last_hit[size_t(r)].range;  // the previous column, same ring
+      bool at_edge = is_edge(k, other, last_hit[size_t(r)].cosi, d_column);
       if (!at_edge && k + 1 < n && ring_of[k + 1] == r + 1) {
         other = ranges[k + 1];  // the next ring, same column
-        at_edge = is_edge(k, other, d_ring);
+        at_edge = is_edge(k, other, cosi[k + 1], d_ring);
       }
       // Drawn at edges only: the stream is the artefacts' own, so the classic one stays put.
       if (at_edge && artefacts.uniform() < prob) mixed[k] = ranges[k] + artefacts.uniform() * (other - ranges[k]);
     }
-    std::fill(last_range.begin(), last_range.end(), INFINITY);
-    for (int k = 0; k < n; ++k) last_range[size_t(ring_of[k])] = ranges[k];
+    std::fill(last_hit.begin(), last_hit.end(), PreviousHit{});
+    for (int k = 0; k < n; ++k) last_hit[size_t(ring_of[k])] = {ranges[k], cosi[k]};
   }
   for (int k = 0; k < n; ++k) {
     if (!std::isfinite(ranges[k])) continue;
@@ -396,7 +400,7 @@ void LidarModel::fire_column(int c, const World& world, const Iso3& T, double t_
     }
     if (extra) {
       const float geometric = config_.mixed_pixel_prob > 0 ? mixed[k] : ranges[k];
-      const float c_inc = smoke_return ? 1.f : std::max(cosi[k], 0.05f);
+      const float c_inc = smoke_return ? 1.f : std::clamp(cosi[k], 0.05f, 1.f);  // a unit dot product can be 1 + eps
       // Range noise growing with range, and the footprint's spread on an oblique surface:
       // one Gaussian of the summed variance, on the classic stream's draw (no extra draw).
       const float grow = float(config_.range_noise_per_m) * geometric;

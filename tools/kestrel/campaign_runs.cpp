@@ -84,7 +84,7 @@ std::string run_config(const CampaignConfig& c, const CampaignWorld& w, uint64_t
     // shorter than the flight through a 120 m tunnel at 1 m/s, which failed
     // as "timeout" metres before the goal with the estimate 0.2 m off.
     y << "    - {type: goto, position: " << vec(goal.position) << ", yaw: " << num(s.yaw())
-      << ", tolerance: 0.3, timeout: " << num(c.max_time) << "}\n";
+      << ", tolerance: 0.3, timeout: " << num(std::min(c.max_time, 1e4)) << "}\n";  // the goto's own limit
     y << "    - {type: land}\n";
   }
   // The campaign keeps summaries and logs, not sweeps.

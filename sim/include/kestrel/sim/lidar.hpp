@@ -2,6 +2,7 @@
 // A rotating multi-beam LiDAR, Ouster OS0-128-like by default. All beams of
 // one azimuth column fire together; the columns sweep once per period, so a
 // scan taken while the vehicle moves is distorted exactly like a real one.
+#include <cmath>
 #include <functional>
 #include <random>
 
@@ -79,6 +80,12 @@ struct LidarConfig {
 /// their props and two landing legs, beside the central body.
 std::vector<Box> airframe_m210();
 
+/// A beam's range and incidence cosine, kept for the next column's mixed-pixel test.
+struct PreviousHit {
+  float range = INFINITY;
+  float cosi = 1.f;
+};
+
 class LidarModel {
  public:
   explicit LidarModel(const LidarConfig& config);
@@ -137,7 +144,7 @@ class LidarModel {
     std::shared_ptr<Scan> scan_;
     NoiseStream noise_;
     NoiseStream artefacts_;          ///< a second stream: artefacts never shift the classic one
-    std::vector<float> last_range_;  ///< per ring, the previous column's range (mixed pixels)
+    std::vector<PreviousHit> last_hit_;  ///< per ring, the previous column's hit (mixed pixels)
     double t_start_ = 0.0;           ///< the true start; scan_->stamp carries the jitter
     bool lost_ = false;
     bool packet_lost_ = false;       ///< the packet of next_column_
@@ -147,7 +154,7 @@ class LidarModel {
  private:
   /// Casts column c of a sweep into scan.
   void fire_column(int c, const World& world, const Iso3& T, double t_start, NoiseStream& noise,
-                   NoiseStream& artefacts, std::vector<float>& last_range, Scan& scan) const;
+                   NoiseStream& artefacts, std::vector<PreviousHit>& last_hit, Scan& scan) const;
   /// Smoke along a column's beams: early returns replace ranges[k] (cosi[k] = -1 marks them),
   /// transmission[k] is the two-way power share that reaches a target behind it.
   void smoke_column(const std::vector<SmokeSpec>& smoke, const Vec3f& origin, const Vec3f* dirs, int n,
