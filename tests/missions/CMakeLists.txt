@@ -21,19 +21,16 @@ if(_have_all)
   endforeach()
 endif()
 
-# Issue 29's 5-seed probe over the paper missions at a flight controller's attitude error.
+# A campaign flown by `kestrel campaign` and held to its check script
+# (check_<probe>.cmake, with run_campaign.cmake): missions_<probe>_campaign.
+function(kestrel_campaign_check probe timeout)
+  add_test(NAME missions_${probe}_campaign
+    COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
+      -DWORK=${CMAKE_BINARY_DIR}/tests/${probe} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_${probe}.cmake)
+  set_tests_properties(missions_${probe}_campaign PROPERTIES ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
+  kestrel_test_timeout(missions_${probe}_campaign ${timeout})
+endfunction()
 if(_have_all AND KESTREL_BUILD_TESTS)
-  add_test(NAME missions_attitude_probe_campaign
-    COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
-      -DWORK=${CMAKE_BINARY_DIR}/tests/attitude_probe -P ${CMAKE_CURRENT_SOURCE_DIR}/check_attitude_probe.cmake)
-  set_tests_properties(missions_attitude_probe_campaign PROPERTIES
-    ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
-  kestrel_test_timeout(missions_attitude_probe_campaign 1200)
-  # The tunnel, 2 seeds: degenerate odometry flown on, a stuck estimate landed (issue 23, item 7).
-  add_test(NAME missions_tunnel_probe_campaign
-    COMMAND ${CMAKE_COMMAND} -DKESTREL=$<TARGET_FILE:kestrel> -DSOURCE=${CMAKE_SOURCE_DIR}
-      -DWORK=${CMAKE_BINARY_DIR}/tests/tunnel_probe -P ${CMAKE_CURRENT_SOURCE_DIR}/check_tunnel_probe.cmake)
-  set_tests_properties(missions_tunnel_probe_campaign PROPERTIES
-    ENVIRONMENT "KESTREL_PLUGIN_PATH=${KESTREL_PLUGIN_OUTPUT_DIR}")
-  kestrel_test_timeout(missions_tunnel_probe_campaign 900)
+  kestrel_campaign_check(attitude_probe 1200)  # issue 29: 5 seeds over the paper missions at a flight controller's attitude error
+  kestrel_campaign_check(tunnel_probe 900)     # issue 23: 2 seeds, degenerate odometry flown on, a stuck estimate landed
 endif()
