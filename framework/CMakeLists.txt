@@ -19,6 +19,7 @@ add_library(kestrel_framework SHARED
   src/compare_config.cpp
   src/recorder.cpp
   src/record.cpp
+  src/recording_meta.cpp
   src/scan_record_reader.cpp
   src/supervisor.cpp
   src/command_response.cpp

@@ -1,6 +1,7 @@
 #include <atomic>
 #include "kestrel/executive.hpp"
 
+#include "kestrel/recording_meta.hpp"
 #include "kestrel/stop_signal.hpp"
 
 #include <filesystem>
@@ -65,13 +66,9 @@ RunResult run_pipeline(const PipelineConfig& cfg, const PluginRegistry& registry
     for (const auto& slot : slot_names()) pl[slot] = cfg.slots.at(slot).plugin;
     const Pose x = Pose::from_iso(pipeline.hardware->lidar_extrinsic());
     const Pose s0 = pipeline.hardware->initial_pose();
-    auto pose_json = [](const Pose& p) {
-      return Json::array({p.position.x(), p.position.y(), p.position.z(), p.orientation.w(), p.orientation.x(),
-                          p.orientation.y(), p.orientation.z()});
-    };
     rec->write("meta", 0.0, {{"config", cfg.file}, {"seed", seed}, {"pipeline", pl}, {"world", cfg.world},
-                             {"format", "kestrel-flight-recording/1"}, {"lidar_extrinsic", pose_json(x)},
-                             {"initial_pose", pose_json(s0)}, {"scan_decimation", cfg.recorder.get_int("scan_decimation")}});
+                             {"format", "kestrel-flight-recording/1"}, {"lidar_extrinsic", recorded_pose(x)},
+                             {"initial_pose", recorded_pose(s0)}, {"scan_decimation", cfg.recorder.get_int("scan_decimation")}});
     rec->flush();
   }
   RunResult result;

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "kestrel/recording_meta.hpp"
 #include "export_feed.hpp"
 #include "recording_stream.hpp"
 #include "scan_input.hpp"
@@ -31,13 +32,6 @@ struct FlightLog {
   int scan_decimation = 1;
   std::vector<StampedPose> truth;  ///< base_link in map, in time order
 };
-
-Pose pose7(const nlohmann::json& j) {
-  Pose p;
-  p.position = Vec3(j.at(0), j.at(1), j.at(2));
-  p.orientation = Quat(j.at(3), j.at(4), j.at(5), j.at(6)).normalized();
-  return p;
-}
 
 // Only the meta record and the truth channel: the rest of flight.jsonl is not needed here.
 FlightLog read_flight_log(const std::string& dir) {
@@ -60,8 +54,9 @@ FlightLog read_flight_log(const std::string& dir) {
       const std::string ch = j.at("ch");
       if (ch == "meta") {
         meta = true;
-        if (j.contains("lidar_extrinsic")) log.lidar_extrinsic = pose7(j["lidar_extrinsic"]).iso();
-        log.scan_decimation = j.value("scan_decimation", 1);
+        const RecordingMeta m = read_recording_meta(j);
+        if (m.lidar_extrinsic) log.lidar_extrinsic = m.lidar_extrinsic->iso();
+        log.scan_decimation = m.scan_decimation;
       } else if (ch == "truth" && j.contains("q")) {
         StampedPose s;
         s.t = j.at("t");
@@ -71,7 +66,7 @@ FlightLog read_flight_log(const std::string& dir) {
         s.pose.orientation = Quat(q.at(0), q.at(1), q.at(2), q.at(3)).normalized();
         if (log.truth.empty() || s.t > log.truth.back().t) log.truth.push_back(s);
       }
-    } catch (const nlohmann::json::exception& e) {
+    } catch (const std::exception& e) {  // a field of this line: nlohmann's or the meta reader's
       throw std::runtime_error(f + ":" + std::to_string(n) + ": " + e.what());
     }
   }

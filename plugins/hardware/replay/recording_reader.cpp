@@ -5,17 +5,12 @@
 #include <stdexcept>
 
 #include "kestrel/recorder.hpp"
+#include "kestrel/recording_meta.hpp"
 
 namespace kestrel::replay {
 namespace {
 Vec3 v3(const nlohmann::json& j) { return Vec3(j.at(0), j.at(1), j.at(2)); }
 Quat q4(const nlohmann::json& j) { return Quat(j.at(0), j.at(1), j.at(2), j.at(3)).normalized(); }
-Pose pose7(const nlohmann::json& j) {
-  Pose p;
-  p.position = Vec3(j.at(0), j.at(1), j.at(2));
-  p.orientation = Quat(j.at(3), j.at(4), j.at(5), j.at(6)).normalized();
-  return p;
-}
 }  // namespace
 
 Recording load_recording(const std::string& dir) {
@@ -37,9 +32,10 @@ Recording load_recording(const std::string& dir) {
       const std::string ch = j.at("ch");
       if (ch == "meta") {
         have_meta = true;
-        if (j.contains("lidar_extrinsic")) r.lidar_extrinsic = pose7(j["lidar_extrinsic"]).iso();
-        if (j.contains("initial_pose")) r.initial_pose = pose7(j["initial_pose"]);
-        r.scan_decimation = j.value("scan_decimation", 1);
+        const RecordingMeta m = read_recording_meta(j);
+        if (m.lidar_extrinsic) r.lidar_extrinsic = m.lidar_extrinsic->iso();
+        if (m.initial_pose) r.initial_pose = *m.initial_pose;
+        r.scan_decimation = m.scan_decimation;
       } else if (ch == "imu") {
         ImuSample s;
         s.t = j.at("t");
@@ -56,7 +52,7 @@ Recording load_recording(const std::string& dir) {
         if (j.contains("a")) s.acceleration = v3(j["a"]);
         r.truth.push_back(s);
       }
-    } catch (const nlohmann::json::exception& e) {
+    } catch (const std::exception& e) {  // a field of this line: nlohmann's or the meta reader's
       throw std::runtime_error(f + ":" + std::to_string(n) + ": " + e.what());
     }
   }

@@ -71,6 +71,28 @@ TEST(Replay, MissingRecordingIsAClearError) {
   }
 }
 
+// Found by the recording fuzzer: a float where an integer belongs was
+// converted to int, which is undefined for 1e30.
+TEST(Replay, MetaFieldsOutOfRangeNameTheField) {
+  const std::string d = tmpdir("meta");
+  const std::pair<std::string, std::string> cases[] = {
+      {"\"scan_decimation\":1e30", "scan_decimation is not an integer in [0, 1000]"},
+      {"\"scan_decimation\":-1", "scan_decimation is not an integer in [0, 1000]"},
+      {"\"scan_decimation\":2.5", "scan_decimation is not an integer in [0, 1000]"},
+      {"\"initial_pose\":[0,0,0,0,0,0,0]", "initial_pose: pose quaternion has zero length"},
+      {"\"lidar_extrinsic\":[0,0,\"x\",1,0,0,0]", "lidar_extrinsic: pose element 2 is not a finite number"},
+      {"\"lidar_extrinsic\":[0,0,0,1,0,0]", "lidar_extrinsic: a pose is 7 numbers"}};
+  for (const auto& [field, message] : cases) {
+    std::ofstream(d + "/flight.jsonl") << "{\"t\":0,\"ch\":\"meta\"," << field << "}\n";
+    try {
+      kestrel::replay::load_recording(d);
+      ADD_FAILURE() << field << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("flight.jsonl:1: " + message), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Replay, MalformedLineNamesFileAndLine) {
   const std::string d = tmpdir("bad");
   std::ofstream(d + "/flight.jsonl") << "{\"t\":0,\"ch\":\"meta\"}\nnot json\n{\"t\":1,\"ch\":\"imu\"}\n";
