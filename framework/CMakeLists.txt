@@ -23,6 +23,8 @@ add_library(kestrel_framework SHARED
   src/scan_record_reader.cpp
   src/supervisor.cpp
   src/command_response.cpp
+  src/imu_bias_filter.cpp
+  src/imu_response.cpp
   src/blind_descent.cpp
   src/stop_signal.cpp
   src/trajectory_guard.cpp

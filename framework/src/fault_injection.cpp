@@ -88,25 +88,51 @@ class FaultyHardware final : public ForwardingHardware, private SensorSink {
   SensorSink* out_ = nullptr;
 };
 
-// Odometry divergence: from `at` on, every pose is off by `offset`.
-class DivergingOdometry final : public Forwarding<Odometry> {
+// An odometry decorator: everything but on_scan() goes to the wrapped plugin.
+class ForwardingOdometry : public Forwarding<Odometry> {
  public:
-  DivergingOdometry(std::shared_ptr<Odometry> inner, double at, Vec3 offset)
-      : Forwarding(std::move(inner)), at_(at), offset_(offset) {}
-  std::optional<OdometryEstimate> on_scan(const Scan& scan) override {
-    auto e = inner_->on_scan(scan);
-    if (e && e->t >= at_) e->pose.position += offset_;
-    return e;
-  }
+  using Forwarding::Forwarding;
   void on_scan_progress(const ScanProgress& p) override { inner_->on_scan_progress(p); }
   void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
   bool deskewed_last_scan(const Scan& scan, std::vector<Vec3f>* points) const override {
     return inner_->deskewed_last_scan(scan, points);
   }
+};
+
+// Odometry divergence: from `at` on, every pose is off by `offset`.
+class DivergingOdometry final : public ForwardingOdometry {
+ public:
+  DivergingOdometry(std::shared_ptr<Odometry> inner, double at, Vec3 offset)
+      : ForwardingOdometry(std::move(inner)), at_(at), offset_(offset) {}
+  std::optional<OdometryEstimate> on_scan(const Scan& scan) override {
+    auto e = inner_->on_scan(scan);
+    if (e && e->t >= at_) e->pose.position += offset_;
+    return e;
+  }
 
  private:
   double at_;
   Vec3 offset_;
+};
+
+// An odometry that sticks: in the window, every estimate repeats the pose of
+// the first one in it, fresh stamps and all, unflagged. What a scan matcher
+// does in a featureless corridor, converged on the map it built itself.
+class StuckOdometry final : public ForwardingOdometry {
+ public:
+  StuckOdometry(std::shared_ptr<Odometry> inner, Window w) : ForwardingOdometry(std::move(inner)), w_(w) {}
+  std::optional<OdometryEstimate> on_scan(const Scan& scan) override {
+    auto e = inner_->on_scan(scan);
+    if (!e || !w_.contains(e->t)) return e;
+    if (!held_) held_ = e->pose;
+    e->pose = *held_;
+    e->degenerate = false;
+    return e;
+  }
+
+ private:
+  Window w_;
+  std::optional<Pose> held_;
 };
 
 // A planner that fails (no solution) or overruns its budget (nothing usable in time).
@@ -163,15 +189,10 @@ struct Misbehaviour {
   }
 };
 
-class ThrowingOdometry final : public Forwarding<Odometry> {
+class ThrowingOdometry final : public ForwardingOdometry {
  public:
-  ThrowingOdometry(std::shared_ptr<Odometry> in, Misbehaviour th) : Forwarding(std::move(in)), th_(std::move(th)) {}
+  ThrowingOdometry(std::shared_ptr<Odometry> in, Misbehaviour th) : ForwardingOdometry(std::move(in)), th_(std::move(th)) {}
   std::optional<OdometryEstimate> on_scan(const Scan& scan) override { th_.maybe_misbehave(); return inner_->on_scan(scan); }
-  void on_scan_progress(const ScanProgress& p) override { inner_->on_scan_progress(p); }
-  void on_imu(const ImuSample& imu) override { inner_->on_imu(imu); }
-  bool deskewed_last_scan(const Scan& scan, std::vector<Vec3f>* points) const override {
-    return inner_->deskewed_last_scan(scan, points);
-  }
  private:
   Misbehaviour th_;
 };
@@ -265,7 +286,8 @@ void inject_faults(const PipelineConfig& cfg, const Clock& clock, Pipeline& p) {
     else if (f.type == "odometry_jump") {
       const auto& o = f.params.get_vector("offset");
       p.odometry = std::make_shared<DivergingOdometry>(p.odometry, w.at, Vec3(o[0], o[1], o[2]));
-    } else if (f.type == "planner_fail") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::NoSolution);
+    } else if (f.type == "odometry_stuck") p.odometry = std::make_shared<StuckOdometry>(p.odometry, w);
+    else if (f.type == "planner_fail") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::NoSolution);
     else if (f.type == "planner_overrun") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::Timeout);
     else if (f.type == "plugin_throw") wrap_misbehaving(p, Misbehaviour{clock, w, f.params.get_string("slot")});
     else if (f.type == "plugin_hang")

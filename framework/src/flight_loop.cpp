@@ -145,6 +145,7 @@ void FlightLoop::handle_sensors(double t) {
                     imu.angular_velocity.allFinite() && all_finite(imu.orientation);
     sup_.imu(imu.t, ok);
     if (!ok) continue;
+    sup_.imu_motion(imu);
     if (auto w = imu_rate_.sample(imu.t)) warn_config(t, *w);
     guarded(t, "estimation", [&] { p_.estimation->on_imu(imu); });
     odometry_imu_calls_.push_back(odometry_worker_.post(t, [this, imu] { p_.odometry->on_imu(imu); }));
@@ -716,6 +717,8 @@ RunResult FlightLoop::run() {
   s["collisions"] = gt ? gt->collisions() : 0;
   s["min_clearance_m"] = gt ? Json(metrics_.min_clearance()) : Json(nullptr);
   s["max_tracking_error_m"] = metrics_.max_tracking_error();
+  // How close the estimate came to the response checks' limits (supervisor.hpp).
+  s["estimate_response_mps"] = {{"commands_max", sup_.max_command_response()}, {"imu_max", sup_.max_imu_response()}};
   s["sensor_rates_hz"] = {{"scan", {{"configured", scan_rate_.configured()}, {"measured", scan_rate_.measured()}}},
                           {"imu", {{"configured", imu_rate_.configured()}, {"measured", imu_rate_.measured()}}}};
   s["replans"] = metrics_.replans();

@@ -49,6 +49,15 @@ const ParamSchema& supervisor_schema() {
       .add_double("command_response_limit", 2.0, "m/s", 0.1, 100,
                   "largest difference over command_response_window between the commanded and the estimated "
                   "change of horizontal velocity (drag, wind and the attitude's lag stay well under it)")
+      .add_double("imu_response_window", 2.0, "s", 0.5, 60,
+                  "window over which the estimated velocity must follow the IMU's measured acceleration "
+                  "(imu_response_limit)")
+      .add_double("imu_response_limit", 1.0, "m/s", 0, 100,
+                  "largest difference over imu_response_window between the velocity change the IMU measured "
+                  "(its specific force in the map by the estimate's attitude) and the estimated one; catches what "
+                  "no command shows, as a vehicle coasting on while its odometry holds a pose: land "
+                  "(estimate_unresponsive). A 1 degree tilt error of the estimate reads as 0.34 m/s over 2 s "
+                  "(docs/faults.md; 0 disables)")
       .add_double("estimator_timeout", 0.2, "s", 0.01, 10, "estimator state older than this trips its watchdog")
       .add_int("planner_failures", 3, "", 1, 100, "consecutive failed plans before holding position")
       .add_double("hold_timeout", 3.0, "s", 0, 600, "a cause that persists this long in hold escalates to land")
@@ -176,7 +185,7 @@ const ParamSchema* task_schema(const std::string& type) {
 const std::vector<std::string>& fault_types() {
   static const std::vector<std::string> t = {"lidar_dropout", "imu_nan", "odometry_jump", "planner_fail",
                                              "planner_overrun", "plugin_throw", "plugin_hang", "estimator_stale",
-                                             "clock_jump"};
+                                             "clock_jump", "odometry_stuck"};
   return t;
 }
 
@@ -191,6 +200,11 @@ const ParamSchema* fault_schema(const std::string& type) {
       .add_double("at", 0, "s", 0, 1e5, "simulated time the odometry diverges").required()
       .add_vector("offset", {2.0, 0.0, 0.0}, "m", 3, -1e3, 1e3,
                   "added to every odometry position from then on (a divergence, not a blip)");
+  static const ParamSchema stuck = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the odometry sticks").required()
+      .add_double("duration", 10.0, "s", 0, 1e5,
+                  "how long every odometry pose is the one of `at` (not flagged degenerate: the odometry "
+                  "believes it, as a LiDAR odometry held by a featureless tunnel does)");
   static const ParamSchema planner = ParamSchema()
       .add_double("at", 0, "s", 0, 1e5, "simulated time of the first affected plan").required()
       .add_double("duration", 5.0, "s", 0, 1e5, "plans requested in this window are affected");
@@ -205,6 +219,7 @@ const ParamSchema* fault_schema(const std::string& type) {
   if (type == "lidar_dropout") return &lidar;
   if (type == "imu_nan") return &imu;
   if (type == "odometry_jump") return &jump;
+  if (type == "odometry_stuck") return &stuck;
   if (type == "planner_fail" || type == "planner_overrun") return &planner;
   static const ParamSchema hanger = ParamSchema()
       .add_double("at", 0, "s", 0, 1e5, "simulated time of the call that hangs").required()

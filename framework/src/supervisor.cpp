@@ -64,6 +64,9 @@ Supervisor::Supervisor(const Params& p)
       degenerate_timeout_(p.get_double("degenerate_timeout")),
       response_(p.get_double("command_response_window")),
       response_limit_(p.get_double("command_response_limit")),
+      imu_response_(p.get_double("imu_response_limit") > 0 ? p.get_double("imu_response_window") : 0.0,
+                    p.get_double("imu_response_limit")),
+      imu_response_limit_(p.get_double("imu_response_limit")),
       max_tracking_error_(p.get_double("max_tracking_error")),
       terminate_on_land_timeout_(p.get_string("land_timeout_action") == "terminate"),
       land_speed_(p.get_double("land_speed")),
@@ -151,15 +154,33 @@ std::vector<SafetyEvent> Supervisor::take_new_events() {
 
 void Supervisor::control(double t, const AttitudeCommand& cmd, const VehicleState& estimate, bool airborne) {
   response_.add(t, cmd, estimate, airborne && armed_);
-  if (!(response_.window() > 0)) return;
-  const bool loose = response_.discrepancy() > response_limit_;
-  if (!loose) return set_fault(t, Fault::EstimateUnresponsive, false, {});  // 50 Hz: no text unless it trips
+  imu_response_.estimate(t, estimate, airborne && armed_);
+  max_command_response_ = std::max(max_command_response_, response_.discrepancy());
+  max_imu_response_ = std::max(max_imu_response_, imu_response_.discrepancy() - imu_response_.margin());
+  const bool by_commands = response_.window() > 0 && response_.discrepancy() > response_limit_;
+  // Until the IMU's biases are learnt, what they may add widens the limit.
+  const double imu_limit = imu_response_limit_ + imu_response_.margin();
+  const bool by_imu = imu_response_.window() > 0 && imu_response_.discrepancy() > imu_limit;
+  // The blind descent brakes from the estimate plus this: the error of the
+  // check that tripped, and without a trip the IMU's when it has judged (it
+  // needs no drag model), else the commands'.
+  if (by_imu || (!by_commands && imu_response_.complete())) velocity_error_ = imu_response_.velocity_error();
+  else velocity_error_ = response_.velocity_error();
+  // One fault with either cause: both mean the estimate has come loose, and
+  // one check's quiet step must not clear what the other saw.
+  if (!by_commands && !by_imu) return set_fault(t, Fault::EstimateUnresponsive, false, {});  // 50 Hz: no text unless it trips
   std::ostringstream os;
   os.precision(3);
-  os << "the estimated velocity changed " << response_.discrepancy() << " m/s less or more than the commanded tilt "
-     << "asked for over " << response_.window() << " s (limit " << response_limit_ << " m/s)";
+  if (by_imu)
+    os << "the estimated velocity changed " << imu_response_.discrepancy() << " m/s less or more than the IMU "
+       << "measured over " << imu_response_.window() << " s (limit " << imu_limit << " m/s, of it "
+       << imu_response_.margin() << " for the IMU biases' uncertainty)";
+  else
+    os << "the estimated velocity changed " << response_.discrepancy() << " m/s less or more than the commanded tilt "
+       << "asked for over " << response_.window() << " s (limit " << response_limit_ << " m/s)";
   set_fault(t, Fault::EstimateUnresponsive, true, os.str());
 }
+
 
 void Supervisor::tracking(double t, double distance) {
   // A replan starts its path a second ahead of the vehicle, and a brake

@@ -2,6 +2,8 @@
 // plugins: each must end in its expected safe state, without a collision,
 // with the event in the log and nothing recorded lost.
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <unistd.h>
 
@@ -118,8 +120,13 @@ INSTANTIATE_TEST_SUITE_P(
     Faults, FaultScenario,
     ::testing::Values(Scenario{"lidar_dropout", {"hold", "nominal"}, "odometry", true,
                                {"mission", "hold", "mission", "land", "mission_over"}},
+                      // In the hold the estimator takes the diverged odometry back (a 1.6 m/s step of
+                      // its velocity the IMU never felt): the IMU's check lands it blind.
                       Scenario{"odometry_jump", {"hold", "land", "disarm"}, "odometry_jump", false,
-                               {"mission", "hold", "failsafe_land", "disarmed"}},
+                               {"mission", "hold", "blind_descent", "disarmed"}},
+                      // The command check misses it (the controller commands little): the IMU's sees it.
+                      Scenario{"odometry_stuck", {"land", "disarm"}, "than the IMU measured", false,
+                               {"mission", "failsafe_land", "blind_descent", "disarmed"}},
                       Scenario{"imu_nan", {"land", "disarm"}, "imu_stale", false,
                                {"mission", "failsafe_land", "disarmed"}},
                       Scenario{"planner_fail", {"hold", "nominal"}, "planner_failing", true,
@@ -161,6 +168,28 @@ TEST(FaultScenarioHang, TheWatchdogNamesTheHungCallAndTheHardwareTakesOver) {
               msg.find("the hardware's own failsafe flies the vehicle") != std::string::npos;
     }
   EXPECT_TRUE(named) << "no watchdog record naming the control call";
+  EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
+}
+
+// The odometry sticks at 17 s (configs/faults/odometry_stuck.yaml): the
+// IMU's check fires within seconds and the blind descent brakes from the
+// IMU's velocity, so the vehicle comes to rest near where it was. Without
+// the check it flew on 12.6 m.
+TEST(FaultScenarioOdometryStuck, TheVehicleStopsNearWhereTheOdometryStuck) {
+  const Flight f = fly("odometry_stuck");
+  ASSERT_FALSE(f.summary["failsafes"].empty());
+  const double fired = f.summary["failsafes"][0]["t"];
+  EXPECT_LT(fired - 17.0, 3.0);
+  std::vector<Json> truth;
+  for (const Json& r : f.records)
+    if (r["ch"] == "truth" && r.contains("p")) truth.push_back(r);
+  ASSERT_FALSE(truth.empty());
+  const auto at = std::find_if(truth.begin(), truth.end(), [](const Json& r) { return r["t"].get<double>() >= 17.0; });
+  ASSERT_NE(at, truth.end());
+  const Json& p0 = (*at)["p"];
+  const Json& p1 = truth.back()["p"];
+  const double travelled = std::hypot(p1[0].get<double>() - p0[0].get<double>(), p1[1].get<double>() - p0[1].get<double>());
+  EXPECT_LT(travelled, 4.0) << "from where the odometry stuck to the touchdown";
   EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
 }
 

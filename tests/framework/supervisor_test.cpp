@@ -236,8 +236,15 @@ TEST(Supervisor, NoWatchdogTripsDuringStartupGrace) {
 
 namespace {
 // A step of a vehicle tilted `pitch` forward (yaw 0) whose estimate moves at `v_est`.
-void control_step(Supervisor& s, double t, double pitch, double v_est) {
+// `with_imu`: the IMU too, level and unaccelerated (it reads gravity alone).
+void control_step(Supervisor& s, double t, double pitch, double v_est, bool with_imu = false) {
   healthy(s, t);
+  if (with_imu) {
+    ImuSample imu;
+    imu.t = t;
+    imu.specific_force = Vec3(0, 0, 9.81);
+    s.imu_motion(imu);
+  }
   AttitudeCommand cmd;
   cmd.armed = true;
   cmd.pitch = pitch;
@@ -274,6 +281,41 @@ TEST(Supervisor, AnEstimateStuckWhileTheVehicleIsTiltedLands) {
   // A full window (4 s) is needed before it can say; 2 m/s at 0.98 m/s^2 is reached within it.
   EXPECT_GE(s.events()[0].t, 4.0 - 1e-9);
   EXPECT_LT(s.events()[0].t, 4.1);
+}
+
+namespace {
+// Level, coasting along x with nothing commanded, the estimate at v_est.
+void coast_step(Supervisor& s, double t, double v_est) { control_step(s, t, 0.0, v_est, true); }
+}  // namespace
+
+// The command check's hole: the vehicle coasts at 1.5 m/s, nothing is
+// commanded, and the estimate stops within a second (an odometry that holds
+// a pose). The commands asked for nothing, so they cannot tell; the IMU
+// says the vehicle never braked.
+TEST(Supervisor, AnEstimateThatStopsWhileTheVehicleCoastsLandsByTheImu) {
+  Supervisor s = make();
+  double t = 0;
+  for (; t < 10; t += 0.02) coast_step(s, t, 1.5);
+  EXPECT_TRUE(s.events().empty()) << s.events()[0].cause;
+  const double stuck = t;
+  for (; t < 20 && s.events().empty(); t += 0.02) coast_step(s, t, std::max(0.0, 1.5 * (1.0 - (t - stuck))));
+  ASSERT_EQ(s.events().size(), 1u);
+  EXPECT_EQ(s.events()[0].to, SafetyMode::Land);
+  EXPECT_NE(s.events()[0].cause.find("than the IMU measured"), std::string::npos) << s.events()[0].cause;
+  EXPECT_LT(s.events()[0].t - stuck, 1.5);
+  // The blind descent brakes from the estimate plus this: the IMU's 1.5 m/s.
+  EXPECT_NEAR(std::max(0.0, 1.5 * (1.0 - (s.events()[0].t - stuck))) + s.velocity_error().x(), 1.5, 0.1);
+}
+
+TEST(Supervisor, AZeroImuResponseLimitTurnsTheImuCheckOff) {
+  Params p = Params::defaults(supervisor_schema());
+  p.set("imu_response_limit", 0.0);
+  Supervisor s(p);
+  s.arm(0.0);
+  double t = 0;
+  for (; t < 10; t += 0.02) coast_step(s, t, 1.5);
+  for (; t < 20; t += 0.02) coast_step(s, t, 0.0);
+  EXPECT_TRUE(s.events().empty()) << s.events()[0].cause;  // under the command check's 2 m/s: unseen, as before
 }
 
 TEST(Supervisor, AFaultsCauseNamesItAsItsFailsafeWould) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kestrel/command_response.hpp"
+#include "kestrel/imu_response.hpp"
 #include "kestrel/params.hpp"
 #include "kestrel/types.hpp"
 
@@ -32,7 +33,7 @@ enum class Fault {
   Geofence,         ///< outside the geofence or above max altitude -> hold
   OdometryJump,     ///< the odometry jumped implausibly -> hold
   OdometryDegenerate,  ///< the scans have not constrained every direction for a long while: drifting -> hold, then land
-  EstimateUnresponsive,  ///< the estimate does not follow the commanded tilt (command_response.hpp): it has come loose -> land
+  EstimateUnresponsive,  ///< the estimate does not follow the commanded tilt (command_response.hpp) or the IMU (imu_response.hpp): it has come loose -> land
   TrackingError,    ///< the estimate is farther than max_tracking_error from the planned path -> hold (then replan)
   HardwareError,    ///< the hardware plugin threw (its link failed) -> land
   LoopStalled,      ///< the watchdog saw the loop stop stepping and handed the vehicle to the hardware's failsafe -> land
@@ -46,18 +47,27 @@ class Supervisor {
   explicit Supervisor(const Params& p);
 
   void imu(double t, bool valid);
+  /// A valid IMU sample, for the IMU-response check (ImuResponseMonitor).
+  void imu_motion(const ImuSample& s) { imu_response_.imu(s); }
   /// `degenerate`: the odometry says its scans leave a direction unconstrained.
   void odometry(double t, bool valid, bool degenerate = false);
   void estimator(double t, bool valid);
   void plan(double t, bool usable);
   /// The command of a control step and the estimate it came from: the
-  /// estimate must follow the commanded tilt (CommandResponseMonitor).
+  /// estimate must follow the commanded tilt (CommandResponseMonitor) and
+  /// the measured acceleration (ImuResponseMonitor).
   void control(double t, const AttitudeCommand& cmd, const VehicleState& estimate, bool airborne);
   /// The estimate's distance to the path it follows (0 when it follows none).
   void tracking(double t, double distance);
   /// How much faster the vehicle moves than estimated (x, y), as the last
-  /// command-response check measured it.
-  const Eigen::Vector2d& velocity_error() const { return response_.velocity_error(); }
+  /// control step measured it: by the check that tripped; without a trip by
+  /// the IMU when its check judged (it needs no drag model), else by the commands.
+  const Eigen::Vector2d& velocity_error() const { return velocity_error_; }
+  /// The largest discrepancies of the two response checks so far (m/s),
+  /// for the summary: how close a flight came to their limits (the IMU's
+  /// less its margin for the biases' uncertainty, as it is judged).
+  double max_command_response() const { return max_command_response_; }
+  double max_imu_response() const { return max_imu_response_; }
   /// A fault raised from outside (a plugin threw, a jump detected); `detail` goes into the cause.
   void raise(double t, Fault f, const std::string& detail);
   /// Clears a raised fault (e.g. the plugin stepped fine again).
@@ -97,6 +107,10 @@ class Supervisor {
   double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
   CommandResponseMonitor response_;
   double response_limit_;
+  ImuResponseMonitor imu_response_;
+  double imu_response_limit_;
+  double max_command_response_ = 0.0, max_imu_response_ = 0.0;
+  Eigen::Vector2d velocity_error_ = Eigen::Vector2d::Zero();
   double max_tracking_error_;
   double off_path_since_ = -1;  ///< start of the current stretch off the planned path (-1: on it)
   bool terminate_on_land_timeout_ = false;  ///< land_timeout_action: terminate
