@@ -32,6 +32,15 @@ std::map<std::pair<int, int>, double> ranges(const Scan& s) {
   return m;
 }
 
+/// The ideal sensor's ranges (the truth) and a sweep with `c`, each drawn
+/// from its own generator of the same seed, so that they differ by `c` alone.
+std::pair<std::map<std::pair<int, int>, double>, Scan> truth_and_sweep(const World& world, const LidarConfig& c,
+                                                                         uint64_t seed) {
+  Rng a(seed), b(seed);
+  auto truth = ranges(LidarModel(ideal()).sweep(world, origin, 0.0, a));
+  return {std::move(truth), LidarModel(c).sweep(world, origin, 0.0, b)};
+}
+
 /// |cos| of a return's incidence on the axis-aligned room: the wall it lies on gives the normal.
 double incidence_cos(const LidarPoint& p) {
   const Vec3 d = Vec3(p.x, p.y, p.z).normalized();
@@ -46,9 +55,7 @@ TEST(LidarArtefacts, RangeNoiseGrowsWithRangeAsConfigured) {
   const auto world = closed_room();
   LidarConfig c = ideal();
   c.range_noise_per_m = 0.002;
-  Rng a(1), b(1);
-  const auto truth = ranges(LidarModel(ideal()).sweep(*world, origin, 0.0, a));
-  const Scan noisy = LidarModel(c).sweep(*world, origin, 0.0, b);
+  const auto [truth, noisy] = truth_and_sweep(*world, c, 1);
   double z2 = 0.0;
   long n = 0;
   for (const LidarPoint& p : noisy.points) {
@@ -66,9 +73,7 @@ TEST(LidarArtefacts, TheBeamFootprintSpreadsObliqueReturns) {
   const auto world = closed_room();
   LidarConfig c = ideal();
   c.beam_divergence = 0.0061;
-  Rng a(2), b(2);
-  const auto truth = ranges(LidarModel(ideal()).sweep(*world, origin, 0.0, a));
-  const Scan noisy = LidarModel(c).sweep(*world, origin, 0.0, b);
+  const auto [truth, noisy] = truth_and_sweep(*world, c, 2);
   double z2_oblique = 0.0, worst_normal = 0.0;
   long n = 0;
   for (const LidarPoint& p : noisy.points) {
@@ -119,9 +124,7 @@ TEST(LidarArtefacts, AContinuousFloorSeenFarOffHasNoMixedPixels) {
   const auto world = std::make_shared<World>(spec);
   LidarConfig c = ideal();
   c.mixed_pixel_prob = 1.0;
-  Rng a(5), b(5);
-  const auto truth = ranges(LidarModel(ideal()).sweep(*world, origin, 0.0, a));
-  const Scan s = LidarModel(c).sweep(*world, origin, 0.0, b);
+  const auto [truth, s] = truth_and_sweep(*world, c, 5);
   long far = 0, jumps = 0;
   double worst = 0.0;
   for (const LidarPoint& p : s.points) {
