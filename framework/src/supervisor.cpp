@@ -181,7 +181,6 @@ void Supervisor::control(double t, const AttitudeCommand& cmd, const VehicleStat
   set_fault(t, Fault::EstimateUnresponsive, true, os.str());
 }
 
-
 void Supervisor::tracking(double t, double distance) {
   // A replan starts its path a second ahead of the vehicle, and a brake
   // leaves the path behind: transients of a metre are normal. Off the path
