@@ -25,6 +25,7 @@ add_library(kestrel_framework SHARED
   src/command_response.cpp
   src/imu_bias_filter.cpp
   src/imu_response.cpp
+  src/imu_drift.cpp
   src/blind_descent.cpp
   src/stop_signal.cpp
   src/trajectory_guard.cpp

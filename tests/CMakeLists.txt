@@ -13,7 +13,7 @@ kestrel_add_gtest(framework_params_test SOURCES framework/params_test.cpp framew
 kestrel_add_gtest(framework_scan_filters_sim_test SOURCES framework/scan_filters_sim_test.cpp LIBS ${_fw_libs} kestrel_sim)
 kestrel_add_gtest(framework_loader_test SOURCES framework/loader_test.cpp LIBS ${_fw_libs})
 kestrel_add_gtest(framework_config_test SOURCES framework/config_test.cpp LIBS ${_fw_libs})
-kestrel_add_gtest(framework_supervisor_test SOURCES framework/supervisor_test.cpp framework/imu_response_test.cpp LIBS ${_fw_libs})
+kestrel_add_gtest(framework_supervisor_test SOURCES framework/supervisor_test.cpp framework/imu_response_test.cpp framework/imu_drift_test.cpp LIBS ${_fw_libs})
 kestrel_add_gtest(framework_recorder_test SOURCES framework/recorder_test.cpp LIBS ${_fw_libs})
 kestrel_add_gtest(framework_executive_test SOURCES framework/executive_test.cpp LIBS ${_fw_libs})
 # The flight loop's worker threads and land detector (private headers of the framework) and the plugins' pool.

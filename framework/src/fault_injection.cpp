@@ -135,6 +135,39 @@ class StuckOdometry final : public ForwardingOdometry {
   std::optional<Pose> held_;
 };
 
+// An odometry that slips: in the window every pose falls behind the one the
+// odometry gave, by half `deceleration` times the time since the window
+// began, squared, along the horizontal direction it was moving in; fresh
+// and unflagged. What a scan matcher does that a tunnel's walls hold back
+// a little more with every sweep: under each response window's limit.
+class SlippingOdometry final : public ForwardingOdometry {
+ public:
+  SlippingOdometry(std::shared_ptr<Odometry> inner, Window w, double deceleration)
+      : ForwardingOdometry(std::move(inner)), w_(w), deceleration_(deceleration) {}
+  std::optional<OdometryEstimate> on_scan(const Scan& scan) override {
+    auto e = inner_->on_scan(scan);
+    if (!e) return e;
+    if (!w_.contains(e->t)) {
+      if (e->t < w_.at) before_ = e->pose.position;
+      return e;
+    }
+    if (!direction_) {
+      Vec3 d = e->pose.position - before_.value_or(e->pose.position);
+      d.z() = 0;
+      direction_ = d.norm() > 1e-6 ? Vec3(d.normalized()) : Vec3(Vec3::UnitX());
+    }
+    const double tau = e->t - w_.at;
+    e->pose.position -= *direction_ * (0.5 * deceleration_ * tau * tau);
+    e->degenerate = false;
+    return e;
+  }
+
+ private:
+  Window w_;
+  double deceleration_;
+  std::optional<Vec3> before_, direction_;
+};
+
 // A planner that fails (no solution) or overruns its budget (nothing usable in time).
 class FailingPlanner final : public Forwarding<Planner> {
  public:
@@ -287,6 +320,8 @@ void inject_faults(const PipelineConfig& cfg, const Clock& clock, Pipeline& p) {
       const auto& o = f.params.get_vector("offset");
       p.odometry = std::make_shared<DivergingOdometry>(p.odometry, w.at, Vec3(o[0], o[1], o[2]));
     } else if (f.type == "odometry_stuck") p.odometry = std::make_shared<StuckOdometry>(p.odometry, w);
+    else if (f.type == "odometry_slip")
+      p.odometry = std::make_shared<SlippingOdometry>(p.odometry, w, f.params.get_double("deceleration"));
     else if (f.type == "planner_fail") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::NoSolution);
     else if (f.type == "planner_overrun") p.planner = std::make_shared<FailingPlanner>(p.planner, clock, w, PlanStatus::Timeout);
     else if (f.type == "plugin_throw") wrap_misbehaving(p, Misbehaviour{clock, w, f.params.get_string("slot")});

@@ -718,7 +718,7 @@ RunResult FlightLoop::run() {
   s["min_clearance_m"] = gt ? Json(metrics_.min_clearance()) : Json(nullptr);
   s["max_tracking_error_m"] = metrics_.max_tracking_error();
   // How close the estimate came to the response checks' limits (supervisor.hpp).
-  s["estimate_response_mps"] = {{"commands_max", sup_.max_command_response()}, {"imu_max", sup_.max_imu_response()}};
+  s["estimate_response_mps"] = {{"commands_max", sup_.max_command_response()}, {"imu_max", sup_.max_imu_response()}, {"imu_drift_max", sup_.max_imu_drift()}};
   s["sensor_rates_hz"] = {{"scan", {{"configured", scan_rate_.configured()}, {"measured", scan_rate_.measured()}}},
                           {"imu", {{"configured", imu_rate_.configured()}, {"measured", imu_rate_.measured()}}}};
   s["replans"] = metrics_.replans();

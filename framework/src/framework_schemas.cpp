@@ -58,6 +58,13 @@ const ParamSchema& supervisor_schema() {
                   "no command shows, as a vehicle coasting on while its odometry holds a pose: land "
                   "(estimate_unresponsive). A 1 degree tilt error of the estimate reads as 0.34 m/s over 2 s "
                   "(docs/faults.md; 0 disables)")
+      .add_double("imu_drift_span", 8.0, "s", 0, 120,
+                  "span of consecutive imu_response_window windows whose sum is judged too (imu_drift_limit): a "
+                  "slow slip of the estimate stays under the window's limit in every window (0 disables)")
+      .add_double("imu_drift_limit", 1.5, "m/s", 0.1, 100,
+                  "largest difference over imu_drift_span between the velocity change the IMU measured and the "
+                  "estimated one, each window judged by the IMU biases learnt before the span began: an estimate "
+                  "that slides a few tenths of a m/s^2 behind the vehicle (docs/faults.md)")
       .add_double("estimator_timeout", 0.2, "s", 0.01, 10, "estimator state older than this trips its watchdog")
       .add_int("planner_failures", 3, "", 1, 100, "consecutive failed plans before holding position")
       .add_double("hold_timeout", 3.0, "s", 0, 600, "a cause that persists this long in hold escalates to land")
@@ -185,7 +192,7 @@ const ParamSchema* task_schema(const std::string& type) {
 const std::vector<std::string>& fault_types() {
   static const std::vector<std::string> t = {"lidar_dropout", "imu_nan", "odometry_jump", "planner_fail",
                                              "planner_overrun", "plugin_throw", "plugin_hang", "estimator_stale",
-                                             "clock_jump", "odometry_stuck"};
+                                             "clock_jump", "odometry_stuck", "odometry_slip"};
   return t;
 }
 
@@ -205,6 +212,12 @@ const ParamSchema* fault_schema(const std::string& type) {
       .add_double("duration", 10.0, "s", 0, 1e5,
                   "how long every odometry pose is the one of `at` (not flagged degenerate: the odometry "
                   "believes it, as a LiDAR odometry held by a featureless tunnel does)");
+  static const ParamSchema slip = ParamSchema()
+      .add_double("at", 0, "s", 0, 1e5, "simulated time the odometry starts to slip").required()
+      .add_double("duration", 12.0, "s", 0, 1e5, "how long it slips (then it gives its own poses again: a jump)")
+      .add_double("deceleration", 0.3, "m/s^2", 0.01, 10,
+                  "how fast the poses fall behind, along the horizontal direction of travel (not flagged "
+                  "degenerate: a scan matcher a tunnel's walls hold back a little more with every sweep)");
   static const ParamSchema planner = ParamSchema()
       .add_double("at", 0, "s", 0, 1e5, "simulated time of the first affected plan").required()
       .add_double("duration", 5.0, "s", 0, 1e5, "plans requested in this window are affected");
@@ -220,6 +233,7 @@ const ParamSchema* fault_schema(const std::string& type) {
   if (type == "imu_nan") return &imu;
   if (type == "odometry_jump") return &jump;
   if (type == "odometry_stuck") return &stuck;
+  if (type == "odometry_slip") return &slip;
   if (type == "planner_fail" || type == "planner_overrun") return &planner;
   static const ParamSchema hanger = ParamSchema()
       .add_double("at", 0, "s", 0, 1e5, "simulated time of the call that hangs").required()

@@ -20,6 +20,7 @@ void ImuResponseMonitor::reset() {
   error_.setZero();
   complete_ = false;
   pending_.reset();
+  drift_.reset();
 }
 
 void ImuResponseMonitor::imu(const ImuSample& s) {
@@ -86,6 +87,9 @@ void ImuResponseMonitor::estimate(double t, const VehicleState& est, bool airbor
   const ImuBiasFilter::Regressor H = H3.topRows<2>();
   const Eigen::Vector2d error = raw - biases_.predict(H);
   const double margin = 2.0 * biases_.predict_sigma(H);
+  // The slow-slip statistic sums the windows the filter is offered, before
+  // it learns from this one.
+  if (first.t >= last_window_end_) drift_.add(first.t, t, raw, H, airborne, biases_);
   learn(t, first.t, raw, H, error.norm());
   if (!airborne) return;
   error_ = error;

@@ -65,8 +65,10 @@ Supervisor::Supervisor(const Params& p)
       response_(p.get_double("command_response_window")),
       response_limit_(p.get_double("command_response_limit")),
       imu_response_(p.get_double("imu_response_limit") > 0 ? p.get_double("imu_response_window") : 0.0,
-                    p.get_double("imu_response_limit")),
+                    p.get_double("imu_response_limit"),
+                    static_cast<int>(std::lround(p.get_double("imu_drift_span") / p.get_double("imu_response_window")))),
       imu_response_limit_(p.get_double("imu_response_limit")),
+      imu_drift_limit_(p.get_double("imu_drift_limit")),
       max_tracking_error_(p.get_double("max_tracking_error")),
       terminate_on_land_timeout_(p.get_string("land_timeout_action") == "terminate"),
       land_speed_(p.get_double("land_speed")),
@@ -157,21 +159,32 @@ void Supervisor::control(double t, const AttitudeCommand& cmd, const VehicleStat
   imu_response_.estimate(t, estimate, airborne && armed_);
   max_command_response_ = std::max(max_command_response_, response_.discrepancy());
   max_imu_response_ = std::max(max_imu_response_, imu_response_.discrepancy() - imu_response_.margin());
+  const ImuDrift& drift = imu_response_.drift();
+  if (drift.complete()) max_imu_drift_ = std::max(max_imu_drift_, drift.discrepancy() - drift.margin());
   const bool by_commands = response_.window() > 0 && response_.discrepancy() > response_limit_;
   // Until the IMU's biases are learnt, what they may add widens the limit.
   const double imu_limit = imu_response_limit_ + imu_response_.margin();
   const bool by_imu = imu_response_.window() > 0 && imu_response_.discrepancy() > imu_limit;
+  const double drift_limit = imu_drift_limit_ + drift.margin();
+  const bool by_drift = !by_imu && drift.complete() && drift.discrepancy() > drift_limit;
   // The blind descent brakes from the estimate plus this: the error of the
   // check that tripped, and without a trip the IMU's when it has judged (it
-  // needs no drag model), else the commands'.
-  if (by_imu || (!by_commands && imu_response_.complete())) velocity_error_ = imu_response_.velocity_error();
+  // needs no drag model), else the commands'. A slow slip's is what it
+  // gained over the whole span.
+  if (by_drift) velocity_error_ = drift.velocity_error();
+  else if (by_imu || (!by_commands && imu_response_.complete())) velocity_error_ = imu_response_.velocity_error();
   else velocity_error_ = response_.velocity_error();
-  // One fault with either cause: both mean the estimate has come loose, and
-  // one check's quiet step must not clear what the other saw.
-  if (!by_commands && !by_imu) return set_fault(t, Fault::EstimateUnresponsive, false, {});  // 50 Hz: no text unless it trips
+  // One fault with any cause: each means the estimate has come loose, and
+  // one check's quiet step must not clear what another saw.
+  if (!by_commands && !by_imu && !by_drift)
+    return set_fault(t, Fault::EstimateUnresponsive, false, {});  // 50 Hz: no text unless it trips
   std::ostringstream os;
   os.precision(3);
-  if (by_imu)
+  if (by_drift)
+    os << "the estimated velocity drifted " << drift.discrepancy() << " m/s from what the IMU measured over "
+       << drift.span() << " s (" << drift.windows() << " windows; limit " << drift_limit << " m/s, of it "
+       << drift.margin() << " for the IMU biases' uncertainty)";
+  else if (by_imu)
     os << "the estimated velocity changed " << imu_response_.discrepancy() << " m/s less or more than the IMU "
        << "measured over " << imu_response_.window() << " s (limit " << imu_limit << " m/s, of it "
        << imu_response_.margin() << " for the IMU biases' uncertainty)";

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <unistd.h>
 
@@ -127,6 +128,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // The command check misses it (the controller commands little): the IMU's sees it.
                       Scenario{"odometry_stuck", {"land", "disarm"}, "than the IMU measured", false,
                                {"mission", "failsafe_land", "blind_descent", "disarmed"}},
+                      // Under both checks' limits in every window: the span of four sees it.
+                      Scenario{"odometry_slip", {"land", "disarm"}, "drifted", false,
+                               {"mission", "blind_descent", "disarmed"}},
                       Scenario{"imu_nan", {"land", "disarm"}, "imu_stale", false,
                                {"mission", "failsafe_land", "disarmed"}},
                       Scenario{"planner_fail", {"hold", "nominal"}, "planner_failing", true,
@@ -171,6 +175,20 @@ TEST(FaultScenarioHang, TheWatchdogNamesTheHungCallAndTheHardwareTakesOver) {
   EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
 }
 
+namespace {
+/// m, horizontally, from the true position at t0 to the last one of the flight.
+double travelled_since(const Flight& f, double t0) {
+  std::vector<Json> truth;
+  for (const Json& r : f.records)
+    if (r["ch"] == "truth" && r.contains("p")) truth.push_back(r);
+  const auto at = std::find_if(truth.begin(), truth.end(), [&](const Json& r) { return r["t"].get<double>() >= t0; });
+  if (at == truth.end()) return std::numeric_limits<double>::infinity();
+  const Json& p0 = (*at)["p"];
+  const Json& p1 = truth.back()["p"];
+  return std::hypot(p1[0].get<double>() - p0[0].get<double>(), p1[1].get<double>() - p0[1].get<double>());
+}
+}  // namespace
+
 // The odometry sticks at 17 s (configs/faults/odometry_stuck.yaml): the
 // IMU's check fires within seconds and the blind descent brakes from the
 // IMU's velocity, so the vehicle comes to rest near where it was. Without
@@ -180,16 +198,20 @@ TEST(FaultScenarioOdometryStuck, TheVehicleStopsNearWhereTheOdometryStuck) {
   ASSERT_FALSE(f.summary["failsafes"].empty());
   const double fired = f.summary["failsafes"][0]["t"];
   EXPECT_LT(fired - 17.0, 3.0);
-  std::vector<Json> truth;
-  for (const Json& r : f.records)
-    if (r["ch"] == "truth" && r.contains("p")) truth.push_back(r);
-  ASSERT_FALSE(truth.empty());
-  const auto at = std::find_if(truth.begin(), truth.end(), [](const Json& r) { return r["t"].get<double>() >= 17.0; });
-  ASSERT_NE(at, truth.end());
-  const Json& p0 = (*at)["p"];
-  const Json& p1 = truth.back()["p"];
-  const double travelled = std::hypot(p1[0].get<double>() - p0[0].get<double>(), p1[1].get<double>() - p0[1].get<double>());
-  EXPECT_LT(travelled, 4.0) << "from where the odometry stuck to the touchdown";
+  EXPECT_LT(travelled_since(f, 17.0), 4.0) << "from where the odometry stuck to the touchdown";
+  EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
+}
+
+// The odometry slips 0.3 m/s^2 behind from 17 s (configs/faults/
+// odometry_slip.yaml): the slow-slip statistic fires within a span and a
+// window, and the vehicle lands near where it began to slip. Without it
+// (imu_drift_span 0) it flew on and came to rest 48.6 m away.
+TEST(FaultScenarioOdometrySlip, TheSlipIsSeenWithinASpanAndTheVehicleLandsNear) {
+  const Flight f = fly("odometry_slip");
+  ASSERT_FALSE(f.summary["failsafes"].empty());
+  const double fired = f.summary["failsafes"][0]["t"];
+  EXPECT_LT(fired - 17.0, 10.0);
+  EXPECT_LT(travelled_since(f, 17.0), 10.0) << "from where the odometry began to slip to the touchdown";
   EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
 }
 

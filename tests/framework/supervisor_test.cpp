@@ -307,6 +307,46 @@ TEST(Supervisor, AnEstimateThatStopsWhileTheVehicleCoastsLandsByTheImu) {
   EXPECT_NEAR(std::max(0.0, 1.5 * (1.0 - (s.events()[0].t - stuck))) + s.velocity_error().x(), 1.5, 0.1);
 }
 
+// The tunnel's slow slip: the estimate slides 0.3 m/s^2 behind a vehicle
+// that coasts at 3 m/s. 0.6 m/s per 2 s window is under the IMU check's
+// 1 m/s, 1.2 m/s per 4 s under the command check's 2 m/s; the 8 s span
+// sees 2.4 m/s.
+namespace {
+// 20 s coasting at 3 m/s, then the estimate slips 0.3 m/s^2 behind until
+// `until` or the first event. Returns when the slip began.
+double coast_then_slip(Supervisor& s, double until) {
+  double t = 0;
+  for (; t < 20; t += 0.02) coast_step(s, t, 3.0);
+  EXPECT_TRUE(s.events().empty()) << s.events()[0].cause;
+  const double slip = t;
+  for (; t < until && s.events().empty(); t += 0.02) coast_step(s, t, 3.0 - 0.3 * (t - slip));
+  return slip;
+}
+}  // namespace
+
+TEST(Supervisor, AnEstimateThatSlowlySlipsBehindLandsByTheImuDrift) {
+  Supervisor s = make();
+  const double slip = coast_then_slip(s, 35);
+  ASSERT_EQ(s.events().size(), 1u);
+  EXPECT_EQ(s.events()[0].to, SafetyMode::Land);
+  EXPECT_NE(s.events()[0].cause.find("drifted"), std::string::npos) << s.events()[0].cause;
+  EXPECT_LT(s.events()[0].t - slip, 10.0);
+  // The blind descent brakes from the estimate plus what the span gained:
+  // short of the truth by what slipped before the span began.
+  const double estimated = 3.0 - 0.3 * (s.events()[0].t - slip);
+  EXPECT_GT(estimated + s.velocity_error().x(), 3.0 - 0.3 * 2.5);
+  EXPECT_LT(estimated + s.velocity_error().x(), 3.2);
+}
+
+TEST(Supervisor, AZeroImuDriftSpanTurnsTheSlipCheckOff) {
+  Params p = Params::defaults(supervisor_schema());
+  p.set("imu_drift_span", 0.0);
+  Supervisor s(p);
+  s.arm(0.0);
+  coast_then_slip(s, 30);
+  EXPECT_TRUE(s.events().empty()) << s.events()[0].cause;  // every window under its limit: unseen, as before
+}
+
 TEST(Supervisor, AZeroImuResponseLimitTurnsTheImuCheckOff) {
   Params p = Params::defaults(supervisor_schema());
   p.set("imu_response_limit", 0.0);

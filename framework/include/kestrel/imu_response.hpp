@@ -34,11 +34,13 @@
 // sin(error): 0.34 m/s over 2 s at 1 degree, twice that over 4 s (a false
 // alarm in 15 probe flights with 4 s). A loose estimate is fast: an odometry
 // that sticks stops the estimate within a second, and the 2 s window sees it
-// as well. A slow drift is the degeneracy bound's (docs/faults.md).
+// as well. A slow slip, under the limit in every window, is the second
+// statistic's (imu_drift.hpp): the sum of consecutive windows.
 #include <deque>
 #include <optional>
 
 #include "kestrel/imu_bias_filter.hpp"
+#include "kestrel/imu_drift.hpp"
 #include "kestrel/types.hpp"
 
 namespace kestrel {
@@ -48,8 +50,10 @@ class ImuResponseMonitor {
   /// window: s over which the IMU's and the estimate's velocity changes are
   /// compared; 0 disables the monitor. A window whose difference (less the
   /// biases' share) reaches learn_below (m/s, the check's limit) is never
-  /// learnt from.
-  explicit ImuResponseMonitor(double window, double learn_below = 1.0) : window_(window), learn_below_(learn_below) {}
+  /// learnt from. drift_windows: consecutive windows summed by the slow-slip
+  /// statistic (imu_drift.hpp; 0: none).
+  explicit ImuResponseMonitor(double window, double learn_below = 1.0, int drift_windows = 0)
+      : window_(window), learn_below_(learn_below), drift_(window > 0 ? drift_windows : 0) {}
 
   /// A valid IMU sample: its acceleration and rate act until the next one.
   void imu(const ImuSample& s);
@@ -70,6 +74,8 @@ class ImuResponseMonitor {
   bool complete() const { return complete_; }
   /// The biases learnt so far.
   const ImuBiasFilter& biases() const { return biases_; }
+  /// The slow-slip statistic over the last span of consecutive windows.
+  const ImuDrift& drift() const { return drift_; }
 
  private:
   struct Estimate {
@@ -98,6 +104,7 @@ class ImuResponseMonitor {
     ImuBiasFilter::Regressor H;
   };
   ImuBiasFilter biases_;
+  ImuDrift drift_;
   double last_window_end_ = -1e9;  ///< of the last window offered to the filter (they must not overlap)
   std::optional<Window> pending_;  ///< offered, learnt once the next one agrees too
   double discrepancy_ = 0.0, margin_ = 0.0;

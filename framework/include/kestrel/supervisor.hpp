@@ -68,6 +68,8 @@ class Supervisor {
   /// less its margin for the biases' uncertainty, as it is judged).
   double max_command_response() const { return max_command_response_; }
   double max_imu_response() const { return max_imu_response_; }
+  /// Largest slow-slip statistic (less its margin) of the flight, m/s.
+  double max_imu_drift() const { return max_imu_drift_; }
   /// A fault raised from outside (a plugin threw, a jump detected); `detail` goes into the cause.
   void raise(double t, Fault f, const std::string& detail);
   /// Clears a raised fault (e.g. the plugin stepped fine again).
@@ -109,7 +111,8 @@ class Supervisor {
   double response_limit_;
   ImuResponseMonitor imu_response_;
   double imu_response_limit_;
-  double max_command_response_ = 0.0, max_imu_response_ = 0.0;
+  double imu_drift_limit_;
+  double max_command_response_ = 0.0, max_imu_response_ = 0.0, max_imu_drift_ = 0.0;
   Eigen::Vector2d velocity_error_ = Eigen::Vector2d::Zero();
   double max_tracking_error_;
   double off_path_since_ = -1;  ///< start of the current stretch off the planned path (-1: on it)
