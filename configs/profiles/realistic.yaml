@@ -32,6 +32,7 @@ odometry:
     self_filter_min: [-0.46, -0.46, -0.45]  # the M210's props (0.42 m out) and legs (0.4 m down) stay out of MARS:
     self_filter_max: [0.46, 0.46, 0.15]     # they move with the sensor and pin the pose to "not moved"
     extent_weight: 0.0             # plane-to-plane surfel pairs: where the beams fell in a cell is no information (docs/simulator.md, tunnel)
+    drop_weak_terms: true          # along an axis the last sweep left unlocalizable only the pairs that constrain it count (X-ICP), lines by their narrowest direction
 mapping:
   params:
     self_filter_radius: 0.7        # the M210's props and legs stay out of the map

@@ -74,6 +74,11 @@ kestrel::ParamSchema mars_schema() {
       .add_bool("degenerate_remap", d.degenerate_remap,
                 "along degenerate translation directions take the estimator's prediction (solution remapping) "
                 "and report degenerate_sigma there, so that the estimator carries the pose on the IMU")
+      .add_bool("drop_weak_terms", d.drop_weak_terms,
+                "along translation directions the last sweep left unlocalizable, count only the surfel pairs "
+                "that constrain them strongly (X-ICP's localizability), and of a line pair only its narrowest "
+                "direction: a tunnel's wall pairs and its beams' traces each pull a little towards \"not moved\" "
+                "along its axis")
       .add_double("degenerate_sigma", d.degenerate_sigma, "m", 0.01, 1e4,
                   "standard deviation reported along a remapped (degenerate) direction")
       .add_int("threads", d.threads, "", 1, 64, "Ceres solver threads")
@@ -126,6 +131,7 @@ class MarsPlugin : public kestrel::Odometry {
     c.residual_correlation = p.get_double("residual_correlation");
     c.degeneracy_ratio = p.get_double("degeneracy_ratio");
     c.degenerate_remap = p.get_bool("degenerate_remap");
+    c.drop_weak_terms = p.get_bool("drop_weak_terms");
     c.degenerate_sigma = p.get_double("degenerate_sigma");
     c.threads = static_cast<int>(p.get_int("threads"));
     c.workers = static_cast<int>(p.get_int("workers"));

@@ -82,6 +82,17 @@ struct MarsConfig {
   /// information (an open yard at take-off) the IMU's dead reckoning is
   /// worse than it (measured in docs/simulator.md).
   bool degenerate_remap = false;
+  /// Along the translation directions the last sweep left unlocalizable,
+  /// count only the pairs that constrain them strongly (X-ICP's
+  /// localizability, Tuna et al., T-RO 2023), in the rounds and in the
+  /// reported information, and of a line pair (below extent_weight 1) only
+  /// its narrowest direction. A tunnel's wall pairs each add a little along
+  /// the axis, from their normals' tilt by noise and the ring pattern, and a
+  /// beam's trace lies where the sensor put it: summed they hold the pose at
+  /// "not moved" (docs/simulator.md, tunnel); the axis is then the motion
+  /// prior's and the strong pairs' (a cabinet, the portal). Off: MARS as
+  /// published.
+  bool drop_weak_terms = false;
   double degenerate_sigma = 10.0;  ///< m
   int threads = 1;                ///< Ceres threads
   /// Threads that build a sweep's surfels, associate and deskew it (the

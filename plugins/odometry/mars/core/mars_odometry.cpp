@@ -168,7 +168,7 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   // they settle, as a pair registration's do.
   MarsConfig round_cfg = cfg_;
   if (first_free == spline_.first_index()) round_cfg.iterations = std::max(cfg_.iterations, 10);
-  last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_);
+  last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_, weak_axes(last_reg_));
   const Mat3 remapped = remap_degenerate(last_reg_, first_free, scan.end_time());
   spline_.drop_before(window_.front().stamp);
 
@@ -203,6 +203,15 @@ Mat3 MarsOdometry::weak_translation(const RegistrationResult& r) const {
     if (!(r.localizability[i] >= cfg_.degeneracy_ratio * strongest))
       P += r.localizability_directions.col(i) * r.localizability_directions.col(i).transpose();
   return P;
+}
+
+WeakAxes MarsOdometry::weak_axes(const RegistrationResult& r) const {
+  WeakAxes weak;
+  if (!cfg_.drop_weak_terms || r.associations == 0) return weak;
+  const double strongest = r.localizability.maxCoeff();
+  for (int i = 0; i < 3; ++i)
+    if (!(r.localizability[i] >= cfg_.degeneracy_ratio * strongest)) weak.axes.push_back(r.localizability_directions.col(i));
+  return weak;
 }
 
 void MarsOdometry::set_state_prior(const VehicleState& state) {

@@ -115,6 +115,9 @@ class MarsOdometry {
   /// projector onto them (zero: nothing remapped).
   /// Standard deviation (m) the strong terms give along localizability direction i.
   double localizability_sigma(const RegistrationResult& r, int i) const;
+  /// The translation directions r found unlocalizable, for the next sweep's
+  /// registration (MarsConfig::drop_weak_terms; none when that is off).
+  WeakAxes weak_axes(const RegistrationResult& r) const;
   Mat3 remap_degenerate(const RegistrationResult& reg, long first_free, double t_end);
   /// Projector onto the translation directions whose localizability is
   /// below degeneracy_ratio of the strongest's (zero: none).

@@ -31,7 +31,8 @@ void index_segments(WindowScan* w, int segments) {
   }
 }
 
-Eigen::Matrix3d pair_information(const Eigen::Matrix3d& sigma, double extent_weight) {
+Eigen::Matrix3d pair_information(const Eigen::Matrix3d& sigma, double extent_weight, Eigen::Vector3d* line_cross) {
+  if (line_cross) line_cross->setZero();
   if (extent_weight >= 1.0) return sigma.inverse();
   constexpr double kExtended = 3.0;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
@@ -39,6 +40,8 @@ Eigen::Matrix3d pair_information(const Eigen::Matrix3d& sigma, double extent_wei
   const Eigen::Vector3d lambda = es.eigenvalues().cwiseMax(1e-12);  // ascending
   Eigen::Vector3d w;
   for (int i = 0; i < 3; ++i) w[i] = (lambda[i] >= kExtended * lambda[0] ? extent_weight : 1.0) / lambda[i];
+  const bool line = lambda[2] >= kExtended * lambda[0] && lambda[1] < kExtended * lambda[0];
+  if (line && line_cross) *line_cross = es.eigenvectors().col(1) * std::sqrt((1.0 - extent_weight) * w[1]);
   return es.eigenvectors() * w.asDiagonal() * es.eigenvectors().transpose();
 }
 
@@ -76,8 +79,23 @@ struct Association {
   double w, d2;
 };
 
+}  // namespace
+
+Eigen::Matrix3d without_weak_share(const Eigen::Matrix3d& omega, const WeakAxes& weak, const Eigen::Vector3d& line_cross) {
+  Eigen::Matrix3d out = omega - line_cross * line_cross.transpose();
+  for (const Eigen::Vector3d& d : weak.axes) {
+    if (!(d.dot(out * d) < kStrongShare * out.trace())) continue;
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - d * d.transpose();
+    out = P * out * P;
+  }
+  return out;
+}
+
+namespace {
+
 bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineSample<double>& at, double dt_seg,
-               const LocalSurfelMap& map, const MarsConfig& cfg, Association* out, Eigen::Vector3d* a0) {
+               const LocalSurfelMap& map, const MarsConfig& cfg, const WeakAxes& weak, Association* out,
+               Eigen::Vector3d* a0) {
   const WindowScan::Placed& s = w->placed[k];
   *a0 = R0 * s.mean;
   // First-order motion inside the segment: the surfel sits dt_seg from the segment time.
@@ -95,11 +113,13 @@ bool associate(WindowScan* w, size_t k, const Eigen::Matrix3d& R0, const SplineS
       const Eigen::Matrix3d& scan_cov = w->surfels[k].match_cov;  // only when re-associated
       const Eigen::Matrix3d sigma =
           m.match_cov + R0 * scan_cov * R0.transpose() + Eigen::Matrix3d::Identity() * (2.0 * floor2);
-      c.omega = pair_information(sigma, cfg.extent_weight);
+      Eigen::Vector3d cross;
+      c.omega = pair_information(sigma, cfg.extent_weight, &cross);
+      c.line_cross = cross.cast<float>();
     }
   }
   if (c.id < 0) return false;
-  out->omega = c.omega;
+  out->omega = weak.axes.empty() ? c.omega : without_weak_share(c.omega, weak, c.line_cross.cast<double>());
   out->e = out->q - c.mean;
   out->d2 = out->e.dot(out->omega * out->e);
   out->w = robust_weight(cfg, out->d2);
@@ -116,7 +136,7 @@ void prepare_cache(WindowScan* w, const LocalSurfelMap& map) {
 }
 
 SegmentLinearisation linearise_segment(const UniformSpline& spline, WindowScan* w, int seg,
-                                       const LocalSurfelMap& map, const MarsConfig& cfg) {
+                                       const LocalSurfelMap& map, const MarsConfig& cfg, const WeakAxes& weak) {
   SegmentLinearisation L;
   const double tau = w->segment_time[seg];
   L.index = spline.locate(tau, &L.u);
@@ -131,7 +151,7 @@ SegmentLinearisation linearise_segment(const UniformSpline& spline, WindowScan* 
     const double dts = w->stamp + w->placed[static_cast<size_t>(k)].time - tau;
     Association a;
     Eigen::Vector3d a0;
-    if (!associate(w, static_cast<size_t>(k), R0, L.at, dts, map, cfg, &a, &a0)) continue;
+    if (!associate(w, static_cast<size_t>(k), R0, L.at, dts, map, cfg, weak, &a, &a0)) continue;
     const Eigen::Matrix3d W = a.w * a.omega;
     const Eigen::Matrix3d ha = hat<double>(a0);
     const Eigen::Matrix3d B = ha.lazyProduct(W);
@@ -168,9 +188,6 @@ struct SmoothnessCost {
 /// Fills result->localizability from the associations' translation
 /// information terms (RegistrationResult::localizability).
 static void localizability(const std::vector<Eigen::Matrix3d>& terms, RegistrationResult* result) {
-  // A term counts along v when v^T A v is at least this share of its trace:
-  // a surfel's normal within acos(sqrt(0.1)) = 72 deg of v.
-  constexpr double kStrong = 0.1;
   const Mat6& H = result->information;
   const Mat3 Hrr = H.block<3, 3>(3, 3) + Mat3::Identity() * 1e-9;
   const Mat3 marginal = H.block<3, 3>(0, 0) - H.block<3, 3>(0, 3) * Hrr.ldlt().solve(H.block<3, 3>(3, 0));
@@ -183,14 +200,14 @@ static void localizability(const std::vector<Eigen::Matrix3d>& terms, Registrati
     for (int i = 0; i < 3; ++i) {
       const Vec3 v = es.eigenvectors().col(i);
       const double c = v.dot(A * v);
-      if (c >= kStrong * tr) result->localizability[i] += c;
+      if (c >= kStrongShare * tr) result->localizability[i] += c;
     }
   }
 }
 
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
                                    const LocalSurfelMap& map, const MarsConfig& cfg, long first_free,
-                                   WorkerPool* pool) {
+                                   WorkerPool* pool, const WeakAxes& weak) {
   RegistrationResult result;
   if (window.empty()) return result;
   WindowScan& newest = *window.back();
@@ -239,7 +256,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
     const UniformSpline& current = *spline;
     parallel_for(pool, static_cast<int>(items.size()), [&](int i, int) {
       lin[static_cast<size_t>(i)] = linearise_segment(current, items[static_cast<size_t>(i)].first,
-                                                      items[static_cast<size_t>(i)].second, map, cfg);
+                                                      items[static_cast<size_t>(i)].second, map, cfg, weak);
     });
     int residual_blocks = 0;
     for (const SegmentLinearisation& L : lin) {
@@ -315,7 +332,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
       Eigen::Vector3d a0;
       Found& f = found[static_cast<size_t>(k)];
       f.ok = associate(&newest, static_cast<size_t>(k), R0, at, newest.stamp + newest.placed[static_cast<size_t>(k)].time - tau,
-                       map, cfg, &f.a, &a0);
+                       map, cfg, weak, &f.a, &a0);
     }
   });
   // Each point is summed into a surfel on every level that reaches it, so

@@ -50,6 +50,9 @@ struct WindowScan {
   // One record per surfel, side by side: every round reads all of them.
   struct Partner {
     Eigen::Matrix3d omega;  ///< (Sigma_m + R Sigma_s R^T)^-1 at association
+    /// A line pair's second-narrowest direction, scaled so that omega less its
+    /// outer product is the line's narrowest direction alone (pair_information)
+    Eigen::Vector3f line_cross = Eigen::Vector3f::Zero();
     Eigen::Vector3d mean;   ///< the partner's mean (saves a cache miss on the map per round)
     Eigen::Vector3f at;     ///< where the surfel was when associated
     int32_t id = -2;        ///< map surfel, -1: none, -2: never associated
@@ -70,7 +73,38 @@ void index_segments(WindowScan* w, int segments);
 /// surfels it holds the pose at "not moved". extent_weight scales the
 /// information along those directions (1: sigma's inverse, MARS's
 /// distribution-to-distribution distance as published; 0: plane-to-plane).
-Eigen::Matrix3d pair_information(const Eigen::Matrix3d& sigma, double extent_weight);
+/// With `line_cross`, for a line (one extended direction) below extent_weight
+/// 1, it is set to the line's second-narrowest direction scaled so that the
+/// information less its outer product scales that direction by extent_weight
+/// too (else zero): a line is often one ring's or one column's trace across
+/// a surface, and where it lies across its axis is the trace's, a pattern
+/// that moves with the sensor. Used where an axis is unlocalizable (WeakAxes)
+/// only: a far pillar is a line too, and there that direction is its width
+/// (the tunnel's entrance and the pillar forest, docs/simulator.md).
+Eigen::Matrix3d pair_information(const Eigen::Matrix3d& sigma, double extent_weight,
+                                 Eigen::Vector3d* line_cross = nullptr);
+
+/// A term counts along a direction v when v^T A v is at least this share of
+/// its trace A: a surfel's normal within acos(sqrt(0.1)) = 72 deg of v
+/// (RegistrationResult::localizability).
+constexpr double kStrongShare = 0.1;
+
+/// Translation directions (map frame, unit) a registration found
+/// unlocalizable (MarsConfig::drop_weak_terms). Along them only the pairs
+/// that constrain them strongly count, as the localizability test counts
+/// them: a tunnel's thousands of wall pairs, each a little along the axis
+/// from its normal's tilt, otherwise add up to a pull towards "not moved".
+struct WeakAxes {
+  std::vector<Eigen::Vector3d> axes;
+};
+
+/// A pair's information where axes are unlocalizable: a line pair without
+/// its second-narrowest direction (line_cross, from pair_information), then
+/// without its weak share along each axis: a pair that constrains an axis by
+/// less than kStrongShare of its trace gives nothing along it, a strong one
+/// keeps all of its information.
+Eigen::Matrix3d without_weak_share(const Eigen::Matrix3d& omega, const WeakAxes& weak,
+                                   const Eigen::Vector3d& line_cross = Eigen::Vector3d::Zero());
 
 struct RegistrationResult {
   Mat6 information = Mat6::Zero();  ///< newest scan, at its end pose: [position, rotation]
@@ -94,6 +128,6 @@ struct RegistrationResult {
 /// taken in the same order, so the result does not depend on the pool.
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
                                    const LocalSurfelMap& map, const MarsConfig& cfg, long first_free,
-                                   WorkerPool* pool = nullptr);
+                                   WorkerPool* pool = nullptr, const WeakAxes& weak = {});
 
 }  // namespace kestrel::mars

@@ -224,6 +224,34 @@ TEST(MarsOdometry, CorridorIsReportedDegenerate) {
   EXPECT_NE(run.estimates.back().note.find("translation"), std::string::npos) << run.estimates.back().note;
 }
 
+// drop_weak_terms: once a sweep finds the corridor's axis unlocalizable, the
+// next ones count only the pairs that constrain it strongly, and the
+// covariance they report along it is no smaller than with every pair; across
+// it nothing changes.
+TEST(MarsOdometry, CorridorAxisCountsOnlyItsStrongPairs) {
+  const synth::BoxWorld world = synth::corridor();
+  double axis_sd[2], across_sd[2], axis_error[2];
+  for (const bool drop : {false, true}) {
+    synth::Recorder rec{&world, {}, synth::line(Vec3(-3, 0, 1.5), Vec3(1, 0, 0), 0.5, 0.0)};
+    rec.spec.max_range = 20.0;
+    MarsConfig c;
+    c.extent_weight = 0.0;  // the realistic profile's pairs
+    c.drop_weak_terms = drop;
+    MarsOdometry odo(c, Iso3::Identity());
+    const FlightRun run = fly(&odo, &rec, 10);
+    const OdometryEstimate& last = run.estimates.back();
+    axis_sd[drop] = std::sqrt(last.covariance(0, 0));
+    across_sd[drop] = std::sqrt(last.covariance(1, 1));
+    axis_error[drop] = std::abs(run.est.back().pose.position.x() -
+                                (rec.flight.base(rec.scan(0).stamp).inverse() * rec.flight.base(last.t)).translation().x());
+    EXPECT_GE(run.degenerate, 8);
+  }
+  std::printf("corridor axis sd %.4f m with every pair, %.4f m with the strong ones (across %.4f / %.4f m); "
+              "axis error %.3f / %.3f m\n", axis_sd[0], axis_sd[1], across_sd[0], across_sd[1], axis_error[0], axis_error[1]);
+  EXPECT_GT(axis_sd[1], 1.02 * axis_sd[0]);
+  EXPECT_NEAR(across_sd[1], across_sd[0], 0.1 * across_sd[0]);
+}
+
 // Solution remapping (degenerate_remap): along the corridor's axis the pose
 // is the estimator's prediction, reported with degenerate_sigma there; across
 // it the scans still place it. Without the estimator's state nothing changes.

@@ -32,7 +32,7 @@ struct FromRest {
   double start = 0, end = 0;  ///< the moved sweep's
 };
 FromRest register_from_rest(const synth::BoxWorld& world, const Iso3& still, const Iso3& moved, double ew,
-                            uint64_t seed) {
+                            uint64_t seed, const WeakAxes& weak = {}) {
   synth::LidarSpec spec;
   std::mt19937_64 rng(seed);
   const Scan sa = synth::sweep(world, spec, [&](double) { return still; }, 0.0, 0, &rng);
@@ -54,7 +54,7 @@ FromRest register_from_rest(const synth::BoxWorld& world, const Iso3& still, con
   c.q = Quat(still.rotation());
   c.p = still.translation();
   for (int k = 0; k < 5; ++k) out.spline.push_back(c);
-  out.r = register_window(&out.spline, {&w}, map, cfg, out.spline.first_index());
+  out.r = register_window(&out.spline, {&w}, map, cfg, out.spline.first_index(), nullptr, weak);
   out.start = sb.stamp;
   out.end = sb.end_time();
   return out;
@@ -145,6 +145,57 @@ TEST(Registration, ExtentWeightTakesTheSamplingPatternOutOfACorridorsAxis) {
   EXPECT_LT(across0, 1.1 * across1);
 }
 
+// Along an axis named unlocalizable (WeakAxes, from the sweep before) a
+// pair counts only if it constrains the axis strongly, as the localizability
+// test counts it: a wall pair whose normal noise tilted 3 degrees towards
+// the axis gives nothing along it, a cabinet's face across the axis keeps
+// all it has.
+TEST(WeakAxes, OnlyThePairsThatConstrainAnAxisStronglyCountAlongIt) {
+  const WeakAxes axis{{Vec3::UnitX()}};
+  const double tilt = 3 * M_PI / 180, var = 1e-4;
+  const Vec3 wall_normal(std::sin(tilt), std::cos(tilt), 0);
+  const Mat3 wall = wall_normal * wall_normal.transpose() / var;
+  const Mat3 w = without_weak_share(wall, axis);
+  EXPECT_NEAR(Vec3::UnitX().dot(w * Vec3::UnitX()), 0.0, 1e-9);
+  EXPECT_NEAR(Vec3::UnitY().dot(w * Vec3::UnitY()), std::cos(tilt) * std::cos(tilt) / var, 1e-6);
+  const Mat3 face = Vec3::UnitX() * Vec3::UnitX().transpose() / var;
+  EXPECT_TRUE(without_weak_share(face, axis).isApprox(face));
+  const Vec3 diagonal = Vec3(1, 1, 0).normalized();  // half its information along the axis: strong
+  const Mat3 slanted = diagonal * diagonal.transpose() / var;
+  EXPECT_TRUE(without_weak_share(slanted, axis).isApprox(slanted));
+  EXPECT_TRUE(without_weak_share(wall, WeakAxes{}).isApprox(wall));
+  // A line pair loses its second direction first: here a column's trace on
+  // the wall, its cross direction the axis, strong until it is taken out.
+  const Mat3 line = (wall_normal * wall_normal.transpose() + Vec3::UnitX() * Vec3::UnitX().transpose()) / var;
+  const Vec3 cross = Vec3::UnitX() / std::sqrt(var);
+  EXPECT_NEAR(Vec3::UnitX().dot(without_weak_share(line, axis) * Vec3::UnitX()),
+              (1.0 + std::sin(tilt) * std::sin(tilt)) / var, 1e-6);
+  EXPECT_NEAR(Vec3::UnitX().dot(without_weak_share(line, axis, cross) * Vec3::UnitX()), 0.0, 1e-6);
+}
+
+// In a registration the same: across the corridor every wall pair is strong
+// and nothing changes; along it the information can only fall.
+TEST(Registration, AnUnlocalizableAxisKeepsItsStrongPairsOnly) {
+  synth::BoxWorld world;
+  world.rooms.push_back(Box{Vec3(-200, -1.25, 0), Vec3(200, 1.25, 3)});
+  const Iso3 A = pose(Vec3(0.0, 0.0, 1.5), 0.0);
+  const Iso3 B = pose(Vec3(0.05, 0.0, 1.5), 0.0);
+  const FromRest all = register_from_rest(world, A, B, 0.0, 11);
+  const FromRest strong = register_from_rest(world, A, B, 0.0, 11, WeakAxes{{Vec3::UnitX()}});
+  const double axis_all = translation_information(all.r, Vec3::UnitX());
+  const double axis_strong = translation_information(strong.r, Vec3::UnitX());
+  const double across_all = translation_information(all.r, Vec3::UnitY());
+  const double across_strong = translation_information(strong.r, Vec3::UnitY());
+  std::printf("corridor axis information %.3g of all pairs, %.3g of the strong ones; across %.3g vs %.3g\n", axis_all,
+              axis_strong, across_all, across_strong);
+  EXPECT_GT(across_strong, 0.95 * across_all);
+  EXPECT_LT(across_strong, 1.05 * across_all);
+  EXPECT_LT(axis_strong, axis_all);
+  // What is left along the axis comes from pairs the sampling pattern shapes
+  // whole (a corner's cell, a column's trace): see docs/simulator.md, tunnel.
+  EXPECT_LT(axis_strong / across_strong, 0.02);
+}
+
 // The pair weights one by one: a plane keeps its normal's information and
 // extent_weight of the in-plane part, a line extent_weight of its axis's,
 // a blob (a corner's cell) all of it.
@@ -163,10 +214,21 @@ TEST(PairInformation, ScalesOnlyTheExtendedDirections) {
   EXPECT_NEAR(along(half, 2), 0.5 * 50, 1e-8);
   const Mat3 p2p = pair_information(plane, 0.0);
   EXPECT_TRUE(p2p.isApprox(R.col(0) * R.col(0).transpose() * 1e4, 1e-9));
-  const Mat3 l = pair_information(line, 0.0);
+  Vec3 cross;
+  const Mat3 l = pair_information(line, 0.0, &cross);
   EXPECT_NEAR(along(l, 0), 1e4, 1e-6);
   EXPECT_NEAR(along(l, 1), 1.0 / 1.5e-4, 1e-6);
   EXPECT_NEAR(along(l, 2), 0.0, 1e-9);
+  // Where an axis is unlocalizable a line keeps its narrowest direction
+  // only: its second (a ring's or a column's trace across the surface it
+  // lies on) is scaled like its axis.
+  const Mat3 l_narrow = l - cross * cross.transpose();
+  EXPECT_NEAR(along(l_narrow, 0), 1e4, 1e-6);
+  EXPECT_NEAR(along(l_narrow, 1), 0.0, 1e-6);
+  const Mat3 l_half = pair_information(line, 0.5, &cross);
+  EXPECT_NEAR(along(Mat3(l_half - cross * cross.transpose()), 1), 0.5 / 1.5e-4, 1e-6);
+  pair_information(plane, 0.0, &cross);
+  EXPECT_EQ(cross, Vec3::Zero());  // a plane has no second narrow direction
   EXPECT_TRUE(pair_information(blob, 0.0).isApprox(blob.inverse(), 1e-9));
 }
 
