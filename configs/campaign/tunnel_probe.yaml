@@ -2,7 +2,7 @@
 # answer to degenerate odometry, tested in the corridor world): the paper
 # pipeline with its realistic default, a flight controller's 1-2 deg attitude
 # error, biases and wind, in a 120 m tunnel drawn per seed. The test suite
-# flies 2 seeds (tests/missions/check_tunnel_probe.cmake); docs/faults.md says
+# flies 3 seeds (tests/missions/check_tunnel_probe.cmake); docs/faults.md says
 # what the supervisor does there.
 name: tunnel_probe
 pipeline: ../paper_pipeline.yaml

@@ -32,5 +32,5 @@ function(kestrel_campaign_check probe timeout)
 endfunction()
 if(_have_all AND KESTREL_BUILD_TESTS)
   kestrel_campaign_check(attitude_probe 1200)  # issue 29: 5 seeds over the paper missions at a flight controller's attitude error
-  kestrel_campaign_check(tunnel_probe 900)     # issue 23: 2 seeds, degenerate odometry flown on, a stuck estimate landed
+  kestrel_campaign_check(tunnel_probe 900)     # issue 23: 3 seeds, degenerate odometry flown on, a stuck estimate landed
 endif()
