@@ -1,7 +1,8 @@
 // `kestrel export-sequence RECORDING --out DIR`: a flight recording's sweeps
 // (scans.bin, with per-point times) as a scan sequence of PCD, PLY or .bin
 // files, plus the simulator's truth as groundtruth.txt (TUM, base_link in
-// map, at each scan's end: the time odometry estimates refer to). With an
+// map, at each scan's end: the time odometry estimates refer to) and the
+// IMU the loop was given as imu.txt (kestrel odometry --imu). With an
 // input of the other offline commands (--pcap, --bag, --scans: scan_input.hpp)
 // its sweeps and IMU instead (export_feed.cpp).
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "commands.hpp"
 #include "kestrel/recording_meta.hpp"
 #include "export_feed.hpp"
+#include "imu_file.hpp"
 #include "recording_stream.hpp"
 #include "scan_input.hpp"
 #include "sequence.hpp"
@@ -31,9 +33,10 @@ struct FlightLog {
   Iso3 lidar_extrinsic = Iso3::Identity();
   int scan_decimation = 1;
   std::vector<StampedPose> truth;  ///< base_link in map, in time order
+  std::vector<ImuSample> imu;      ///< as the flight loop received it, in time order
 };
 
-// Only the meta record and the truth channel: the rest of flight.jsonl is not needed here.
+// Only the meta record, the truth and the IMU channels: the rest of flight.jsonl is not needed here.
 FlightLog read_flight_log(const std::string& dir) {
   const std::string f = dir + "/flight.jsonl";
   std::ifstream in(f);
@@ -42,7 +45,9 @@ FlightLog read_flight_log(const std::string& dir) {
   bool meta = false;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
-    if (line.find("\"meta\"") == std::string::npos && line.find("\"truth\"") == std::string::npos) continue;
+    if (line.find("\"meta\"") == std::string::npos && line.find("\"truth\"") == std::string::npos &&
+        line.find("\"imu\"") == std::string::npos)
+      continue;
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(line);
@@ -65,6 +70,20 @@ FlightLog read_flight_log(const std::string& dir) {
         s.pose.position = Vec3(p.at(0), p.at(1), p.at(2));
         s.pose.orientation = Quat(q.at(0), q.at(1), q.at(2), q.at(3)).normalized();
         if (log.truth.empty() || s.t > log.truth.back().t) log.truth.push_back(s);
+      } else if (ch == "imu") {
+        ImuSample m;
+        m.t = j.at("t");
+        const auto& f = j.at("f");
+        const auto& w = j.at("w");
+        m.specific_force = Vec3(f.at(0), f.at(1), f.at(2));
+        m.angular_velocity = Vec3(w.at(0), w.at(1), w.at(2));
+        m.has_orientation = j.contains("q");
+        if (m.has_orientation) {
+          const auto& q = j.at("q");
+          m.orientation = Quat(q.at(0), q.at(1), q.at(2), q.at(3)).normalized();
+        }
+        const bool finite = std::isfinite(m.t) && m.specific_force.allFinite() && m.angular_velocity.allFinite();
+        if (finite && (log.imu.empty() || m.t > log.imu.back().t)) log.imu.push_back(m);
       }
     } catch (const std::exception& e) {  // a field of this line: nlohmann's or the meta reader's
       throw std::runtime_error(f + ":" + std::to_string(n) + ": " + e.what());
@@ -152,10 +171,16 @@ int cmd_export_sequence(const Args& in) {
   if (!writer) throw std::runtime_error("'" + rec + "/scans.bin' has no sweep in the chosen time range with ground truth");
   writer->finish();
   odom::write_tum(out + "/groundtruth.txt", ground_truth);
-  std::printf("\nexported %zu sweeps (%.1f s from t = %.1f s, %.1f m flown, peak %.2f m/s) as .%s to %s%s\n",
+  // The IMU over the exported sweeps, from the first sweep's start.
+  std::vector<ImuSample> imu;
+  for (const ImuSample& m : log.imu)
+    if (m.t >= t_first && m.t <= ground_truth.back().t) imu.push_back(m);
+  if (!imu.empty()) scanio::write_imu_file(out + "/imu.txt", imu);
+  std::printf("\nexported %zu sweeps (%.1f s from t = %.1f s, %.1f m flown, peak %.2f m/s) as .%s to %s%s, "
+              "%zu IMU samples to imu.txt\n",
               writer->written(), ground_truth.back().t - t_first, t_first, length, max_speed,
               scanio::to_string(format), out.c_str(),
-              skipped ? (" (" + std::to_string(skipped) + " sweeps without truth skipped)").c_str() : "");
+              skipped ? (" (" + std::to_string(skipped) + " sweeps without truth skipped)").c_str() : "", imu.size());
   return 0;
 }
 

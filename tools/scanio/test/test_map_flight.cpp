@@ -18,6 +18,7 @@
 #include <tuple>
 
 #include "cli_runner.hpp"
+#include "imu_file.hpp"
 #include "kestrel/config.hpp"
 #include "kestrel/executive.hpp"
 #include "kestrel/flight_observer.hpp"
@@ -180,6 +181,15 @@ TEST_P(MapFlight, OfflineMapEqualsTheMapOfTheFlight) {
   std::snprintf(duration, sizeof(duration), "%.6f", capture.map_stamp + 1e-6);
   auto e = run_cli("export-sequence " + opts.out_dir + " --out " + dir + "/exported --duration " + duration);
   ASSERT_EQ(e.status, 0) << e.output;
+  // The IMU the loop was given comes along (kestrel odometry --imu): every
+  // 50 Hz sample over the exported sweeps, in order, with its attitude.
+  const std::vector<ImuSample> imu = scanio::read_imu_file(dir + "/exported/imu.txt");
+  ASSERT_GT(imu.size(), 10u) << e.output;
+  EXPECT_NEAR(imu.back().t - imu.front().t, capture.map_stamp, 0.15);
+  EXPECT_NEAR(static_cast<double>(imu.size()), 50.0 * (imu.back().t - imu.front().t) + 1.0, 2.0);
+  for (size_t i = 1; i < imu.size(); ++i) ASSERT_GT(imu[i].t, imu[i - 1].t);
+  EXPECT_TRUE(imu.front().has_orientation);
+  EXPECT_NEAR(imu.front().specific_force.norm(), 9.81, 1.0);
   e = run_cli("map --plugin " + mapping + " --scans " + dir + "/exported --poses " + dir + "/poses.tum --params " +
               dir + "/flight.yaml --out " + dir + "/map_exported --quiet");
   ASSERT_EQ(e.status, 0) << e.output;
