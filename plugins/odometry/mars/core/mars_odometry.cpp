@@ -196,22 +196,23 @@ double MarsOdometry::localizability_sigma(const RegistrationResult& r, int i) co
   return std::sqrt(cfg_.residual_correlation / std::max(r.localizability[i], 1e-300));
 }
 
-Mat3 MarsOdometry::weak_translation(const RegistrationResult& r) const {
-  Mat3 P = Mat3::Zero();
-  const double strongest = r.localizability.maxCoeff();
-  for (int i = 0; i < 3; ++i)
-    if (!(r.localizability[i] >= cfg_.degeneracy_ratio * strongest))
-      P += r.localizability_directions.col(i) * r.localizability_directions.col(i).transpose();
-  return P;
-}
-
-WeakAxes MarsOdometry::weak_axes(const RegistrationResult& r) const {
+WeakAxes MarsOdometry::unlocalizable(const RegistrationResult& r) const {
   WeakAxes weak;
-  if (!cfg_.drop_weak_terms || r.associations == 0) return weak;
   const double strongest = r.localizability.maxCoeff();
   for (int i = 0; i < 3; ++i)
     if (!(r.localizability[i] >= cfg_.degeneracy_ratio * strongest)) weak.axes.push_back(r.localizability_directions.col(i));
   return weak;
+}
+
+Mat3 MarsOdometry::weak_translation(const RegistrationResult& r) const {
+  Mat3 P = Mat3::Zero();
+  for (const Vec3& d : unlocalizable(r).axes) P += d * d.transpose();
+  return P;
+}
+
+WeakAxes MarsOdometry::weak_axes(const RegistrationResult& r) const {
+  if (!cfg_.drop_weak_terms || r.associations == 0) return {};
+  return unlocalizable(r);
 }
 
 void MarsOdometry::set_state_prior(const VehicleState& state) {

@@ -110,17 +110,19 @@ class MarsOdometry {
   /// Sets the rotation of every control point whose knot is past t_from from the gyro.
   void predict_rotation(double t_from);
   void fill_covariance(const Mat6& info, const Iso3& T_map_lidar_end, OdometryEstimate* est) const;
+  /// Standard deviation (m) the strong terms give along localizability direction i.
+  double localizability_sigma(const RegistrationResult& r, int i) const;
+  /// The translation directions whose localizability is below
+  /// degeneracy_ratio of the strongest's (unit, map frame; none: empty).
+  WeakAxes unlocalizable(const RegistrationResult& r) const;
+  /// Those directions, for the next sweep's registration
+  /// (MarsConfig::drop_weak_terms; none when that is off).
+  WeakAxes weak_axes(const RegistrationResult& r) const;
   /// Moves the free part of the trajectory along the poorly constrained
   /// translation directions to the estimator's prediction; returns the
   /// projector onto them (zero: nothing remapped).
-  /// Standard deviation (m) the strong terms give along localizability direction i.
-  double localizability_sigma(const RegistrationResult& r, int i) const;
-  /// The translation directions r found unlocalizable, for the next sweep's
-  /// registration (MarsConfig::drop_weak_terms; none when that is off).
-  WeakAxes weak_axes(const RegistrationResult& r) const;
   Mat3 remap_degenerate(const RegistrationResult& reg, long first_free, double t_end);
-  /// Projector onto the translation directions whose localizability is
-  /// below degeneracy_ratio of the strongest's (zero: none).
+  /// Projector onto the unlocalizable directions (zero: none).
   Mat3 weak_translation(const RegistrationResult& reg) const;
   /// Waits for the keyframe insertion under way (rethrows what it threw).
   void finish_map_update() const;
