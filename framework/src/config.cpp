@@ -333,6 +333,24 @@ static void check_rates_divide_step(const TreeNode& root, const PipelineConfig& 
   }
 }
 
+namespace {
+YAML::Node to_yaml(const TreeNode& n) {
+  if (!n.is_map) return n.yaml;
+  YAML::Node out(YAML::NodeType::Map);
+  for (const std::string& k : n.order) out[k] = to_yaml(n.children.at(k));
+  return out;
+}
+}  // namespace
+
+std::string merged_config_yaml(const std::string& path) {
+  std::vector<ConfigIssue> issues;
+  const TreeNode root = load_tree(path, issues);
+  if (!issues.empty()) throw ConfigErrors(issues);
+  YAML::Emitter e;
+  e << to_yaml(root);
+  return e.c_str();
+}
+
 PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& default_registry) {
   std::vector<ConfigIssue> issues;
   TreeNode root = load_tree(path, issues);

@@ -1,5 +1,7 @@
 #include "offline_support.hpp"
 
+#include "kestrel/config.hpp"
+
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
@@ -107,7 +109,11 @@ Params plugin_params(const ParamSchema& schema, const std::string& slot, const s
   if (!file.empty()) {
     YAML::Node root;
     try {
-      root = YAML::LoadFile(file);
+      root = YAML::Load(merged_config_yaml(file));  // its includes merged, as a flight merges them
+    } catch (const ConfigErrors& e) {
+      std::string why;
+      for (const ConfigIssue& i : e.issues) why += (why.empty() ? "" : "\n") + i.format();
+      throw std::invalid_argument("parameter file '" + file + "':\n" + why);
     } catch (const std::exception& e) {
       throw std::invalid_argument("parameter file '" + file + "': " + e.what());
     }

@@ -91,6 +91,12 @@ struct PipelineConfig {
 /// std::runtime_error for an unreadable file.
 PipelineConfig load_pipeline(const std::string& path, const PluginRegistry& registry);
 
+/// `path` merged with its `include:` files as load_pipeline merges them, as
+/// one YAML document (a profile or another partial file works too; nothing
+/// is validated): what the offline tools read a plugin's parameters from.
+/// Throws ConfigErrors for parse errors and include cycles, naming FILE:LINE.
+std::string merged_config_yaml(const std::string& path);
+
 /// The framework's own sections' schemas (for docs/configuration.md and `kestrel plugins`).
 const ParamSchema& rates_schema();
 const ParamSchema& supervisor_schema();

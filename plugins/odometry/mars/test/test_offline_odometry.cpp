@@ -145,6 +145,33 @@ TEST(OfflineOdometry, UnknownOrOutOfRangeParametersAreRejected) {
   EXPECT_NE(r.output.find("window_scans: 0 is outside"), std::string::npos) << r.output;
 }
 
+// --params with a config that includes another, as the profiles and the
+// paper pipeline do: the includes are merged as a flight merges them.
+TEST(OfflineOdometry, ParameterFileIncludesAreMerged) {
+  if (!plugin_built("mars")) GTEST_SKIP() << "mars plugin not built";
+  const std::string dir = temp_dir("params_include");
+  const synth::BoxWorld world = synth::box_room();
+  synth::Recorder rec = fast_flight(&world);
+  write_sequence(&rec, 3, dir + "/scans", scanio::ScanFormat::Pcd);
+  const std::string base = "odometry --plugin mars --scans " + dir + "/scans --out " + dir + "/poses.tum --quiet ";
+  // The bad value lives in the included file only: the error shows it was read.
+  std::ofstream(dir + "/base.yaml") << "odometry:\n  params:\n    window_scans: 0\n    iterations: 2\n";
+  std::ofstream(dir + "/top.yaml") << "include: base.yaml\nodometry:\n  params:\n    segments: 8\n";
+  auto r = run_cli(base + "--params " + dir + "/top.yaml");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("window_scans: 0 is outside"), std::string::npos) << r.output;
+  // The including file overrides the included one, and the flight's own profile loads.
+  std::ofstream(dir + "/fix.yaml") << "include: top.yaml\nodometry:\n  params:\n    window_scans: 3\n";
+  r = run_cli(base + "--params " + dir + "/fix.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = run_cli(base + "--params " + std::string(KESTREL_SOURCE_DIR) + "/configs/profiles/realistic.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  std::ofstream(dir + "/cycle.yaml") << "include: cycle.yaml\n";
+  r = run_cli(base + "--params " + dir + "/cycle.yaml");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("cycle.yaml"), std::string::npos) << r.output;
+}
+
 namespace {
 std::string vec_words(const Iso3& T) {
   const Quat q(T.rotation());
