@@ -99,6 +99,7 @@ void print_summary_table(const Json& s, std::ostream& os) {
   num("mission_time_s", "s", 1);
   num("collisions", "", 0);
   num("min_clearance_m", "m");
+  num("goal_error_m", "m");
   num("max_tracking_error_m", "m");
   num("odometry_ate_rmse_m", "m", 3);
   num("velocity_rmse_mps", "m/s", 3);

@@ -716,6 +716,7 @@ RunResult FlightLoop::run() {
   s["mission_time_s"] = mission_ok ? t : t;
   s["collisions"] = gt ? gt->collisions() : 0;
   s["min_clearance_m"] = gt ? Json(metrics_.min_clearance()) : Json(nullptr);
+  s["goal_error_m"] = std::isnan(goal_error_) ? Json(nullptr) : Json(goal_error_);
   s["max_tracking_error_m"] = metrics_.max_tracking_error();
   // How close the estimate came to the response checks' limits (supervisor.hpp).
   s["estimate_response_mps"] = {{"commands_max", sup_.max_command_response()}, {"imu_max", sup_.max_imu_response()}, {"imu_drift_max", sup_.max_imu_drift()}};

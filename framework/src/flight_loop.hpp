@@ -7,6 +7,7 @@
 #include <atomic>
 #include <deque>
 #include <future>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -94,6 +95,8 @@ class FlightLoop : public SensorSink {
   void step_failsafe(double t, bool was_nominal);
   /// The mission's intent turned into waypoints and plans, its changes into flight events.
   void step_intent(double t);
+  /// The goals the mission reached since the last call, judged by the truth (goal_error_).
+  void judge_goals();
   /// A descent is commanded: the mission's land task, or the supervisor's landing.
   bool landing() const { return intent_.kind == MissionIntent::Land || failsafe_landing(modes_.mode()); }
   /// The landing's waypoint (landing_spot.hpp), its choice of spot logged.
@@ -177,6 +180,11 @@ class FlightLoop : public SensorSink {
   double mixed_pixel_angle_ = 0.0;     ///< rad, scan_filter.mixed_pixel_angle
   IsolatedReturnFilter isolated_;      ///< scan_filter.isolated_*
   std::optional<BlindDescent> blind_;  ///< the blind descent's braking, from its start (FlightMode::BlindDescent)
+  /// The largest true distance from a goal at the moment the estimate
+  /// reached it (NaN: none reached, or no truth): success is judged by the
+  /// estimate, and an estimate that drifted "reaches" a goal metres away.
+  double goal_error_ = std::numeric_limits<double>::quiet_NaN();
+  size_t results_judged_ = 0;  ///< mission results already judged against the truth
   double done_t_ = -1;  ///< when the mission ended or max_time ran out (-1: neither): the wind-down counts from it
   int odom_rejected_ = 0;
   int plugin_errors_ = 0;

@@ -144,10 +144,23 @@ void FlightLoop::enter_failsafe(double t) {
   stop_following(t);
 }
 
+void FlightLoop::judge_goals() {
+  const Json& results = mission_.results();
+  const GroundTruthSource* gt = p_.hardware->ground_truth();
+  for (; results_judged_ < results.size(); ++results_judged_) {
+    const Json& r = results[results_judged_];
+    if (!gt || !r.contains("goal")) continue;
+    const Vec3 goal(r["goal"][0].get<double>(), r["goal"][1].get<double>(), r["goal"][2].get<double>());
+    const double e = (gt->truth().pose.position - goal).norm();
+    goal_error_ = std::isnan(goal_error_) ? e : std::max(goal_error_, e);
+  }
+}
+
 void FlightLoop::step_intent(double t) {
   apply_operator(t);  // operator console: goals, hold, land
   const MissionIntent::Kind was = intent_.kind;
   intent_ = mission_.update(t, state_, track_, land_detector_.landed());
+  judge_goals();
   // The table refuses what is no change (a land task already being flown).
   if (intent_.kind == MissionIntent::Land) fire(t, FlightEvent::LandTask, mission_.phase());
   else if (intent_.kind == MissionIntent::HoldAt || intent_.kind == MissionIntent::FollowPlan)

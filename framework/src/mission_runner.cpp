@@ -138,6 +138,7 @@ MissionIntent MissionRunner::update(double t, const VehicleState& est, const Tra
       hold_p_ = goal;
       hold_yaw_ = yaw;
       finish_task(t, true, "reached");
+      results_.back()["goal"] = {goal.x(), goal.y(), goal.z()};  // the flight loop judges it by the truth
     } else if (timed_out()) {
       finish_task(t, false, "timeout before reaching the goal");
     }

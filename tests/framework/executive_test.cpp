@@ -109,13 +109,19 @@ TEST(Executive, LandingStartsAtTheLastGoalNotAtAnEarlierHold) {
   // Landed below the goto's goal, not back at the hover point (0, 0).
   EXPECT_NEAR(truth.back()["p"][0].get<double>(), 3.0, 0.35);
   EXPECT_NEAR(truth.back()["p"][1].get<double>(), 1.0, 0.35);
+  // Where the vehicle truly was when its estimate reached the goal: the goto's tolerance and the estimate's error.
+  ASSERT_TRUE(r.summary["goal_error_m"].is_number()) << r.summary["goal_error_m"].dump();
+  EXPECT_LT(r.summary["goal_error_m"].get<double>(), 0.35);
+  const Json& go = r.summary["tasks"][2];
+  EXPECT_EQ(go["type"], "goto");
+  EXPECT_EQ(go["goal"], Json::array({3.0, 1.0, 1.5})) << go.dump();
 }
 
 TEST(Executive, SummaryJsonHasTheContractedFields) {
   TempDir out;
   fly(testbed_pipeline(kHopMission), out.path());
   const Json s = Json::parse(read_file(out.path() + "/summary.json"));
-  for (const char* k : {"success", "collisions", "mission_time_s", "min_clearance_m", "max_tracking_error_m", "replans",
+  for (const char* k : {"success", "collisions", "mission_time_s", "min_clearance_m", "goal_error_m", "max_tracking_error_m", "replans",
                         "plan_time_ms", "pipeline", "modules", "failsafes", "tasks", "loop_json_records"})
     EXPECT_TRUE(s.contains(k)) << k;
   for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(s["plan_time_ms"].contains(k)) << k;
