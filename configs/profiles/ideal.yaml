@@ -33,6 +33,7 @@ odometry:
     self_filter_max: [0.25, 0.2, 0.12]
     extent_weight: 1.0
     drop_weak_terms: false
+    degenerate_prior: false
 mapping:
   params:
     self_filter_radius: 0

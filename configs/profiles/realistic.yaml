@@ -33,6 +33,7 @@ odometry:
     self_filter_max: [0.46, 0.46, 0.15]     # they move with the sensor and pin the pose to "not moved"
     extent_weight: 0.0             # plane-to-plane surfel pairs: where the beams fell in a cell is no information (docs/simulator.md, tunnel)
     drop_weak_terms: true          # along an axis the last sweep left unlocalizable only the pairs that constrain it count (X-ICP), lines by their narrowest direction
+    degenerate_prior: true         # and there the estimator's position (IMU-carried) replaces the constant-velocity prediction (tunnel_probe 8/10 against 6/10)
 mapping:
   params:
     self_filter_radius: 0.7        # the M210's props and legs stay out of the map

@@ -1,10 +1,12 @@
 # The tunnel (configs/campaign/tunnel_probe.yaml), 3 seeds: the odometry is
 # degenerate along the axis for most of the 120 m. The supervisor's policy
 # (docs/faults.md) flies degenerate spells on and lands an estimate that
-# sticks: no run collides, a failed run ends in a named failsafe, and the
-# degeneracy bound does not cut a flight whose estimate holds (the 20 s
-# bound stopped every one of them 36-96 m in). Seeds 1 and 2 come loose at
-# the entrance and land blind, seed 3 reaches the goal (6 of 10 seeds do).
+# sticks: no run collides, a failed run ends in a named failsafe, landed and
+# disarmed, and the degeneracy bound does not cut these flights (the 20 s
+# bound stopped every one of them 36-96 m in). Along the axis MARS holds to
+# the estimator's IMU-carried position (degenerate_prior): seeds 1 and 3
+# reach the goal, seed 2's planner fails 95 m in and it lands (8 of 10 seeds
+# reach it; without the prior seeds 1 and 2 came loose at the entrance).
 include(${CMAKE_CURRENT_LIST_DIR}/run_campaign.cmake)
 kestrel_run_campaign(${SOURCE}/configs/campaign/tunnel_probe.yaml 3)
 set(good 0)
@@ -18,8 +20,9 @@ foreach(row IN LISTS rows)
     set(errors 1)
   endif()
 endforeach()
-# A run that fails ends as the policy says: its estimate came loose, it landed
-# and disarmed. Not cut by the degeneracy bound, not left armed on the floor.
+# A run that fails ends as the policy says: a failsafe of the estimate or the
+# planner, landed and disarmed. Not cut by the degeneracy bound, not left
+# armed on the floor.
 foreach(s 1 2 3)
   file(READ ${WORK}/runs/tunnel/${s}/summary.json summary)
   string(JSON ok GET "${summary}" success)
@@ -28,13 +31,13 @@ foreach(s 1 2 3)
   endif()
   string(JSON cause GET "${summary}" failsafes 0 cause)
   string(JSON mode GET "${summary}" flight_mode)
-  if(NOT cause MATCHES "^(estimate_unresponsive|estimator_stale)" OR NOT mode STREQUAL "disarmed")
-    message(SEND_ERROR "tunnel seed ${s} failed otherwise than by a loose estimate landed: ${cause}, ends ${mode}")
+  if(NOT cause MATCHES "^(estimate_unresponsive|estimator_stale|planner_failing)" OR NOT mode STREQUAL "disarmed")
+    message(SEND_ERROR "tunnel seed ${s} failed otherwise than by a named failsafe, landed: ${cause}, ends ${mode}")
     set(errors 1)
   endif()
 endforeach()
-if(NOT n EQUAL 3 OR good LESS 1)
-  message(FATAL_ERROR "${good} of ${n} tunnel runs reached the goal (at least 1 expected)")
+if(NOT n EQUAL 3 OR good LESS 2)
+  message(FATAL_ERROR "${good} of ${n} tunnel runs reached the goal (at least 2 expected)")
 endif()
 if(NOT errors)
   file(REMOVE_RECURSE ${WORK}/runs)  # kept for a look when the test fails

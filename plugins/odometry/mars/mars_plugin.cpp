@@ -71,16 +71,16 @@ kestrel::ParamSchema mars_schema() {
                   "(calibrated by NEES on simulated pairs)")
       .add_double("degeneracy_ratio", d.degeneracy_ratio, "", 1e-6, 0.99,
                   "min/max information eigenvalue ratio below which geometry is degenerate")
-      .add_bool("degenerate_remap", d.degenerate_remap,
-                "along degenerate translation directions take the estimator's prediction (solution remapping) "
-                "and report degenerate_sigma there, so that the estimator carries the pose on the IMU")
+      .add_bool("degenerate_prior", d.degenerate_prior,
+                "along the translation directions the last sweep left unlocalizable, the estimator's position is a "
+                "prior of the solve in place of the constant-velocity prediction (only the pairs that constrain them strongly count there)")
+      .add_double("degenerate_prior_sigma", d.degenerate_prior_sigma, "m", 1e-4, 10.0,
+                  "standard deviation of that prior at the sweep's end")
       .add_bool("drop_weak_terms", d.drop_weak_terms,
                 "along translation directions the last sweep left unlocalizable, count only the surfel pairs "
                 "that constrain them strongly (X-ICP's localizability), and of a line pair only its narrowest "
                 "direction: a tunnel's wall pairs and its beams' traces each pull a little towards \"not moved\" "
                 "along its axis")
-      .add_double("degenerate_sigma", d.degenerate_sigma, "m", 0.01, 1e4,
-                  "standard deviation reported along a remapped (degenerate) direction")
       .add_int("threads", d.threads, "", 1, 64, "Ceres solver threads")
       .add_int("workers", d.workers, "", 1, 64,
                "threads that build surfels, associate and deskew a sweep, the odometry's own included "
@@ -130,9 +130,9 @@ class MarsPlugin : public kestrel::Odometry {
     c.imu_rotation_prediction = p.get_bool("imu_rotation_prediction");
     c.residual_correlation = p.get_double("residual_correlation");
     c.degeneracy_ratio = p.get_double("degeneracy_ratio");
-    c.degenerate_remap = p.get_bool("degenerate_remap");
+    c.degenerate_prior = p.get_bool("degenerate_prior");
+    c.degenerate_prior_sigma = p.get_double("degenerate_prior_sigma");
     c.drop_weak_terms = p.get_bool("drop_weak_terms");
-    c.degenerate_sigma = p.get_double("degenerate_sigma");
     c.threads = static_cast<int>(p.get_int("threads"));
     c.workers = static_cast<int>(p.get_int("workers"));
     c.stream_nice = static_cast<int>(p.get_int("stream_nice"));

@@ -71,17 +71,20 @@ struct MarsConfig {
   /// min/max information eigenvalue, and min/max translation localizability
   /// (RegistrationResult::localizability), below which a direction is degenerate.
   double degeneracy_ratio = 0.02;
-  /// Solution remapping (Zhang, Kaess and Singh, ICRA 2016) against the
-  /// estimator's state: along translation directions the scans leave
-  /// unconstrained, the pose is the estimator's prediction (which carries
-  /// it on the IMU) instead of wherever the weak residuals pulled it, and
-  /// its reported standard deviation there is degenerate_sigma, so that the
-  /// estimator does not count its own prediction as a measurement. Without
-  /// it a tunnel's scans can hold the pose still while the vehicle flies on.
-  /// Off by default: where the weak direction still has some real
-  /// information (an open yard at take-off) the IMU's dead reckoning is
-  /// worse than it (measured in docs/simulator.md).
-  bool degenerate_remap = false;
+  /// Along the translation directions the last sweep left unlocalizable,
+  /// the estimator's position (which carries them on the IMU) is a prior of
+  /// the solve at the sweep's end (axis_prior.hpp), and only the pairs that
+  /// constrain them strongly count there (as with drop_weak_terms). It takes
+  /// the place of the motion prior's constant-velocity prediction, which
+  /// carries a tunnel's axis at the last velocity while the vehicle brakes
+  /// or turns back. The reported information stays the scans' alone, as it
+  /// is where the motion prior shapes the pose. Off by default: MARS as
+  /// published, and pair registration has no estimator.
+  bool degenerate_prior = false;
+  /// m: the prior's standard deviation at the sweep's end. Data that
+  /// constrain the direction strongly (a cabinet's end in a tunnel) still
+  /// move the pose.
+  double degenerate_prior_sigma = 0.01;
   /// Along the translation directions the last sweep left unlocalizable,
   /// count only the pairs that constrain them strongly (X-ICP's
   /// localizability, Tuna et al., T-RO 2023), in the rounds and in the
@@ -93,7 +96,6 @@ struct MarsConfig {
   /// prior's and the strong pairs' (a cabinet, the portal). Off: MARS as
   /// published.
   bool drop_weak_terms = false;
-  double degenerate_sigma = 10.0;  ///< m
   int threads = 1;                ///< Ceres threads
   /// Threads that build a sweep's surfels, associate and deskew it (the
   /// caller's included). Any count gives the same estimate, bit for bit.

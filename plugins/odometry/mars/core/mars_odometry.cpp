@@ -168,8 +168,9 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   // they settle, as a pair registration's do.
   MarsConfig round_cfg = cfg_;
   if (first_free == spline_.first_index()) round_cfg.iterations = std::max(cfg_.iterations, 10);
-  last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_, weak_axes(last_reg_));
-  const Mat3 remapped = remap_degenerate(last_reg_, first_free, scan.end_time());
+  // Both from the last sweep's registration, before it is replaced.
+  const AxisPrior prior = axis_prior(predicted, scan.end_time());
+  last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_, weak_axes(last_reg_), prior);
   spline_.drop_before(window_.front().stamp);
 
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
@@ -179,12 +180,10 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
                                 .angle()};
   est.pose = Pose::from_iso(T_start_map_ * T_map_lidar * T_base_lidar_.inverse());
   fill_covariance(last_reg_.information, T_map_lidar, &est);
-  if (!remapped.isZero()) {
-    // The remapped directions hold the estimator's own prediction: no information.
-    const Mat3 R = T_start_map_.rotation();
-    est.covariance.block<3, 3>(0, 0) += cfg_.degenerate_sigma * cfg_.degenerate_sigma * R * remapped * R.transpose();
-    est.note += "remapped to the estimator's prediction; ";
-  }
+  // The reported information is the scans' alone, as it is where the motion
+  // prior carries the pose: the estimator's prediction takes the place of
+  // the constant-velocity one along a held direction, not of a measurement.
+  if (prior.active()) est.note += "held to the estimator's prediction along the unlocalizable direction; ";
   keep_sweep(raw, T_map_lidar);
   maybe_keyframe(scan, T_map_lidar);
   return est;
@@ -211,7 +210,9 @@ Mat3 MarsOdometry::weak_translation(const RegistrationResult& r) const {
 }
 
 WeakAxes MarsOdometry::weak_axes(const RegistrationResult& r) const {
-  if (!cfg_.drop_weak_terms || r.associations == 0) return {};
+  // Held to the estimator, an axis takes from the scans only what constrains it strongly, too.
+  const bool held = cfg_.degenerate_prior && prior_;
+  if (!(cfg_.drop_weak_terms || held) || r.associations == 0) return {};
   return unlocalizable(r);
 }
 
@@ -219,21 +220,20 @@ void MarsOdometry::set_state_prior(const VehicleState& state) {
   if (state.valid && state.position.allFinite() && state.velocity.allFinite()) prior_ = state;
 }
 
-Mat3 MarsOdometry::remap_degenerate(const RegistrationResult& reg_result, long first_free, double t_end) {
-  if (!cfg_.degenerate_remap || !prior_) return Mat3::Zero();
-  const Mat3 P = weak_translation(reg_result);
-  if (P.isZero()) return P;
-  // The estimator's base_link at the sweep's end, then the LiDAR there, in the internal map.
+AxisPrior MarsOdometry::axis_prior(const SplineSample<double>& predicted, double t_end) const {
+  AxisPrior out;
+  if (!cfg_.degenerate_prior || !prior_ || last_reg_.associations == 0) return out;
+  out.axes = unlocalizable(last_reg_).axes;
+  if (out.axes.empty()) return out;
+  // The estimator's base_link at the sweep's end (its state carried on at
+  // its velocity for the few ms between), then the LiDAR there, in the
+  // internal map; the lever arm turned by the predicted attitude.
   const Vec3 p_start = prior_->position + prior_->velocity * (t_end - prior_->t);
-  const SplineSample<double> reg = spline_.sample(t_end);
-  const Iso3 T_map_start = T_start_map_.inverse();
-  const Mat3 R_map_base = reg.q.toRotationMatrix() * T_base_lidar_.rotation().transpose();
-  const Vec3 lidar_pred = T_map_start * p_start + R_map_base * T_base_lidar_.translation();
-  const Vec3 shift = P * (lidar_pred - reg.p);
-  // A uniform B-spline's control points are weights summing to one: moving
-  // the free ones moves the trajectory past the window's fixed start.
-  for (long j = std::max(first_free, spline_.first_index()); j < spline_.end_index(); ++j) spline_.at(j).p += shift;
-  return P;
+  const Mat3 R_map_base = predicted.q.normalized().toRotationMatrix() * T_base_lidar_.rotation().transpose();
+  out.position = T_start_map_.inverse() * p_start + R_map_base * T_base_lidar_.translation();
+  out.time = t_end;
+  out.inv_std = 1.0 / cfg_.degenerate_prior_sigma;
+  return out;
 }
 
 void MarsOdometry::restart_at(const Scan& scan, const Iso3& T_map_lidar) {

@@ -33,7 +33,7 @@ class MarsOdometry {
 
   /// The estimator's latest state, base_link relative to the first scan's
   /// (the frame of process()'s estimates): the prediction a degenerate
-  /// direction is remapped to (MarsConfig::degenerate_remap).
+  /// direction is held to (MarsConfig::degenerate_prior).
   void set_state_prior(const VehicleState& state);
 
   /// The next sweep as it is fired (any thread, returns at once): its
@@ -116,12 +116,12 @@ class MarsOdometry {
   /// degeneracy_ratio of the strongest's (unit, map frame; none: empty).
   WeakAxes unlocalizable(const RegistrationResult& r) const;
   /// Those directions, for the next sweep's registration
-  /// (MarsConfig::drop_weak_terms; none when that is off).
+  /// (MarsConfig::drop_weak_terms, or degenerate_prior with the estimator's
+  /// state; none when both are off).
   WeakAxes weak_axes(const RegistrationResult& r) const;
-  /// Moves the free part of the trajectory along the poorly constrained
-  /// translation directions to the estimator's prediction; returns the
-  /// projector onto them (zero: nothing remapped).
-  Mat3 remap_degenerate(const RegistrationResult& reg, long first_free, double t_end);
+  /// The estimator's position (set_state_prior) at t_end as a prior along
+  /// the directions the last sweep left unlocalizable (none: inactive).
+  AxisPrior axis_prior(const SplineSample<double>& predicted, double t_end) const;
   /// Projector onto the unlocalizable directions (zero: none).
   Mat3 weak_translation(const RegistrationResult& reg) const;
   /// Waits for the keyframe insertion under way (rethrows what it threw).

@@ -207,7 +207,7 @@ static void localizability(const std::vector<Eigen::Matrix3d>& terms, Registrati
 
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
                                    const LocalSurfelMap& map, const MarsConfig& cfg, long first_free,
-                                   WorkerPool* pool, const WeakAxes& weak) {
+                                   WorkerPool* pool, const WeakAxes& weak, const AxisPrior& prior) {
   RegistrationResult result;
   if (window.empty()) return result;
   WindowScan& newest = *window.back();
@@ -285,6 +285,18 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
           segment_blocks(i, b);
           problem.AddResidualBlock(cost, nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
         }
+      }
+    }
+    if (prior.active()) {
+      double u;
+      const long i = spline->locate(prior.time, &u);
+      if (i + 3 >= first_free) {
+        AxisPriorCost c{u, spline->dt(), prior.inv_std, Eigen::Matrix3d::Zero(), prior.position};
+        for (size_t k = 0; k < prior.axes.size() && k < 3; ++k) c.rows.row(static_cast<Eigen::Index>(k)) = prior.axes[k].transpose();
+        double* b[8];
+        segment_blocks(i, b);
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AxisPriorCost, 3, 4, 3, 4, 3, 4, 3, 4, 3>(new AxisPriorCost(c)),
+                                 nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
       }
     }
     for (long j = std::max(first_free, spline->first_index() + 2); j < spline->end_index(); ++j) {

@@ -10,13 +10,15 @@
 // moved by the spline's current twist). Ceres then solves for the control
 // points through the exact spline pose at each segment's time, with a
 // second-difference motion prior and, where the IMU gave one, a roll/pitch
-// prior; rounds repeat until the newest pose settles (MarsConfig::
+// prior, and along the last sweep's unlocalizable directions the
+// estimator's position where given (axis_prior.hpp); rounds repeat until the newest pose settles (MarsConfig::
 // convergence_position / _rotation) or cfg.iterations rounds ran.
 #include <vector>
 
 #include "mars_config.hpp"
 #include "spline.hpp"
 #include "surfel_map.hpp"
+#include "axis_prior.hpp"
 #include "tilt_prior.hpp"
 
 namespace kestrel::mars {
@@ -128,6 +130,7 @@ struct RegistrationResult {
 /// taken in the same order, so the result does not depend on the pool.
 RegistrationResult register_window(UniformSpline* spline, const std::vector<WindowScan*>& window,
                                    const LocalSurfelMap& map, const MarsConfig& cfg, long first_free,
-                                   WorkerPool* pool = nullptr, const WeakAxes& weak = {});
+                                   WorkerPool* pool = nullptr, const WeakAxes& weak = {},
+                                   const AxisPrior& prior = {});
 
 }  // namespace kestrel::mars

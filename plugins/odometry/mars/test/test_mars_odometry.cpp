@@ -36,6 +36,17 @@ ImuSample attitude_at(const synth::Recorder& rec, const Scan& s) {
   return i;
 }
 
+// The estimator's state at t, base_link relative to the first scan's (T0):
+// here the truth with the given velocity, as the flight loop hands it over.
+VehicleState state_from_truth(const synth::Recorder& rec, const Iso3& T0, double t, const Vec3& velocity) {
+  VehicleState s;
+  s.t = t;
+  s.position = (T0.inverse() * rec.flight.base(t)).translation();
+  s.velocity = velocity;
+  s.valid = true;
+  return s;
+}
+
 // The room flight at 1 m/s with 0.8 rad/s of yaw, LiDAR on the mount.
 synth::Flight fast_room_flight() {
   synth::Flight f = synth::lissajous(Vec3(0, 0, 2.0), 5.0, 3.0, 0.5, 1.0, 0.8);
@@ -252,44 +263,110 @@ TEST(MarsOdometry, CorridorAxisCountsOnlyItsStrongPairs) {
   EXPECT_NEAR(across_sd[1], across_sd[0], 0.1 * across_sd[0]);
 }
 
-// Solution remapping (degenerate_remap): along the corridor's axis the pose
-// is the estimator's prediction, reported with degenerate_sigma there; across
-// it the scans still place it. Without the estimator's state nothing changes.
-TEST(MarsOdometry, CorridorAxisIsRemappedToTheEstimatorsPrediction) {
+// degenerate_prior: along the corridor's axis the pose is held to the
+// estimator's prediction (from the second sweep on: the first has no
+// unlocalizable direction before it); across it the scans still place it.
+// The reported covariance is the scans' own: weak along the axis.
+TEST(MarsOdometry, CorridorAxisIsHeldToTheEstimatorsPrediction) {
   const synth::BoxWorld world = synth::corridor();
   synth::Recorder rec{&world, {}, synth::line(Vec3(-3, 0, 1.5), Vec3(1, 0, 0), 0.5, 0.0)};
   rec.spec.max_range = 20.0;
   MarsConfig c;
-  c.degenerate_remap = true;
+  c.extent_weight = 0.0;  // as in flight: at 1 every wall pair constrains the axis through its extent
+  c.degenerate_prior = true;
   MarsOdometry odo(c, Iso3::Identity());
   const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
   double worst_axis = 0.0, worst_across = 0.0;
-  int remapped = 0;
+  int held = 0;
   for (int k = 0; k < 12; ++k) {
     const Scan s = rec.scan(k);
     odo.add_imu(attitude_at(rec, s));
-    // The estimator's state: here the truth, a little late, as the flight loop gives it.
-    VehicleState prior;
-    prior.t = s.stamp;
-    prior.position = (T0.inverse() * rec.flight.base(s.stamp)).translation();
-    prior.velocity = Vec3(0.5, 0, 0);
-    prior.valid = true;
-    odo.set_state_prior(prior);
+    // The estimator's state at the sweep's start (a little late, as the flight loop gives it).
+    odo.set_state_prior(state_from_truth(rec, T0, s.stamp, Vec3(0.5, 0, 0)));
     const OdometryEstimate e = odo.process(s);
     if (k == 0) continue;
     const Vec3 truth = (T0.inverse() * rec.flight.base(e.t)).translation();
     worst_axis = std::max(worst_axis, std::abs(e.pose.position.x() - truth.x()));
     worst_across = std::max(worst_across, (e.pose.position - truth).tail<2>().norm());
-    if (e.note.find("remapped") != std::string::npos) {
-      ++remapped;
-      EXPECT_GT(std::sqrt(e.covariance(0, 0)), 0.9 * c.degenerate_sigma);
+    if (e.note.find("held to the estimator's prediction") != std::string::npos) {
+      ++held;
+      EXPECT_GT(std::sqrt(e.covariance(0, 0)), 5.0 * std::sqrt(e.covariance(1, 1)));
       EXPECT_LT(std::sqrt(e.covariance(1, 1)), 0.1) << "across the corridor the scans still constrain it";
     }
   }
-  std::printf("corridor remapped: %d of 11 sweeps, worst error along %.3f m, across %.3f m\n", remapped, worst_axis, worst_across);
-  EXPECT_GE(remapped, 9);
+  std::printf("corridor held: %d of 11 sweeps, worst error along %.3f m, across %.3f m\n", held, worst_axis, worst_across);
+  EXPECT_GE(held, 9);
   EXPECT_LT(worst_axis, 0.05);
   EXPECT_LT(worst_across, 0.05);
+}
+
+// Along a corridor at 1 m/s, then braking to a stop (1 m/s^2) and hovering:
+// the tunnel's failure (docs/simulator.md). The scans say nothing along the
+// axis, so without the estimator's state the window's motion prior carries
+// the cruise on past the stop; with degenerate_prior the pose follows the
+// estimator (here the truth, as an IMU-carried estimate would be over a few
+// seconds) through the braking.
+namespace {
+struct BrakingRun {
+  double worst_axis = 0.0;   ///< m, after the braking began
+  double final_axis = 0.0;   ///< m
+  double worst_across = 0.0; ///< m
+};
+
+BrakingRun fly_braking(bool prior) {
+  // x(t): a smooth start to 1 m/s over 1 s, cruise to 2 s, a smooth stop by 3 s, then hover.
+  auto x_of = [](double t) {
+    auto ramp = [](double s) { return s * s * s - 0.5 * s * s * s * s; };  // integral of 3s^2 - 2s^3
+    if (t < 1.0) return ramp(std::max(t, 0.0));
+    if (t < 2.0) return 0.5 + (t - 1.0);
+    if (t < 3.0) return 1.5 + (t - 2.0) - ramp(t - 2.0);
+    return 2.0;
+  };
+  auto v_of = [](double t) {
+    auto step = [](double s) { return s * s * (3.0 - 2.0 * s); };
+    if (t < 1.0) return step(std::max(t, 0.0));
+    if (t < 2.0) return 1.0;
+    if (t < 3.0) return 1.0 - step(t - 2.0);
+    return 0.0;
+  };
+  synth::Flight f;
+  f.base = [x_of](double t) {
+    Iso3 T = Iso3::Identity();
+    T.translation() = Vec3(-3.0 + x_of(t), 0.0, 1.5);
+    return T;
+  };
+  const synth::BoxWorld world = synth::corridor();
+  synth::Recorder rec{&world, {}, f};
+  rec.spec.max_range = 20.0;
+  MarsConfig c;
+  c.extent_weight = 0.0;  // the realistic profile's odometry
+  c.drop_weak_terms = true;
+  c.degenerate_prior = prior;
+  MarsOdometry odo(c, Iso3::Identity());
+  const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
+  BrakingRun out;
+  for (int k = 0; k < 40; ++k) {
+    const Scan s = rec.scan(k);
+    odo.add_imu(attitude_at(rec, s));
+    odo.set_state_prior(state_from_truth(rec, T0, s.stamp, Vec3(v_of(s.stamp), 0, 0)));
+    const OdometryEstimate e = odo.process(s);
+    const Vec3 truth = (T0.inverse() * rec.flight.base(e.t)).translation();
+    out.final_axis = std::abs(e.pose.position.x() - truth.x());
+    if (e.t >= 2.0) out.worst_axis = std::max(out.worst_axis, out.final_axis);
+    out.worst_across = std::max(out.worst_across, (e.pose.position - truth).tail<2>().norm());
+  }
+  return out;
+}
+}  // namespace
+
+TEST(MarsOdometry, CorridorAxisFollowsTheEstimatorThroughABrake) {
+  const BrakingRun free = fly_braking(false), held = fly_braking(true);
+  std::printf("corridor brake: axis error worst %.3f / final %.3f m on the scans alone, %.3f / %.3f m held "
+              "(across %.3f / %.3f m)\n", free.worst_axis, free.final_axis, held.worst_axis, held.final_axis,
+              free.worst_across, held.worst_across);
+  EXPECT_GT(free.worst_axis, 0.2) << "the corridor no longer hides its axis: the test shows nothing";
+  EXPECT_LT(held.worst_axis, 0.05);
+  EXPECT_LT(held.worst_across, 0.05);
 }
 
 TEST(MarsOdometry, OpenFieldIsReportedDegenerate) {
