@@ -223,6 +223,9 @@ void MarsOdometry::set_state_prior(const VehicleState& state) {
 AxisPrior MarsOdometry::axis_prior(const SplineSample<double>& predicted, double t_end) const {
   AxisPrior out;
   if (!cfg_.degenerate_prior || !prior_ || last_reg_.associations == 0) return out;
+  // A state from long before the sweep (a stalled estimator, a recording's
+  // gap) is no prediction of where it ended.
+  if (!(std::abs(t_end - prior_->t) <= kMaxStateAge)) return out;
   out.axes = unlocalizable(last_reg_).axes;
   if (out.axes.empty()) return out;
   // The estimator's base_link at the sweep's end (its state carried on at

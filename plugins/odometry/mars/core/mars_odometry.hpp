@@ -122,6 +122,9 @@ class MarsOdometry {
   /// The estimator's position (set_state_prior) at t_end as a prior along
   /// the directions the last sweep left unlocalizable (none: inactive).
   AxisPrior axis_prior(const SplineSample<double>& predicted, double t_end) const;
+  /// s: the oldest estimator state axis_prior carries to a sweep's end (the
+  /// flight loop's is a few ms old).
+  static constexpr double kMaxStateAge = 0.5;
   /// Projector onto the unlocalizable directions (zero: none).
   Mat3 weak_translation(const RegistrationResult& reg) const;
   /// Waits for the keyframe insertion under way (rethrows what it threw).

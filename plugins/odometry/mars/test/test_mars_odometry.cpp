@@ -294,6 +294,10 @@ TEST(MarsOdometry, CorridorAxisIsHeldToTheEstimatorsPrediction) {
       EXPECT_LT(std::sqrt(e.covariance(1, 1)), 0.1) << "across the corridor the scans still constrain it";
     }
   }
+  // A state from long before the sweep is no prediction: the axis is not held to it.
+  const Scan late = rec.scan(12);
+  odo.set_state_prior(state_from_truth(rec, T0, late.stamp - 2.0, Vec3(0.5, 0, 0)));
+  EXPECT_EQ(odo.process(late).note.find("held to the estimator's prediction"), std::string::npos);
   std::printf("corridor held: %d of 11 sweeps, worst error along %.3f m, across %.3f m\n", held, worst_axis, worst_across);
   EXPECT_GE(held, 9);
   EXPECT_LT(worst_axis, 0.05);
