@@ -162,6 +162,4 @@ MissionIntent MissionRunner::update(double t, const VehicleState& est, const Tra
   return in;
 }
 
-Json MissionRunner::results() const { return results_; }
-
 }  // namespace kestrel

@@ -35,7 +35,7 @@ class MissionRunner {
   bool finished() const { return index_ >= tasks_.size() || failed_; }
   bool failed() const { return failed_; }
   const std::string& failure() const { return failure_; }
-  Json results() const;
+  const Json& results() const { return results_; }
 
  private:
   void start_task(double t, const VehicleState& est);

@@ -74,10 +74,10 @@ struct MarsConfig {
   /// Along the translation directions the last sweep left unlocalizable,
   /// the estimator's position (which carries them on the IMU) is a prior of
   /// the solve at the sweep's end (axis_prior.hpp), and only the pairs that
-  /// constrain them strongly count there (as with drop_weak_terms). It takes
-  /// the place of the motion prior's constant-velocity prediction, which
-  /// carries a tunnel's axis at the last velocity while the vehicle brakes
-  /// or turns back. The reported information stays the scans' alone, as it
+  /// constrain them strongly count there (as with drop_weak_terms). Beside
+  /// the motion prior, which alone would carry a tunnel's axis at the last
+  /// velocity while the vehicle brakes or turns back, it outweighs that
+  /// constant-velocity prediction. The reported information stays the scans' alone, as it
   /// is where the motion prior shapes the pose. Off by default: MARS as
   /// published, and pair registration has no estimator.
   bool degenerate_prior = false;

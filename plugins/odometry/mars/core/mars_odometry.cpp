@@ -170,7 +170,7 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   if (first_free == spline_.first_index()) round_cfg.iterations = std::max(cfg_.iterations, 10);
   // Both from the last sweep's registration, before it is replaced.
   const AxisPrior prior = axis_prior(predicted, scan.end_time());
-  last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_, weak_axes(last_reg_), prior);
+  last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_, weak_axes(last_reg_, prior), prior);
   spline_.drop_before(window_.front().stamp);
 
   const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
@@ -181,9 +181,9 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   est.pose = Pose::from_iso(T_start_map_ * T_map_lidar * T_base_lidar_.inverse());
   fill_covariance(last_reg_.information, T_map_lidar, &est);
   // The reported information is the scans' alone, as it is where the motion
-  // prior carries the pose: the estimator's prediction takes the place of
-  // the constant-velocity one along a held direction, not of a measurement.
-  if (prior.active()) est.note += "held to the estimator's prediction along the unlocalizable direction; ";
+  // prior carries the pose: along a held direction the estimator's
+  // prediction outweighs the constant-velocity one; it is no measurement.
+  if (last_reg_.axis_prior_applied) est.note += "held to the estimator's prediction along the unlocalizable direction; ";
   keep_sweep(raw, T_map_lidar);
   maybe_keyframe(scan, T_map_lidar);
   return est;
@@ -209,10 +209,11 @@ Mat3 MarsOdometry::weak_translation(const RegistrationResult& r) const {
   return P;
 }
 
-WeakAxes MarsOdometry::weak_axes(const RegistrationResult& r) const {
-  // Held to the estimator, an axis takes from the scans only what constrains it strongly, too.
-  const bool held = cfg_.degenerate_prior && prior_;
-  if (!(cfg_.drop_weak_terms || held) || r.associations == 0) return {};
+WeakAxes MarsOdometry::weak_axes(const RegistrationResult& r, const AxisPrior& prior) const {
+  // Held to the estimator, an axis takes from the scans only what constrains
+  // it strongly, too; without the prior (a stale state) the weak pairs stay,
+  // or the motion prior alone would carry it.
+  if (!(cfg_.drop_weak_terms || prior.active()) || r.associations == 0) return {};
   return unlocalizable(r);
 }
 

@@ -116,9 +116,8 @@ class MarsOdometry {
   /// degeneracy_ratio of the strongest's (unit, map frame; none: empty).
   WeakAxes unlocalizable(const RegistrationResult& r) const;
   /// Those directions, for the next sweep's registration
-  /// (MarsConfig::drop_weak_terms, or degenerate_prior with the estimator's
-  /// state; none when both are off).
-  WeakAxes weak_axes(const RegistrationResult& r) const;
+  /// (MarsConfig::drop_weak_terms, or an active axis prior; none otherwise).
+  WeakAxes weak_axes(const RegistrationResult& r, const AxisPrior& prior) const;
   /// The estimator's position (set_state_prior) at t_end as a prior along
   /// the directions the last sweep left unlocalizable (none: inactive).
   AxisPrior axis_prior(const SplineSample<double>& predicted, double t_end) const;

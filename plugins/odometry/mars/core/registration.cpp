@@ -297,6 +297,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
         segment_blocks(i, b);
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AxisPriorCost, 3, 4, 3, 4, 3, 4, 3, 4, 3>(new AxisPriorCost(c)),
                                  nullptr, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]);
+        result.axis_prior_applied = true;
       }
     }
     for (long j = std::max(first_free, spline->first_index() + 2); j < spline->end_index(); ++j) {

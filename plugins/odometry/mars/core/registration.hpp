@@ -120,6 +120,7 @@ struct RegistrationResult {
   Mat3 localizability_directions = Mat3::Identity();
   Vec3 localizability = Vec3::Zero();
   int rounds = 0;
+  bool axis_prior_applied = false;  ///< the AxisPrior was a term of the solve
   int associations = 0;             ///< newest scan, last round
   int newest_surfels = 0;
   double final_cost = 0.0;

@@ -38,11 +38,11 @@ ImuSample attitude_at(const synth::Recorder& rec, const Scan& s) {
 
 // The estimator's state at t, base_link relative to the first scan's (T0):
 // here the truth with the given velocity, as the flight loop hands it over.
-VehicleState state_from_truth(const synth::Recorder& rec, const Iso3& T0, double t, const Vec3& velocity) {
+VehicleState state_from_truth(const synth::Recorder& rec, const Iso3& T0, double t, const Vec3& velocity_world) {
   VehicleState s;
   s.t = t;
   s.position = (T0.inverse() * rec.flight.base(t)).translation();
-  s.velocity = velocity;
+  s.velocity = T0.rotation().transpose() * velocity_world;
   s.valid = true;
   return s;
 }
@@ -333,12 +333,17 @@ BrakingRun fly_braking(bool prior) {
     if (t < 3.0) return 1.0 - step(t - 2.0);
     return 0.0;
   };
+  // Yawed by 0.5 rad while it flies along the corridor, the LiDAR on the
+  // offset, turned mount: the prior goes through both frames.
+  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(0.5, Vec3::UnitZ()).toRotationMatrix();
   synth::Flight f;
-  f.base = [x_of](double t) {
+  f.base = [x_of, yaw](double t) {
     Iso3 T = Iso3::Identity();
     T.translation() = Vec3(-3.0 + x_of(t), 0.0, 1.5);
+    T.linear() = yaw;
     return T;
   };
+  f.T_base_lidar = mount();
   const synth::BoxWorld world = synth::corridor();
   synth::Recorder rec{&world, {}, f};
   rec.spec.max_range = 20.0;
@@ -346,7 +351,7 @@ BrakingRun fly_braking(bool prior) {
   c.extent_weight = 0.0;  // the realistic profile's odometry
   c.drop_weak_terms = true;
   c.degenerate_prior = prior;
-  MarsOdometry odo(c, Iso3::Identity());
+  MarsOdometry odo(c, f.T_base_lidar);
   const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
   BrakingRun out;
   for (int k = 0; k < 40; ++k) {
@@ -354,10 +359,11 @@ BrakingRun fly_braking(bool prior) {
     odo.add_imu(attitude_at(rec, s));
     odo.set_state_prior(state_from_truth(rec, T0, s.stamp, Vec3(v_of(s.stamp), 0, 0)));
     const OdometryEstimate e = odo.process(s);
-    const Vec3 truth = (T0.inverse() * rec.flight.base(e.t)).translation();
-    out.final_axis = std::abs(e.pose.position.x() - truth.x());
+    // The error in the world, where the corridor runs along x.
+    const Vec3 error = T0.rotation() * (e.pose.position - (T0.inverse() * rec.flight.base(e.t)).translation());
+    out.final_axis = std::abs(error.x());
     if (e.t >= 2.0) out.worst_axis = std::max(out.worst_axis, out.final_axis);
-    out.worst_across = std::max(out.worst_across, (e.pose.position - truth).tail<2>().norm());
+    out.worst_across = std::max(out.worst_across, error.tail<2>().norm());
   }
   return out;
 }

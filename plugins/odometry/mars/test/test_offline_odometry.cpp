@@ -160,11 +160,12 @@ TEST(OfflineOdometry, ParameterFileIncludesAreMerged) {
   auto r = run_cli(base + "--params " + dir + "/top.yaml");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("window_scans: 0 is outside"), std::string::npos) << r.output;
-  // The including file overrides the included one, and the flight's own profile loads.
+  // The including file overrides the included one, and the flights' own configs load.
   std::ofstream(dir + "/fix.yaml") << "include: top.yaml\nodometry:\n  params:\n    window_scans: 3\n";
   r = run_cli(base + "--params " + dir + "/fix.yaml");
   EXPECT_EQ(r.status, 0) << r.output;
-  r = run_cli(base + "--params " + std::string(KESTREL_SOURCE_DIR) + "/configs/profiles/realistic.yaml");
+  // A mission config, two levels of includes down to the realistic profile.
+  r = run_cli(base + "--params " + std::string(KESTREL_SOURCE_DIR) + "/configs/indoor_gate.yaml");
   EXPECT_EQ(r.status, 0) << r.output;
   std::ofstream(dir + "/cycle.yaml") << "include: cycle.yaml\n";
   r = run_cli(base + "--params " + dir + "/cycle.yaml");
