@@ -126,12 +126,20 @@ TEST(OfflineOdometry, UnreadableScanFileStopsTheRunNamingIt) {
   EXPECT_EQ(fs::file_size(dir + "/poses.tum"), 0u) << "no half-written poses";
 }
 
-TEST(OfflineOdometry, UnknownOrOutOfRangeParametersAreRejected) {
-  if (!plugin_built("mars")) GTEST_SKIP() << "mars plugin not built";
-  const std::string dir = temp_dir("params");
+namespace {
+// A short flight through the room, written as a sequence into a fresh folder (returned).
+std::string room_sequence(const std::string& name, int scans, scanio::ScanFormat format) {
+  const std::string dir = temp_dir(name);
   const synth::BoxWorld world = synth::box_room();
   synth::Recorder rec = fast_flight(&world);
-  write_sequence(&rec, 2, dir + "/scans", scanio::ScanFormat::Bin);
+  write_sequence(&rec, scans, dir + "/scans", format);
+  return dir;
+}
+}  // namespace
+
+TEST(OfflineOdometry, UnknownOrOutOfRangeParametersAreRejected) {
+  if (!plugin_built("mars")) GTEST_SKIP() << "mars plugin not built";
+  const std::string dir = room_sequence("params", 2, scanio::ScanFormat::Bin);
   const std::string base = "odometry --plugin mars --scans " + dir + "/scans --out " + dir + "/poses.tum ";
   auto r = run_cli(base + "bogus=1");
   EXPECT_NE(r.status, 0);
@@ -149,10 +157,7 @@ TEST(OfflineOdometry, UnknownOrOutOfRangeParametersAreRejected) {
 // paper pipeline do: the includes are merged as a flight merges them.
 TEST(OfflineOdometry, ParameterFileIncludesAreMerged) {
   if (!plugin_built("mars")) GTEST_SKIP() << "mars plugin not built";
-  const std::string dir = temp_dir("params_include");
-  const synth::BoxWorld world = synth::box_room();
-  synth::Recorder rec = fast_flight(&world);
-  write_sequence(&rec, 3, dir + "/scans", scanio::ScanFormat::Pcd);
+  const std::string dir = room_sequence("params_include", 3, scanio::ScanFormat::Pcd);
   const std::string base = "odometry --plugin mars --scans " + dir + "/scans --out " + dir + "/poses.tum --quiet ";
   // The bad value lives in the included file only: the error shows it was read.
   std::ofstream(dir + "/base.yaml") << "odometry:\n  params:\n    window_scans: 0\n    iterations: 2\n";
