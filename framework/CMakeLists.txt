@@ -33,10 +33,12 @@ add_library(kestrel_framework SHARED
   src/flight_metrics.cpp
   src/map_truth.cpp
   src/landing_spot.cpp
+  src/goal_relaxation.cpp
   src/loop_watchdog.cpp
   src/pipeline.cpp
   src/fault_injection.cpp
   src/flight_guard.cpp
+  src/flight_goal.cpp
   src/flight_mode.cpp
   src/flight_loop.cpp
   src/flight_loop_modes.cpp

@@ -18,7 +18,7 @@ kestrel_add_gtest(framework_recorder_test SOURCES framework/recorder_test.cpp LI
 kestrel_add_gtest(framework_executive_test SOURCES framework/executive_test.cpp LIBS ${_fw_libs})
 # The flight loop's worker threads and land detector (private headers of the framework) and the plugins' pool.
 kestrel_add_gtest(framework_slot_worker_test SOURCES framework/slot_worker_test.cpp framework/worker_pool_test.cpp
-  framework/land_detector_test.cpp framework/map_truth_test.cpp framework/landing_spot_test.cpp framework/loop_watchdog_test.cpp framework/context_threads_test.cpp LIBS ${_fw_libs})
+  framework/land_detector_test.cpp framework/map_truth_test.cpp framework/landing_spot_test.cpp framework/goal_relaxation_test.cpp framework/loop_watchdog_test.cpp framework/context_threads_test.cpp LIBS ${_fw_libs})
 if(TARGET framework_slot_worker_test)
   target_include_directories(framework_slot_worker_test PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
 endif()

@@ -6,6 +6,8 @@
 #include "kestrel/stop_signal.hpp"
 #include "kestrel/thread_nice.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <pthread.h>
 #include <csignal>
 #include <sched.h>
@@ -231,7 +233,9 @@ void FlightLoop::deliver_odometry(double t) {
     }
     last_odom_p_ = e.pose.position;
     last_odom_t_ = e.t;
-    sup_.odometry(t, true, e.degenerate);
+    // The largest position sd of the reported covariance: how unlocalized its weakest direction is.
+    const Eigen::SelfAdjointEigenSolver<Mat3> position_cov(e.covariance.topLeftCorner<3, 3>());
+    sup_.odometry(t, true, e.degenerate, std::sqrt(std::max(0.0, position_cov.eigenvalues().maxCoeff())));
     guarded(t, "estimation", [&] { p_.estimation->on_odometry(e); });
     if (rec_) {
       const Quat& q = e.pose.orientation;
@@ -322,9 +326,10 @@ void FlightLoop::maybe_plan(double t, bool from_current_state) {
     rq.start = trajectory_.sample(rq.start_time);
     pp.splice = true;
   }
-  rq.goal = goal_;
   rq.map = map_;
   rq.bounds = sup_.planning_bounds(rq.start.p);
+  move_refused_goal(t, rq.bounds);
+  rq.goal = goal_;
   rq.time_budget = t_plan;
   rq.deterministic = !measured_;
   pp.generation = plan_generation_;

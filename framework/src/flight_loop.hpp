@@ -68,6 +68,10 @@ class FlightLoop : public SensorSink {
   void deliver_odometry(double t);
   void step_mission(double t);  ///< 10 Hz: the supervisor, the flight mode, the mission (flight_loop_modes.cpp)
   void maybe_plan(double t, bool from_current_state);
+  /// The planning slot's clearance (its d_min by the slot's convention).
+  double planner_clearance() const;
+  /// A goal the planner would refuse is moved within the goto's relax (flight_goal.cpp).
+  void move_refused_goal(double t, const Box& bounds);
   void deliver_plan(double t);
   bool retrying_plan() const;
   void guard_trajectory(double t);  // flight_guard.cpp
@@ -159,6 +163,7 @@ class FlightLoop : public SensorSink {
   bool following_ = false;
   double plan_yaw_ = 0;
   Vec3 goal_ = Vec3::Zero();
+  std::optional<Vec3> unrelaxable_for_;  ///< the goal relax_goal() could not move, logged once
   std::vector<Vec3> path_;
   FlightModeMachine modes_;  ///< the flight mode (flight_mode.hpp): its changes come from fire() alone
   Vec3 hold_p_ = Vec3::Zero();

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "flight_loop.hpp"
@@ -83,7 +84,12 @@ void FlightLoop::step_mission(double t) {
     record_log(rec_, t, "error", "watchdog", stall_message_);
   }
   // On the ground, by the estimate (never the truth): land_detector.hpp.
-  land_detector_.update(t, landing(), state_.position.z(), initial_.position.z(), state_.velocity.z());
+  double ground = std::numeric_limits<double>::quiet_NaN();
+  if (landing() && map_ && state_.valid) {
+    constexpr double kGroundDepth = 3.0;  // m below the vehicle looked at: a landing's last metres
+    if (const std::optional<double> g = mapped_ground_below(*map_, state_.position, kGroundDepth)) ground = *g;
+  }
+  land_detector_.update(t, landing(), state_.position.z(), initial_.position.z(), state_.velocity.z(), ground);
   if (const int sig = pending_stop_signal(); sig != 0 && !stop_requested_) {
     // SIGINT / SIGTERM (stop_signal.hpp): land here, then the run ends as a landed flight does.
     stop_requested_ = true;
@@ -113,6 +119,7 @@ void FlightLoop::step_mission(double t) {
   if (!thrown.empty()) sup_.raise(t, Fault::PluginThrew, thrown);
   else sup_.clear(Fault::PluginThrew);
   const bool was_nominal = nominal(modes_.mode());
+  sup_.landing(landing());
   sup_.update(t, state_.position, land_detector_.landed());
   follow_supervisor(t);
   if (!nominal(modes_.mode())) return step_failsafe(t, was_nominal);

@@ -42,6 +42,10 @@ const ParamSchema& supervisor_schema() {
                   "flown on: an estimate that sticks meanwhile is caught by the command-response check "
                   "(estimate_unresponsive) within seconds; this bound is for a slow drift no command shows, as in a "
                   "hover (docs/faults.md; 0 disables)")
+      .add_double("degenerate_sigma", 0.05, "m", 0, 10,
+                  "a degenerate odometry estimate whose reported covariance still has every position standard "
+                  "deviation within this (one direction much weaker than the others, yet localized) ends a spell "
+                  "of degenerate_timeout as a non-degenerate one does (0: every degenerate estimate counts)")
       .add_double("command_response_window", 4.0, "s", 0, 60,
                   "window over which the estimated velocity must follow the commanded tilt (g tan(tilt) "
                   "integrated); an estimate that does not has come loose from the vehicle, as a LiDAR "
@@ -91,7 +95,8 @@ const ParamSchema& supervisor_schema() {
                   "that cannot get there (wind, a closed way) must not hover until its battery is gone (0: no limit)")
       .add_double("landing_clearance", 0.5, "m", 0.1, 5,
                   "the landing column and the way to it keep this far from every mapped obstacle")
-      .add_vector("geofence_min", {-1e4, -1e4, -1}, "m", 3, std::nullopt, std::nullopt, "geofence lower corner (map)")
+      .add_vector("geofence_min", {-1e4, -1e4, -1}, "m", 3, std::nullopt, std::nullopt, "geofence lower corner (map); its floor (z) is not judged while the vehicle lands, so that a "
+                  "height estimate that drifted down does not stop a landing above the ground")
       .add_vector("geofence_max", {1e4, 1e4, 100}, "m", 3, std::nullopt, std::nullopt, "geofence upper corner (map)")
       .add_double("geofence_margin", 0.5, "m", 0, 10,
                   "planned trajectories keep this far inside the geofence, so that a tracking error along the fence "
@@ -172,6 +177,11 @@ const ParamSchema* task_schema(const std::string& type) {
       .add_double("tolerance", 0.25, "m", 0.01, 5, "reached when this close and slow")
       .add_double("timeout", 120, "s", 1, 1e4, "task fails after this")
       .add_bool("direct", false, "send the target straight to the controller, no planner (the paper's control test)")
+      .add_double("relax", 0.5, "m", 0, 5,
+                  "a goal the planner would refuse (closer than its d_min to the map's obstacles, or outside the "
+                  "planning bounds: a goal beside a wall, or one a drifted map has moved into the floor) is moved to "
+                  "the nearest point this close that is not, and reached there; the task's result names the move "
+                  "(docs/architecture.md, The mission; 0: never moved, the planner refuses it)")
       .add_double("settle", 0.5, "s", 0, 60, "must stay within tolerance this long to count as reached");
   static const ParamSchema hover = ParamSchema()
       .add_double("duration", 5, "s", 0, 1e4, "hold the current target this long");

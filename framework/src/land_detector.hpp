@@ -17,8 +17,14 @@
 //   a stall at altitude (a blocked descent) from cutting the motors.
 // A normal landing is "low" a second after touchdown, before it is
 // "stalled" for two: only landings the height estimate cannot see end differently.
+// The band is also measured from the ground the map has under the vehicle,
+// when it has one: the map is built in the estimate's frame, so its floor
+// drifts with the height (a tunnel probe's landing after 120 m stood on the
+// ground with its estimate 0.75 m up, outside the band from the start height,
+// and waited 60 s to be disarmed as a failure).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace kestrel {
 
@@ -39,10 +45,13 @@ class LandDetector {
       : cfg_(cfg), stall_speed_(std::min(0.1, 0.3 * land_speed)) {}
 
   /// One step at time t: `landing` while a descent is commanded; the height
-  /// z and vertical speed vz estimated, z_start the height at the start.
-  bool update(double t, bool landing, double z, double z_start, double vz) {
+  /// z and vertical speed vz estimated, z_start the height at the start;
+  /// `ground` the top of what the map has beneath the vehicle (NaN: nothing).
+  bool update(double t, bool landing, double z, double z_start, double vz,
+              double ground = std::numeric_limits<double>::quiet_NaN()) {
     const bool low = landing && z < z_start + cfg_.low_height && std::abs(vz) < cfg_.low_speed;
-    const bool stalled = landing && z < z_start + cfg_.stall_band && std::abs(vz) < stall_speed_;
+    const bool near_ground = z < z_start + cfg_.stall_band || z < ground + cfg_.stall_band;  // NaN: false
+    const bool stalled = landing && near_ground && std::abs(vz) < stall_speed_;
     low_since_ = low ? (low_since_ < 0 ? t : low_since_) : -1;
     stalled_since_ = stalled ? (stalled_since_ < 0 ? t : stalled_since_) : -1;
     landed_ = (low && t - low_since_ >= cfg_.low_time) || (stalled && t - stalled_since_ >= cfg_.stall_time);

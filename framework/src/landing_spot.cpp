@@ -25,6 +25,19 @@ bool column_clear(const ObstacleMap& map, const Vec3& p, double ground_z, double
   return line_clear(map, p, Vec3(p.x(), p.y(), bottom), clearance);
 }
 
+std::optional<double> mapped_ground_below(const ObstacleMap& map, const Vec3& p, double depth) {
+  // Down in half-voxel steps; a point within a voxel's half-diagonal of a
+  // centre is (about) in that voxel, whose top is half a voxel up.
+  const double res = map.resolution();
+  for (double d = 0.0; d <= depth + 1e-9; d += res / 2.0) {
+    const Vec3 q(p.x(), p.y(), p.z() - d);
+    Vec3 centre;
+    double dist = 0.0;
+    if (map.nearest(q, &centre, &dist) && dist <= std::sqrt(3.0) / 2.0 * res) return centre.z() + res / 2.0;
+  }
+  return std::nullopt;
+}
+
 std::optional<Vec3> find_landing_spot(const ObstacleMap& map, const Vec3& p, double ground_z,
                                       const LandingSpotConfig& cfg) {
   if (column_clear(map, p, ground_z, cfg.clearance)) return p;

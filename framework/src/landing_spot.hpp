@@ -28,6 +28,11 @@ struct LandingSpotConfig {
 /// are below it) clear of the map's obstacles by `clearance`?
 bool column_clear(const ObstacleMap& map, const Vec3& p, double ground_z, double clearance);
 
+/// The top of the first occupied voxel straight below p, within `depth`
+/// (what a landing there would stand on); nullopt when the map has nothing
+/// there.
+std::optional<double> mapped_ground_below(const ObstacleMap& map, const Vec3& p, double depth);
+
 /// p itself when its column is clear; else the nearest candidate (rings of
 /// `step`, each point's column clear and the horizontal line from p to it
 /// clear) at p's altitude; nullopt when none lies within search_radius.

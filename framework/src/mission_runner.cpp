@@ -68,6 +68,8 @@ void MissionRunner::start_task(double t, const VehicleState& est) {
   started_ = true;
   task_t0_ = t;
   settled_since_ = -1;
+  moved_goal_.reset();
+  moved_why_.clear();
   const MissionTask& task = tasks_[index_];
   if (task.type == "takeoff") {
     hold_p_ = Vec3(est.position.x(), est.position.y(), start_.position.z() + task.params.get_double("altitude"));
@@ -75,6 +77,34 @@ void MissionRunner::start_task(double t, const VehicleState& est) {
   } else if (task.type == "rotate") {
     hold_yaw_ = est.yaw();
   }
+}
+
+std::optional<MissionRunner::Relaxable> MissionRunner::relaxable_goal() const {
+  if (finished() || tasks_[index_].type != "goto") return std::nullopt;
+  const Params& p = tasks_[index_].params;
+  if (p.get_bool("direct") || !(p.get_double("relax") > 0)) return std::nullopt;
+  const auto& g = p.get_vector("position");
+  return Relaxable{Vec3(g[0], g[1], g[2]), p.get_double("relax")};
+}
+
+void MissionRunner::move_goal(const Vec3& to, const std::string& why) {
+  const std::optional<Relaxable> r = relaxable_goal();
+  if (!r) return;
+  if ((to - r->requested).norm() < 1e-9) {  // back to the goal asked for
+    moved_goal_.reset();
+    moved_why_.clear();
+    return;
+  }
+  moved_goal_ = to;
+  moved_why_ = why;
+}
+
+void MissionRunner::note_move(const Vec3& requested) {
+  if (!moved_goal_) return;
+  Json& r = results_.back();
+  r["moved_to"] = {moved_goal_->x(), moved_goal_->y(), moved_goal_->z()};
+  r["moved_m"] = (*moved_goal_ - requested).norm();
+  r["moved_because"] = moved_why_;
 }
 
 void MissionRunner::finish_task(double t, bool ok, const std::string& why) {
@@ -121,7 +151,8 @@ MissionIntent MissionRunner::update(double t, const VehicleState& est, const Tra
     else if (timed_out()) finish_task(t, false, "timeout before reaching take-off altitude");
   } else if (task.type == "goto") {
     const auto& g = p.get_vector("position");
-    const Vec3 goal(g[0], g[1], g[2]);
+    const Vec3 requested(g[0], g[1], g[2]);
+    const Vec3 goal = moved_goal_.value_or(requested);
     const double yaw = std::isnan(p.get_double("yaw")) ? hold_yaw_ : p.get_double("yaw");
     const bool direct = p.get_bool("direct");
     if (direct) {
@@ -138,9 +169,12 @@ MissionIntent MissionRunner::update(double t, const VehicleState& est, const Tra
       hold_p_ = goal;
       hold_yaw_ = yaw;
       finish_task(t, true, "reached");
-      results_.back()["goal"] = {goal.x(), goal.y(), goal.z()};  // the flight loop judges it by the truth
+      // The flight loop judges it by the truth, against the goal asked for.
+      results_.back()["goal"] = {requested.x(), requested.y(), requested.z()};
+      note_move(requested);
     } else if (timed_out()) {
       finish_task(t, false, "timeout before reaching the goal");
+      note_move(requested);
     }
   } else if (task.type == "hover") {
     if (elapsed >= p.get_double("duration")) finish_task(t, true, "held");

@@ -2,6 +2,7 @@
 // The mission as a state machine over its tasks (takeoff, goto, hover, rotate,
 // land). Each tick it says what the vehicle should do; the executive turns
 // that into plans, waypoints and commands.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,17 @@ class MissionRunner {
   void insert_hold(const Vec3& p, double yaw);
   /// The operator's land: land where the vehicle is; the rest of the mission is dropped.
   void land_now();
+  /// The goal the current goto asked for (its `position`) and how far it may
+  /// move (its `relax`, goal_relaxation.hpp); nullopt for any other task, a
+  /// direct goto, or a relax of 0.
+  struct Relaxable {
+    Vec3 requested;
+    double radius;
+  };
+  std::optional<Relaxable> relaxable_goal() const;
+  /// The current goto flies to `to` instead, and is reached there; `why` says
+  /// why its own goal could not be planned to. Its result names the move.
+  void move_goal(const Vec3& to, const std::string& why);
   std::string phase() const;
   bool finished() const { return index_ >= tasks_.size() || failed_; }
   bool failed() const { return failed_; }
@@ -42,6 +54,8 @@ class MissionRunner {
   /// Makes `t` the current task; a started task is abandoned (recorded with `why`).
   void insert_now(const MissionTask& t, const std::string& why);
   void finish_task(double t, bool ok, const std::string& why);
+  /// The just finished goto's result names its move (move_goal), if any.
+  void note_move(const Vec3& requested);
 
   std::vector<MissionTask> tasks_;
   size_t index_ = 0;
@@ -53,6 +67,8 @@ class MissionRunner {
   bool failed_ = false;
   std::string failure_;
   double settled_since_ = -1;
+  std::optional<Vec3> moved_goal_;  ///< move_goal(): where the current goto flies instead
+  std::string moved_why_;
   Json results_ = Json::array();
 };
 

@@ -62,6 +62,7 @@ Supervisor::Supervisor(const Params& p)
       hold_timeout_(p.get_double("hold_timeout")),
       land_timeout_(p.get_double("land_timeout")),
       degenerate_timeout_(p.get_double("degenerate_timeout")),
+      degenerate_sigma_(p.get_double("degenerate_sigma")),
       response_(p.get_double("command_response_window")),
       response_limit_(p.get_double("command_response_limit")),
       imu_response_(p.get_double("imu_response_limit") > 0 ? p.get_double("imu_response_window") : 0.0,
@@ -98,10 +99,15 @@ Box Supervisor::planning_bounds(const Vec3& from) const {
 void Supervisor::imu(double t, bool valid) {
   if (valid) last_imu_ = t;
 }
-void Supervisor::odometry(double t, bool valid, bool degenerate) {
+void Supervisor::odometry(double t, bool valid, bool degenerate, double sigma) {
   if (!valid) return;
   last_odom_ = t;
-  if (!degenerate) degenerate_since_ = -1;
+  // Degenerate by a ratio (one direction much weaker than the others) is not
+  // unlocalized: in the tunnel probe MARS flagged sweeps that held the axis
+  // to 1-8 cm, and flights whose estimate was 0.1-0.6 m off after 100 m were
+  // ended by the bound; one that drifted 48 m reported 0.1-1 m.
+  const bool unlocalized = degenerate && !(sigma <= degenerate_sigma_);
+  if (!unlocalized) degenerate_since_ = -1;
   else if (degenerate_since_ < 0) degenerate_since_ = t;
 }
 void Supervisor::estimator(double t, bool valid) {
@@ -235,12 +241,15 @@ SafetyMode Supervisor::update(double t, const Vec3& position, bool landed) {
   if (degenerate_timeout_ > 0) {
     const double spell = degenerate_since_ < 0 ? 0.0 : t - degenerate_since_;
     std::ostringstream os;
-    os << "odometry degenerate for " << spell << " s (limit " << degenerate_timeout_ << " s)";
+    os << "odometry degenerate for " << spell << " s (limit " << degenerate_timeout_ << " s), a position sd over "
+       << degenerate_sigma_ << " m";
     set_fault(t, Fault::OdometryDegenerate, spell > degenerate_timeout_, os.str());
   }
   if (position.allFinite()) {
     if (std::isnan(start_alt_)) start_alt_ = position.z();
-    const bool out = !geofence_.contains(position) || position.z() - start_alt_ > max_alt_;
+    Box fence = geofence_;
+    if (landing_ || mode_ == SafetyMode::Land) fence.min.z() = -std::numeric_limits<double>::infinity();
+    const bool out = !fence.contains(position) || position.z() - start_alt_ > max_alt_;
     std::ostringstream os;
     os << "position (" << position.x() << ", " << position.y() << ", " << position.z() << ") outside the geofence";
     set_fault(t, Fault::Geofence, out, os.str());

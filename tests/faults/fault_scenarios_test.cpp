@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "kestrel/config.hpp"
 #include "kestrel/executive.hpp"
@@ -40,9 +41,11 @@ struct Flight {
   std::shared_ptr<void> cleanup;  ///< removes dir with the last copy (a recording is tens of MB)
 };
 
-Flight fly(const std::string& name) {
+/// `edit` changes the loaded config before the flight (a variant of the scenario).
+Flight fly(const std::string& name, const std::function<void(kestrel::PipelineConfig&)>& edit = {}) {
   kestrel::PluginRegistry reg({KESTREL_PLUGIN_DIR});
-  const auto cfg = kestrel::load_pipeline(std::string(KESTREL_SOURCE_DIR) + "/configs/faults/" + name + ".yaml", reg);
+  auto cfg = kestrel::load_pipeline(std::string(KESTREL_SOURCE_DIR) + "/configs/faults/" + name + ".yaml", reg);
+  if (edit) edit(cfg);
   kestrel::RunOptions o;
   // The process id in the name: ctest -j may fly one scenario in two tests at once.
   o.out_dir = (fs::temp_directory_path() / ("kestrel_fault_" + name + "_" + std::to_string(::getpid()))).string();
@@ -258,6 +261,51 @@ TEST(FaultScenarioGoal, GoalInsideAnObstacleTimesOutWithoutCollision) {
     if (r["ch"] != "plan") continue;
     for (const Json& q : r["points"]) ASSERT_GE(q[2].get<double>(), 0.5) << r.dump().substr(0, 300);
   }
+}
+
+// A goal 0.9 m from a container's side, inside the lattice's d_min of 1 m:
+// moved within the goto's relax to the nearest point that keeps the
+// clearance, and reached there. The goal asked for stays the one judged
+// (goal_error_m); the move is in the task's result.
+TEST(FaultScenarioGoal, GoalBesideAWallIsMovedWithinRelaxAndReached) {
+  const Flight f = fly("goal_beside_wall");
+  const Json& s = f.summary;
+  SCOPED_TRACE(s.dump(1).substr(0, 4000));
+  EXPECT_TRUE(s["success"].get<bool>()) << s["failure"];
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_TRUE(s["failsafes"].empty());
+  const Json& go = s["tasks"][1];
+  ASSERT_EQ(go["type"], "goto");
+  EXPECT_EQ(go["goal"], Json({-14.0, 7.88, 1.5}));
+  ASSERT_TRUE(go.contains("moved_m"));
+  const double moved = go["moved_m"].get<double>();
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LE(moved, 0.5 + 1e-9);
+  EXPECT_LT(go["moved_to"][1].get<double>(), 7.88) << "away from the container's side at y = 8.78";
+  EXPECT_NE(go["moved_because"].get<std::string>().find("inside the planner's clearance"), std::string::npos);
+  // Judged by the truth against the goal asked for: about the move (the ground-truth odometry's 1 cm aside).
+  EXPECT_NEAR(s["goal_error_m"].get<double>(), moved, 0.3);
+  int said = 0;
+  for (const Json& r : f.records)
+    if (r["ch"] == "log" && r["source"] == "mission" && r["msg"].get<std::string>().find("flying to") != std::string::npos)
+      ++said;
+  EXPECT_EQ(said, 1) << "the move is logged once, and kept while it keeps its clearance";
+}
+
+// The same goal with relax: 0: every planner refuses it, and the supervisor
+// holds and lands the vehicle short of it (planner_failing), as before the move existed.
+TEST(FaultScenarioGoal, GoalBesideAWallWithoutRelaxIsRefusedAndLanded) {
+  const Flight f = fly("goal_beside_wall", [](kestrel::PipelineConfig& c) { c.mission.tasks[1].params.set("relax", 0.0); });
+  const Json& s = f.summary;
+  SCOPED_TRACE(s.dump(1).substr(0, 4000));
+  EXPECT_FALSE(s["success"].get<bool>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  bool failing = false;
+  for (const Json& e : s["failsafes"])
+    failing = failing || e["cause"].get<std::string>().find("planner_failing") != std::string::npos;
+  EXPECT_TRUE(failing);
+  EXPECT_EQ(flight_modes_of(s).back(), "disarmed");
+  EXPECT_FALSE(s["tasks"].size() > 1 && s["tasks"][1].contains("moved_m"));
 }
 
 // A wall rising across the planned path is an obstacle, not a fault: the map

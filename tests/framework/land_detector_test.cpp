@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "land_detector.hpp"
 
@@ -17,11 +18,13 @@ constexpr double kStart = 0.3;  // start height (the vehicle's resting height)
 
 /// Descends at `speed` from z0 until the (estimated) height reaches `floor`,
 /// then sits there; returns the time the detector first says landed, or -1.
-double landing_time(LandDetector* d, double z0, double floor, double speed, double duration, bool landing = true) {
+/// `ground`: the top of what the map has under the vehicle (NaN: nothing).
+double landing_time(LandDetector* d, double z0, double floor, double speed, double duration, bool landing = true,
+                    double ground = std::numeric_limits<double>::quiet_NaN()) {
   double z = z0;
   for (double t = 0.0; t < duration; t += kStep) {
     const double vz = z > floor ? -speed : 0.0;
-    if (d->update(t, landing, z, kStart, vz)) return t;
+    if (d->update(t, landing, z, kStart, vz, ground)) return t;
     z = std::max(floor, z + vz * kStep);
   }
   return -1.0;
@@ -46,6 +49,24 @@ TEST(LandDetector, AStalledDescentLandsDespiteAHeightEstimateDriftedUp) {
   const double t = landing_time(&d, 2.0, floor, 0.5, 10.0);
   ASSERT_GT(t, 0.0) << "the vehicle on the ground with a drifted height estimate was never seen landed";
   EXPECT_NEAR(t - touchdown, 2.0, 0.1);
+}
+
+TEST(LandDetector, AStallOnTheMappedGroundLandsFarAboveTheStartHeight) {
+  // Seed 45 of the tunnel probe: at the goal the estimate stood 0.75 m above
+  // the start height on the ground, and the map, built in the same drifted
+  // frame, had the floor 0.3 m under it.
+  const double floor = kStart + 0.75;
+  const double touchdown = (2.5 - floor) / 0.5;
+  LandDetector by_map(LandDetector::Config{}, 0.5);
+  const double t = landing_time(&by_map, 2.5, floor, 0.5, 10.0, true, floor - 0.3);
+  ASSERT_GT(t, 0.0) << "on the mapped floor, the vehicle was never seen landed";
+  EXPECT_NEAR(t - touchdown, 2.0, 0.1);
+  // Without the map's floor that is a stall at altitude: no.
+  LandDetector blind(LandDetector::Config{}, 0.5);
+  EXPECT_LT(landing_time(&blind, 2.5, floor, 0.5, 10.0), 0.0);
+  // A stall 1 m above what the map has below (a blocked descent): no.
+  LandDetector blocked(LandDetector::Config{}, 0.5);
+  EXPECT_LT(landing_time(&blocked, 2.5, floor, 0.5, 10.0, true, floor - 1.0), 0.0);
 }
 
 TEST(LandDetector, NeverLandsInTheAir) {

@@ -140,3 +140,18 @@ TEST(LandingApproach, OverClearGroundItDescendsAtOnceWithoutANote) {
   EXPECT_FALSE(a.relocating());
   EXPECT_TRUE(note.empty());
 }
+
+TEST(LandingSpot, TheGroundBelowIsTheTopOfTheFirstVoxelUnderTheVehicle) {
+  // The floor's voxels are centred at -0.125: their top is 0.
+  const ObstacleMapPtr map = floor_with({{Vec3(2, 2, 0.125), Vec3(3, 3, 0.875)}});
+  const std::optional<double> floor = mapped_ground_below(*map, Vec3(0, 0, 1.2), 3.0);
+  ASSERT_TRUE(floor.has_value());
+  EXPECT_NEAR(*floor, 0.0, 1e-6);
+  // Over the container: its roof, 1 m up.
+  const std::optional<double> roof = mapped_ground_below(*map, Vec3(2.5, 2.5, 2.0), 3.0);
+  ASSERT_TRUE(roof.has_value());
+  EXPECT_NEAR(*roof, 1.0, 1e-6);
+  // Nothing within the depth, or nothing mapped: none.
+  EXPECT_FALSE(mapped_ground_below(*map, Vec3(0, 0, 5.0), 3.0).has_value());
+  EXPECT_FALSE(mapped_ground_below(*make_empty_obstacle_map(0.25), Vec3(0, 0, 1.0), 3.0).has_value());
+}

@@ -118,6 +118,41 @@ TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
   EXPECT_NEAR(s.events()[1].t, from + 63.0, 0.25);  // two 0.1 s steps past each bound
 }
 
+TEST(Supervisor, ADegenerateSpellCountsOnlyWhatIsUnlocalized) {
+  // The tunnel probe: MARS flags its sweeps degenerate by a ratio (the axis
+  // far weaker than across), yet holds the axis to a few cm (seeds 7, 22, 40
+  // and 65 were ended 0.1-0.6 m off after 100 m); the one that drifted 48 m
+  // reported 0.1-1 m.
+  auto fly = [](double sigma) {
+    Supervisor s = make();
+    for (double t = 0; t < 90; t += 0.1) {
+      s.imu(t, true);
+      s.estimator(t, true);
+      s.odometry(t, true, true, sigma);
+      s.update(t, Vec3(0, 0, 1), false);
+    }
+    return s.events();
+  };
+  EXPECT_TRUE(fly(0.03).empty()) << "localized within degenerate_sigma (0.05 m): no spell";
+  const std::vector<SafetyEvent> loose = fly(0.2);
+  ASSERT_FALSE(loose.empty());
+  EXPECT_EQ(loose[0].to, SafetyMode::Hold);
+  EXPECT_NEAR(loose[0].t, 60.0, 0.15);
+  EXPECT_NE(loose[0].cause.find("a position sd over 0.05 m"), std::string::npos) << loose[0].cause;
+  // degenerate_sigma 0: every degenerate estimate counts, however well it localizes.
+  Params p = Params::defaults(supervisor_schema());
+  p.set("degenerate_sigma", 0.0);
+  Supervisor every(p);
+  every.arm(0.0);
+  for (double t = 0; t < 61; t += 0.1) {
+    every.imu(t, true);
+    every.estimator(t, true);
+    every.odometry(t, true, true, 0.01);
+    every.update(t, Vec3(0, 0, 1), false);
+  }
+  EXPECT_EQ(every.mode(), SafetyMode::Hold);
+}
+
 TEST(Supervisor, RepeatedPlannerFailuresHold) {
   Supervisor s = make();
   healthy(s, 0);
@@ -141,6 +176,33 @@ TEST(Supervisor, GeofenceBreachHolds) {
   healthy(s, 0.1);
   EXPECT_EQ(s.update(0.1, Vec3(6, 0, 1), false), SafetyMode::Hold);
   EXPECT_NE(s.events()[0].cause.find("geofence"), std::string::npos);
+}
+
+TEST(Supervisor, GeofenceFloorIsNotJudgedWhileLanding) {
+  // Seed 32 of the tunnel probe: after 120 m the height estimate was 0.76 m
+  // low, so the landing at the goal crossed the fence's floor 0.7 m above the
+  // ground, held there for 3 s and was counted a failure.
+  Params p = Params::defaults(supervisor_schema());
+  p.set("geofence_min", std::vector<double>{-5, -5, -0.5});
+  p.set("geofence_max", std::vector<double>{5, 5, 5});
+  Supervisor s(p);
+  s.arm(0.0);
+  healthy(s, 0);
+  s.update(0, Vec3(0, 0, 0), false);
+  s.landing(true);
+  healthy(s, 0.1);
+  EXPECT_EQ(s.update(0.1, Vec3(0, 0, -0.8), false), SafetyMode::Nominal);
+  // The sides still count while landing.
+  healthy(s, 0.2);
+  EXPECT_EQ(s.update(0.2, Vec3(6, 0, -0.8), false), SafetyMode::Hold);
+  // Not landing, the floor counts again.
+  Supervisor flying(p);
+  flying.arm(0.0);
+  healthy(flying, 0);
+  flying.update(0, Vec3(0, 0, 0), false);
+  healthy(flying, 0.1);
+  EXPECT_EQ(flying.update(0.1, Vec3(0, 0, -0.8), false), SafetyMode::Hold);
+  EXPECT_NE(flying.events()[0].cause.find("geofence"), std::string::npos);
 }
 
 TEST(Supervisor, PlanningBoundsKeepPlansAboveTheTakeOffPoint) {

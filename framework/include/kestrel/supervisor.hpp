@@ -2,6 +2,7 @@
 // The safety supervisor (DESIGN.md, Safety): watchdogs on every input stream
 // (age and NaN/Inf) and the escalation hold -> land -> disarm. Every change of
 // mode is an event with its cause, for the log and the report.
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -49,8 +50,12 @@ class Supervisor {
   void imu(double t, bool valid);
   /// A valid IMU sample, for the IMU-response check (ImuResponseMonitor).
   void imu_motion(const ImuSample& s) { imu_response_.imu(s); }
-  /// `degenerate`: the odometry says its scans leave a direction unconstrained.
-  void odometry(double t, bool valid, bool degenerate = false);
+  /// `degenerate`: the odometry says its scans leave a direction unconstrained;
+  /// `sigma`: the largest position standard deviation of its reported
+  /// covariance (m). A degenerate estimate that still localizes every
+  /// direction within supervisor.degenerate_sigma is no drift: it ends a spell.
+  void odometry(double t, bool valid, bool degenerate = false,
+                double sigma = std::numeric_limits<double>::infinity());
   void estimator(double t, bool valid);
   void plan(double t, bool usable);
   /// The command of a control step and the estimate it came from: the
@@ -78,6 +83,11 @@ class Supervisor {
   /// Arms the watchdogs early (the state became valid before startup_grace ran out).
   void arm(double t);
   bool armed() const { return armed_; }
+  /// The vehicle is descending to land (a land task or the operator's land):
+  /// until it is no longer, the geofence's floor is not judged. The ground ends
+  /// a landing, not the floor of a map whose height has drifted (a hold there
+  /// would hover the vehicle a metre up instead of putting it down).
+  void landing(bool on) { landing_ = on; }
   /// Evaluates the watchdogs at time t and escalates; `landed` tells that the
   /// vehicle is on the ground (landing done -> disarm).
   SafetyMode update(double t, const Vec3& position, bool landed);
@@ -107,6 +117,7 @@ class Supervisor {
   bool armed_ = false;
   double armed_at_ = 0;
   double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
+  double degenerate_sigma_;
   CommandResponseMonitor response_;
   double response_limit_;
   ImuResponseMonitor imu_response_;
@@ -116,6 +127,7 @@ class Supervisor {
   Eigen::Vector2d velocity_error_ = Eigen::Vector2d::Zero();
   double max_tracking_error_;
   double off_path_since_ = -1;  ///< start of the current stretch off the planned path (-1: on it)
+  bool landing_ = false;                    ///< landing(): the geofence's floor is not judged
   bool terminate_on_land_timeout_ = false;  ///< land_timeout_action: terminate
   bool land_timeout_noted_ = false;         ///< the overlong landing has been logged
   double land_speed_ = 0.5;                 ///< m/s, the landing's open-loop descent rate
