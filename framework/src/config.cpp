@@ -292,6 +292,8 @@ void read_mission(const TreeNode& node, PipelineConfig& cfg, std::vector<ConfigI
   Params m = validate_map(&head, mission_schema(), "mission", node.loc(), issues);
   cfg.mission.name = m.get_string("name");
   cfg.mission.max_time = m.get_double("max_time");
+  cfg.mission.goal_miss_fraction = m.get_double("goal_miss_fraction");
+  cfg.mission.goal_miss_floor = m.get_double("goal_miss_floor");
   const TreeNode* tasks = node.child("tasks");
   if (!tasks || !tasks->yaml.IsSequence()) {
     issues.push_back({tasks ? tasks->loc() : node.loc(), "mission: 'tasks' must be a list of tasks"});

@@ -6,8 +6,6 @@
 #include "kestrel/stop_signal.hpp"
 #include "kestrel/thread_nice.hpp"
 
-#include <Eigen/Eigenvalues>
-
 #include <pthread.h>
 #include <csignal>
 #include <sched.h>
@@ -233,9 +231,7 @@ void FlightLoop::deliver_odometry(double t) {
     }
     last_odom_p_ = e.pose.position;
     last_odom_t_ = e.t;
-    // The largest position sd of the reported covariance: how unlocalized its weakest direction is.
-    const Eigen::SelfAdjointEigenSolver<Mat3> position_cov(e.covariance.topLeftCorner<3, 3>());
-    sup_.odometry(t, true, e.degenerate, std::sqrt(std::max(0.0, position_cov.eigenvalues().maxCoeff())));
+    sup_.odometry(t, true, e.degenerate);
     guarded(t, "estimation", [&] { p_.estimation->on_odometry(e); });
     if (rec_) {
       const Quat& q = e.pose.orientation;
@@ -706,9 +702,10 @@ RunResult FlightLoop::run() {
   const GroundTruthSource* gt = p_.hardware->ground_truth();
   const bool mission_ok = mission_.finished() && !mission_.failed() && !timed_out;
   const bool safe = !gt || gt->collisions() == 0;
-  r.success = mission_ok && safe && sup_.events().empty() && fc_end_.empty();
+  r.success = mission_ok && safe && sup_.events().empty() && fc_end_.empty() && goal_missed_.empty();
   if (!safe) r.failure = "collision";  // first: with the sim's crash_on_collision it also ended the flight
   else if (!fc_end_.empty()) r.failure = fc_end_;
+  else if (mission_ok && sup_.events().empty() && !goal_missed_.empty()) r.failure = goal_missed_;
   else if (!mission_ok) r.failure = timed_out ? "mission exceeded max_time" : mission_.failure().empty() ? "mission did not finish: " + mission_.phase() : mission_.failure();
   else if (!sup_.events().empty()) r.failure = "failsafe triggered: " + sup_.events().front().cause;
 

@@ -72,6 +72,8 @@ class FlightLoop : public SensorSink {
   double planner_clearance() const;
   /// A goal the planner would refuse is moved within the goto's relax (flight_goal.cpp).
   void move_refused_goal(double t, const Box& bounds);
+  /// A goal move, on the terminal, in the log and to the console.
+  void say_goal(double t, const std::string& msg);
   void deliver_plan(double t);
   bool retrying_plan() const;
   void guard_trajectory(double t);  // flight_guard.cpp
@@ -163,7 +165,9 @@ class FlightLoop : public SensorSink {
   bool following_ = false;
   double plan_yaw_ = 0;
   Vec3 goal_ = Vec3::Zero();
-  std::optional<Vec3> unrelaxable_for_;  ///< the goal relax_goal() could not move, logged once
+  /// The goto (index, goal) whose goal move_refused_goal() could not move, logged once.
+  std::optional<std::pair<size_t, Vec3>> unrelaxable_;
+  std::string goal_missed_;  ///< judge_goals(): the first goal the truth missed beyond mission.goal_miss_*
   std::vector<Vec3> path_;
   FlightModeMachine modes_;  ///< the flight mode (flight_mode.hpp): its changes come from fire() alone
   Vec3 hold_p_ = Vec3::Zero();

@@ -84,10 +84,17 @@ void FlightLoop::step_mission(double t) {
     record_log(rec_, t, "error", "watchdog", stall_message_);
   }
   // On the ground, by the estimate (never the truth): land_detector.hpp.
+  // The map's ground counts only while the descent is flown on a live
+  // estimate (not on the way to a clear spot at altitude, not in a blind
+  // descent's frozen state) and only near the start height: a floor the
+  // height drift has moved, not a roof the vehicle hovers over.
   double ground = std::numeric_limits<double>::quiet_NaN();
-  if (landing() && map_ && state_.valid) {
+  const bool descending = landing() && !approach_.relocating() && modes_.mode() != FlightMode::BlindDescent;
+  if (descending && map_ && state_.valid) {
     constexpr double kGroundDepth = 3.0;  // m below the vehicle looked at: a landing's last metres
-    if (const std::optional<double> g = mapped_ground_below(*map_, state_.position, kGroundDepth)) ground = *g;
+    constexpr double kFloorDrift = 1.0;   // m from the start height a mapped floor may lie
+    const std::optional<double> g = mapped_ground_below(*map_, state_.position, kGroundDepth);
+    if (g && std::abs(*g - initial_.position.z()) <= kFloorDrift) ground = *g;
   }
   land_detector_.update(t, landing(), state_.position.z(), initial_.position.z(), state_.velocity.z(), ground);
   if (const int sig = pending_stop_signal(); sig != 0 && !stop_requested_) {
@@ -160,6 +167,17 @@ void FlightLoop::judge_goals() {
     const Vec3 goal(r["goal"][0].get<double>(), r["goal"][1].get<double>(), r["goal"][2].get<double>());
     const double e = (gt->truth().pose.position - goal).norm();
     goal_error_ = std::isnan(goal_error_) ? e : std::max(goal_error_, e);
+    const double flown = metrics_.distance_flown();
+    const double limit = std::max(cfg_.mission.goal_miss_floor, cfg_.mission.goal_miss_fraction * flown);
+    if (cfg_.mission.goal_miss_fraction > 0 && e > limit && goal_missed_.empty()) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "goal missed by the truth: " << r["type"].get<std::string>() << " " << results_judged_ + 1
+         << " was reached by the estimate " << e << " m from its goal (limit " << limit << " m, "
+         << cfg_.mission.goal_miss_fraction * 100 << " % of the " << flown << " m flown, at least "
+         << cfg_.mission.goal_miss_floor << " m)";
+      goal_missed_ = os.str();
+    }
   }
 }
 

@@ -32,6 +32,8 @@ class FlightMetrics {
   int collisions() const { return collisions_; }
   double min_clearance() const { return min_clearance_; }
   double max_tracking_error() const { return max_tracking_; }
+  /// Metres the vehicle has flown so far, by the truth.
+  double distance_flown() const { return distance_flown_; }
   int replans() const { return static_cast<int>(plan_times_.size()); }
   Json summary() const;
 

@@ -42,10 +42,6 @@ const ParamSchema& supervisor_schema() {
                   "flown on: an estimate that sticks meanwhile is caught by the command-response check "
                   "(estimate_unresponsive) within seconds; this bound is for a slow drift no command shows, as in a "
                   "hover (docs/faults.md; 0 disables)")
-      .add_double("degenerate_sigma", 0.05, "m", 0, 10,
-                  "a degenerate odometry estimate whose reported covariance still has every position standard "
-                  "deviation within this (one direction much weaker than the others, yet localized) ends a spell "
-                  "of degenerate_timeout as a non-degenerate one does (0: every degenerate estimate counts)")
       .add_double("command_response_window", 4.0, "s", 0, 60,
                   "window over which the estimated velocity must follow the commanded tilt (g tan(tilt) "
                   "integrated); an estimate that does not has come loose from the vehicle, as a LiDAR "
@@ -157,7 +153,13 @@ const ParamSchema& scan_filter_schema() {
 const ParamSchema& mission_schema() {
   static const ParamSchema s = ParamSchema()
       .add_string("name", "", "mission name for reports")
-      .add_double("max_time", 600, "s", 1, 1e5, "the mission fails when it takes longer");
+      .add_double("max_time", 600, "s", 1, 1e5, "the mission fails when it takes longer")
+      .add_double("goal_miss_fraction", 0.02, "", 0, 1,
+                  "where the hardware knows the truth (the simulator): a goal the estimate reached, but the vehicle "
+                  "missed by more than this fraction of the distance it had flown (at least goal_miss_floor), fails "
+                  "the run: success is judged by the estimate, and a drifted one reaches goals metres away "
+                  "(docs/campaigns.md; 0: not judged)")
+      .add_double("goal_miss_floor", 1.0, "m", 0, 1e3, "the least miss goal_miss_fraction allows");
   return s;
 }
 
@@ -180,7 +182,8 @@ const ParamSchema* task_schema(const std::string& type) {
       .add_double("relax", 0.5, "m", 0, 5,
                   "a goal the planner would refuse (closer than its d_min to the map's obstacles, or outside the "
                   "planning bounds: a goal beside a wall, or one a drifted map has moved into the floor) is moved to "
-                  "the nearest point this close that is not, and reached there; the task's result names the move "
+                  "the nearest point this close that is not (at most d_min less a voxel's half-diagonal away, so "
+                  "never through a mapped surface), and reached there; the task's result names the move "
                   "(docs/architecture.md, The mission; 0: never moved, the planner refuses it)")
       .add_double("settle", 0.5, "s", 0, 60, "must stay within tolerance this long to count as reached");
   static const ParamSchema hover = ParamSchema()

@@ -18,10 +18,13 @@
 // A normal landing is "low" a second after touchdown, before it is
 // "stalled" for two: only landings the height estimate cannot see end differently.
 // The band is also measured from the ground the map has under the vehicle,
-// when it has one: the map is built in the estimate's frame, so its floor
-// drifts with the height (a tunnel probe's landing after 120 m stood on the
-// ground with its estimate 0.75 m up, outside the band from the start height,
-// and waited 60 s to be disarmed as a failure).
+// when the flight loop hands it one: the map is built in the estimate's
+// frame, so its floor drifts with the height (a tunnel probe's landing after
+// 120 m stood on the ground with its estimate 0.75 m up, outside the band
+// from the start height, and waited 60 s to be disarmed as a failure). The
+// loop hands it only during a descent flown on a live estimate (not while
+// moving to a clear spot at altitude, not in a blind descent) and only a
+// floor within 1 m of the start height, never a roof the vehicle is over.
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -26,14 +26,18 @@ bool column_clear(const ObstacleMap& map, const Vec3& p, double ground_z, double
 }
 
 std::optional<double> mapped_ground_below(const ObstacleMap& map, const Vec3& p, double depth) {
-  // Down in half-voxel steps; a point within a voxel's half-diagonal of a
-  // centre is (about) in that voxel, whose top is half a voxel up.
+  // Down in half-voxel steps from half a voxel below p; a point within a
+  // voxel's half-diagonal of a centre is (about) in that voxel, whose top
+  // is half a voxel up. Only a voxel below p and in its column counts: a
+  // wall beside the vehicle, or an overhang, is nothing to stand on.
   const double res = map.resolution();
-  for (double d = 0.0; d <= depth + 1e-9; d += res / 2.0) {
+  for (double d = res / 2.0; d <= depth + 1e-9; d += res / 2.0) {
     const Vec3 q(p.x(), p.y(), p.z() - d);
     Vec3 centre;
     double dist = 0.0;
-    if (map.nearest(q, &centre, &dist) && dist <= std::sqrt(3.0) / 2.0 * res) return centre.z() + res / 2.0;
+    if (!map.nearest(q, &centre, &dist) || dist > std::sqrt(3.0) / 2.0 * res) continue;
+    const bool in_column = (centre.head<2>() - p.head<2>()).norm() <= res / std::sqrt(2.0) + 1e-9;
+    if (in_column && centre.z() < p.z()) return centre.z() + res / 2.0;
   }
   return std::nullopt;
 }

@@ -84,7 +84,7 @@ std::optional<MissionRunner::Relaxable> MissionRunner::relaxable_goal() const {
   const Params& p = tasks_[index_].params;
   if (p.get_bool("direct") || !(p.get_double("relax") > 0)) return std::nullopt;
   const auto& g = p.get_vector("position");
-  return Relaxable{Vec3(g[0], g[1], g[2]), p.get_double("relax")};
+  return Relaxable{index_, Vec3(g[0], g[1], g[2]), p.get_double("relax"), moved_goal_};
 }
 
 void MissionRunner::move_goal(const Vec3& to, const std::string& why) {

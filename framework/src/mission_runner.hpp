@@ -36,8 +36,10 @@ class MissionRunner {
   /// move (its `relax`, goal_relaxation.hpp); nullopt for any other task, a
   /// direct goto, or a relax of 0.
   struct Relaxable {
+    size_t task;                ///< index of the goto
     Vec3 requested;
     double radius;
+    std::optional<Vec3> moved;  ///< where move_goal() sent it, if anywhere
   };
   std::optional<Relaxable> relaxable_goal() const;
   /// The current goto flies to `to` instead, and is reached there; `why` says

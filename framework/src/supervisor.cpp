@@ -62,7 +62,6 @@ Supervisor::Supervisor(const Params& p)
       hold_timeout_(p.get_double("hold_timeout")),
       land_timeout_(p.get_double("land_timeout")),
       degenerate_timeout_(p.get_double("degenerate_timeout")),
-      degenerate_sigma_(p.get_double("degenerate_sigma")),
       response_(p.get_double("command_response_window")),
       response_limit_(p.get_double("command_response_limit")),
       imu_response_(p.get_double("imu_response_limit") > 0 ? p.get_double("imu_response_window") : 0.0,
@@ -99,15 +98,10 @@ Box Supervisor::planning_bounds(const Vec3& from) const {
 void Supervisor::imu(double t, bool valid) {
   if (valid) last_imu_ = t;
 }
-void Supervisor::odometry(double t, bool valid, bool degenerate, double sigma) {
+void Supervisor::odometry(double t, bool valid, bool degenerate) {
   if (!valid) return;
   last_odom_ = t;
-  // Degenerate by a ratio (one direction much weaker than the others) is not
-  // unlocalized: in the tunnel probe MARS flagged sweeps that held the axis
-  // to 1-8 cm, and flights whose estimate was 0.1-0.6 m off after 100 m were
-  // ended by the bound; one that drifted 48 m reported 0.1-1 m.
-  const bool unlocalized = degenerate && !(sigma <= degenerate_sigma_);
-  if (!unlocalized) degenerate_since_ = -1;
+  if (!degenerate) degenerate_since_ = -1;
   else if (degenerate_since_ < 0) degenerate_since_ = t;
 }
 void Supervisor::estimator(double t, bool valid) {
@@ -241,8 +235,7 @@ SafetyMode Supervisor::update(double t, const Vec3& position, bool landed) {
   if (degenerate_timeout_ > 0) {
     const double spell = degenerate_since_ < 0 ? 0.0 : t - degenerate_since_;
     std::ostringstream os;
-    os << "odometry degenerate for " << spell << " s (limit " << degenerate_timeout_ << " s), a position sd over "
-       << degenerate_sigma_ << " m";
+    os << "odometry degenerate for " << spell << " s (limit " << degenerate_timeout_ << " s)";
     set_fault(t, Fault::OdometryDegenerate, spell > degenerate_timeout_, os.str());
   }
   if (position.allFinite()) {

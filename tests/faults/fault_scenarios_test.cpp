@@ -292,6 +292,24 @@ TEST(FaultScenarioGoal, GoalBesideAWallIsMovedWithinRelaxAndReached) {
   EXPECT_EQ(said, 1) << "the move is logged once, and kept while it keeps its clearance";
 }
 
+// Success is the estimate's; the truth judges each reached goal too
+// (mission.goal_miss_fraction, goal_miss_floor). With a floor of 0.1 m the
+// 0.375 m move misses the goal asked for: the run fails, naming it.
+TEST(FaultScenarioGoal, AGoalTheTruthMissesFailsTheRun) {
+  const Flight f = fly("goal_beside_wall", [](kestrel::PipelineConfig& c) {
+    c.mission.goal_miss_fraction = 0.001;
+    c.mission.goal_miss_floor = 0.1;
+  });
+  const Json& s = f.summary;
+  SCOPED_TRACE(s.dump(1).substr(0, 4000));
+  EXPECT_FALSE(s["success"].get<bool>());
+  EXPECT_TRUE(s["failsafes"].empty()) << "the flight itself was flown as planned";
+  const std::string failure = s["failure"];
+  EXPECT_EQ(failure.rfind("goal missed by the truth: goto 2 was reached by the estimate ", 0), 0u) << failure;
+  EXPECT_NE(failure.find("(limit 0.1 m"), std::string::npos) << failure;
+  EXPECT_GT(s["goal_error_m"].get<double>(), 0.1);
+}
+
 // The same goal with relax: 0: every planner refuses it, and the supervisor
 // holds and lands the vehicle short of it (planner_failing), as before the move existed.
 TEST(FaultScenarioGoal, GoalBesideAWallWithoutRelaxIsRefusedAndLanded) {

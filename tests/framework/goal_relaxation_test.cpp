@@ -47,10 +47,12 @@ TEST(GoalRelaxation, AGoalWithinTheClearanceIsNamedAndMovedToTheNearestClearPoin
 
 TEST(GoalRelaxation, BesideAWallTheGoalMovesAwayFromIt) {
   const ObstacleMapPtr map = floor_and_wall();
-  const Vec3 goal(1.4, 1.0, 1.5);  // 0.6 m from the wall
+  const Vec3 goal(1.37, 1.0, 1.5);  // 0.63 m from the wall
   const std::optional<Vec3> to = relax_goal(*map, kBounds, goal, 1.0, 1.0, 0.0, 0.1);
   ASSERT_TRUE(to.has_value());
-  EXPECT_NEAR(to->x(), 1.0, 1e-9);  // 1.0 m from the wall's centres, the nearest point that keeps it
+  // Four steps away from the wall: 1.03 m from its centres (three leave it 0.93 m off).
+  EXPECT_NEAR(to->x(), 0.97, 1e-9);
+  EXPECT_NEAR(to->y(), 1.0, 1e-9);
   EXPECT_NEAR((*to - goal).norm(), 0.4, 1e-9);
 }
 

@@ -151,6 +151,11 @@ TEST(LandingSpot, TheGroundBelowIsTheTopOfTheFirstVoxelUnderTheVehicle) {
   const std::optional<double> roof = mapped_ground_below(*map, Vec3(2.5, 2.5, 2.0), 3.0);
   ASSERT_TRUE(roof.has_value());
   EXPECT_NEAR(*roof, 1.0, 1e-6);
+  // Beside the container's wall, at the height of its middle: the floor,
+  // not the wall (nothing beside the vehicle is ground).
+  const std::optional<double> beside = mapped_ground_below(*map, Vec3(1.8, 2.5, 0.5), 3.0);
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_NEAR(*beside, 0.0, 1e-6);
   // Nothing within the depth, or nothing mapped: none.
   EXPECT_FALSE(mapped_ground_below(*map, Vec3(0, 0, 5.0), 3.0).has_value());
   EXPECT_FALSE(mapped_ground_below(*make_empty_obstacle_map(0.25), Vec3(0, 0, 1.0), 3.0).has_value());

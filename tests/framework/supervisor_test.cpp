@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "kestrel/config.hpp"
 #include "kestrel/supervisor.hpp"
@@ -116,41 +117,6 @@ TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
   EXPECT_NE(s.events()[0].cause.find("odometry_degenerate"), std::string::npos) << s.events()[0].cause;
   EXPECT_EQ(s.events()[1].to, SafetyMode::Land);
   EXPECT_NEAR(s.events()[1].t, from + 63.0, 0.25);  // two 0.1 s steps past each bound
-}
-
-TEST(Supervisor, ADegenerateSpellCountsOnlyWhatIsUnlocalized) {
-  // The tunnel probe: MARS flags its sweeps degenerate by a ratio (the axis
-  // far weaker than across), yet holds the axis to a few cm (seeds 7, 22, 40
-  // and 65 were ended 0.1-0.6 m off after 100 m); the one that drifted 48 m
-  // reported 0.1-1 m.
-  auto fly = [](double sigma) {
-    Supervisor s = make();
-    for (double t = 0; t < 90; t += 0.1) {
-      s.imu(t, true);
-      s.estimator(t, true);
-      s.odometry(t, true, true, sigma);
-      s.update(t, Vec3(0, 0, 1), false);
-    }
-    return s.events();
-  };
-  EXPECT_TRUE(fly(0.03).empty()) << "localized within degenerate_sigma (0.05 m): no spell";
-  const std::vector<SafetyEvent> loose = fly(0.2);
-  ASSERT_FALSE(loose.empty());
-  EXPECT_EQ(loose[0].to, SafetyMode::Hold);
-  EXPECT_NEAR(loose[0].t, 60.0, 0.15);
-  EXPECT_NE(loose[0].cause.find("a position sd over 0.05 m"), std::string::npos) << loose[0].cause;
-  // degenerate_sigma 0: every degenerate estimate counts, however well it localizes.
-  Params p = Params::defaults(supervisor_schema());
-  p.set("degenerate_sigma", 0.0);
-  Supervisor every(p);
-  every.arm(0.0);
-  for (double t = 0; t < 61; t += 0.1) {
-    every.imu(t, true);
-    every.estimator(t, true);
-    every.odometry(t, true, true, 0.01);
-    every.update(t, Vec3(0, 0, 1), false);
-  }
-  EXPECT_EQ(every.mode(), SafetyMode::Hold);
 }
 
 TEST(Supervisor, RepeatedPlannerFailuresHold) {

@@ -64,6 +64,8 @@ struct FaultSpec {
 struct MissionConfig {
   std::string name;
   double max_time = 600.0;  ///< s; the mission fails when it is exceeded
+  double goal_miss_fraction = 0.02;  ///< of the distance flown: a reached goal missed by more by the truth fails the run
+  double goal_miss_floor = 1.0;      ///< m, the least miss goal_miss_fraction allows
   std::vector<MissionTask> tasks;
 };
 

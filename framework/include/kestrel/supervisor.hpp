@@ -2,7 +2,6 @@
 // The safety supervisor (DESIGN.md, Safety): watchdogs on every input stream
 // (age and NaN/Inf) and the escalation hold -> land -> disarm. Every change of
 // mode is an event with its cause, for the log and the report.
-#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -50,12 +49,8 @@ class Supervisor {
   void imu(double t, bool valid);
   /// A valid IMU sample, for the IMU-response check (ImuResponseMonitor).
   void imu_motion(const ImuSample& s) { imu_response_.imu(s); }
-  /// `degenerate`: the odometry says its scans leave a direction unconstrained;
-  /// `sigma`: the largest position standard deviation of its reported
-  /// covariance (m). A degenerate estimate that still localizes every
-  /// direction within supervisor.degenerate_sigma is no drift: it ends a spell.
-  void odometry(double t, bool valid, bool degenerate = false,
-                double sigma = std::numeric_limits<double>::infinity());
+  /// `degenerate`: the odometry says its scans leave a direction unconstrained.
+  void odometry(double t, bool valid, bool degenerate = false);
   void estimator(double t, bool valid);
   void plan(double t, bool usable);
   /// The command of a control step and the estimate it came from: the
@@ -117,7 +112,6 @@ class Supervisor {
   bool armed_ = false;
   double armed_at_ = 0;
   double imu_timeout_, odom_timeout_, est_timeout_, hold_timeout_, land_timeout_, degenerate_timeout_;
-  double degenerate_sigma_;
   CommandResponseMonitor response_;
   double response_limit_;
   ImuResponseMonitor imu_response_;
