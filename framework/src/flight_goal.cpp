@@ -3,6 +3,7 @@
 // the nearest point it would not.
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <utility>
 #include <iostream>
 #include <sstream>
@@ -35,7 +36,7 @@ void FlightLoop::move_refused_goal(double t, const Box& bounds) {
   // comes back only with the same margin (no flicker between the two).
   const double margin = res / 2.0;
   std::ostringstream os;
-  os.precision(3);
+  os << std::fixed << std::setprecision(2);  // centimetres: 111.625 must not print as 112
   os << "goal (" << r->requested.x() << ", " << r->requested.y() << ", " << r->requested.z() << ") ";
   if (!r->moved) {
     if (check_goal(*map_, bounds, r->requested, clearance).ok) return;  // the planner takes it
@@ -81,7 +82,7 @@ void FlightLoop::move_refused_goal(double t, const Box& bounds) {
 }
 
 void FlightLoop::say_goal(double t, const std::string& msg) {
-  std::cerr << "\n[goal] t=" << std::fixed << t << " " << msg << "\n";
+  std::cerr << "\n[goal] t=" << std::fixed << std::setprecision(2) << t << " " << msg << "\n";
   record_log(rec_, t, "warn", "mission", msg);
   observe([&](FlightObserver& o) { o.on_event(t, LogLevel::Warn, "mission", msg); });
 }

@@ -4,9 +4,13 @@
 # sticks: no run collides, a failed run ends in a named failsafe, landed and
 # disarmed, and the degeneracy bound does not cut these flights (the 20 s
 # bound stopped every one of them 36-96 m in). Along the axis MARS holds to
-# the estimator's IMU-carried position (degenerate_prior): seeds 1 and 3
-# reach the goal, seed 2's planner fails 95 m in and it lands (8 of 10 seeds
-# reach it; without the prior seeds 1 and 2 came loose at the entrance).
+# the estimator's IMU-carried position (degenerate_prior). All three reach
+# the goal here: seed 2's, which the drifted map had put within the planner's
+# d_min, is moved 0.4 m by the goto's relax (before, its planner failed 95 m
+# in and it landed). At least 2 of 3 are asked for: the flights' drift is
+# chaotic, and another machine's floating point may end one otherwise. A run
+# that reaches the goal by the estimate and misses it by the truth fails
+# (mission.goal_miss_fraction).
 include(${CMAKE_CURRENT_LIST_DIR}/run_campaign.cmake)
 kestrel_run_campaign(${SOURCE}/configs/campaign/tunnel_probe.yaml 3)
 set(good 0)
