@@ -7,6 +7,13 @@
 
 namespace kestrel {
 
+namespace {
+// The test alone, with no text: relax_goal asks it of hundreds of candidates.
+bool goal_clear(const ObstacleMap& map, const Box& bounds, const Vec3& goal, double clearance) {
+  return goal.allFinite() && bounds.contains(goal) && !(map.distance(goal) < clearance);
+}
+}  // namespace
+
 GoalCheck check_goal(const ObstacleMap& map, const Box& bounds, const Vec3& goal, double clearance) {
   GoalCheck c;
   std::ostringstream os;
@@ -42,7 +49,7 @@ std::optional<Vec3> relax_goal(const ObstacleMap& map, const Box& bounds, const 
   std::stable_sort(offsets.begin(), offsets.end(), [](const Offset& a, const Offset& b) { return a.r2 < b.r2; });
   for (const Offset& o : offsets) {
     const Vec3 p = goal + step * Vec3(o.i, o.j, o.k);
-    if (check_goal(map, bounds, p, clearance + margin).ok) return p;
+    if (goal_clear(map, bounds, p, clearance + margin)) return p;
   }
   return std::nullopt;
 }
