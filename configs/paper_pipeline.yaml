@@ -37,6 +37,13 @@ planning:
     vertical_cost: 4.0     # per metre climbed or descended (not in the paper): with a per-axis v_max climbing is free, and plans detoured metres above the goal
 control:
   plugin: time_optimal
+supervisor:
+  # MARS's covariance is calibrated (NEES on simulated pairs): a degenerate
+  # sweep whose position sd stays within 5 cm along its weak axis still
+  # localizes, and only the others count towards degenerate_timeout (tunnel
+  # spells that stayed on track: 0.02 m median; one that drifted 48 m:
+  # 0.10-0.14 m; docs/faults.md).
+  degenerate_sd: 0.05
 timing:
   charge: fixed        # bit-exact runs; `measured` charges real compute time
 recorder:

@@ -12,6 +12,8 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -32,6 +34,16 @@ double since(Clock::time_point a) { return std::chrono::duration<double>(Clock::
 long ticks_of(double rate, double dt) { return std::max(1L, std::lround(1.0 / (rate * dt))); }
 
 Json vec(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+// The odometry's position sd along its weakest direction, for the
+// supervisor's degeneracy bound; NaN when it reports none (an all-zero or
+// broken covariance is no claim that the pose is known).
+double weakest_position_sd(const Mat6& cov) {
+  const Mat3 P = cov.topLeftCorner<3, 3>();
+  if (!P.allFinite() || !(P.trace() > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double largest = Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (P + P.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  return std::sqrt(std::max(largest, 0.0));
+}
 
 bool finite_state(const VehicleState& s) {
   return s.position.allFinite() && s.velocity.allFinite() && all_finite(s.orientation);
@@ -231,7 +243,7 @@ void FlightLoop::deliver_odometry(double t) {
     }
     last_odom_p_ = e.pose.position;
     last_odom_t_ = e.t;
-    sup_.odometry(t, true, e.degenerate);
+    sup_.odometry(t, true, e.degenerate, weakest_position_sd(e.covariance));
     guarded(t, "estimation", [&] { p_.estimation->on_odometry(e); });
     if (rec_) {
       const Quat& q = e.pose.orientation;

@@ -93,7 +93,8 @@ void FlightLoop::step_mission(double t) {
   if (descending && map_ && state_.valid) {
     constexpr double kGroundDepth = 3.0;  // m below the vehicle looked at: a landing's last metres
     constexpr double kFloorDrift = 1.0;   // m from the start height a mapped floor may lie
-    const std::optional<double> g = mapped_ground_below(*map_, state_.position, kGroundDepth);
+    constexpr double kGroundRadius = 2.0; // m around the column, which the vehicle standing on it never maps
+    const std::optional<double> g = mapped_ground_near(*map_, state_.position, kGroundDepth, kGroundRadius);
     if (g && std::abs(*g - initial_.position.z()) <= kFloorDrift) ground = *g;
   }
   land_detector_.update(t, landing(), state_.position.z(), initial_.position.z(), state_.velocity.z(), ground);

@@ -42,6 +42,12 @@ const ParamSchema& supervisor_schema() {
                   "flown on: an estimate that sticks meanwhile is caught by the command-response check "
                   "(estimate_unresponsive) within seconds; this bound is for a slow drift no command shows, as in a "
                   "hover (docs/faults.md; 0 disables)")
+      .add_double("degenerate_sd", 0.0, "m", 0, 10,
+                  "a degenerate sweep whose reported position sd along its weakest direction is within this still "
+                  "localizes the vehicle (a tunnel's pilasters, cabinets and portals along its axis), and its time "
+                  "does not count towards degenerate_timeout; the spell still ends only on a sweep that is not "
+                  "degenerate. For an odometry whose covariance is calibrated (mars: NEES on simulated pairs); "
+                  "0: every degenerate sweep counts")
       .add_double("command_response_window", 4.0, "s", 0, 60,
                   "window over which the estimated velocity must follow the commanded tilt (g tan(tilt) "
                   "integrated); an estimate that does not has come loose from the vehicle, as a LiDAR "

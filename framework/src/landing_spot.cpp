@@ -1,8 +1,10 @@
 #include "landing_spot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 
 namespace kestrel {
 namespace {
@@ -40,6 +42,27 @@ std::optional<double> mapped_ground_below(const ObstacleMap& map, const Vec3& p,
     if (in_column && centre.z() < p.z()) return centre.z() + res / 2.0;
   }
   return std::nullopt;
+}
+
+std::optional<double> mapped_ground_near(const ObstacleMap& map, const Vec3& p, double depth, double radius) {
+  if (const std::optional<double> g = mapped_ground_below(map, p, depth)) return g;
+  const double res = map.resolution();
+  std::vector<double> found;
+  int columns = 0;
+  for (double r = res; r <= radius + 1e-9; r += res) {
+    const int n = std::max(8, int(std::ceil(2 * M_PI * r / res)));
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * k / n;
+      ++columns;
+      const std::optional<double> g = mapped_ground_below(map, p + r * Vec3(std::cos(a), std::sin(a), 0.0), depth);
+      // A wall beside the vehicle maps right below p's height: no floor.
+      if (g && *g <= p.z() - res) found.push_back(*g);
+    }
+  }
+  // Mostly unknown (or walls) is no floor to count from.
+  if (found.empty() || 4 * static_cast<int>(found.size()) < columns) return std::nullopt;
+  std::nth_element(found.begin(), found.begin() + found.size() / 2, found.end());
+  return found[found.size() / 2];
 }
 
 std::optional<Vec3> find_landing_spot(const ObstacleMap& map, const Vec3& p, double ground_z,

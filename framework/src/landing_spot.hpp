@@ -33,6 +33,15 @@ bool column_clear(const ObstacleMap& map, const Vec3& p, double ground_z, double
 /// there.
 std::optional<double> mapped_ground_below(const ObstacleMap& map, const Vec3& p, double depth);
 
+/// The ground under p: its own column's (mapped_ground_below), else the
+/// median of the columns' around it on rings out to `radius` (each at
+/// least a voxel below p: a wall beside it is no floor), when a quarter of
+/// the rings' columns have one. A vehicle standing on the floor never maps the floor right under
+/// it: the LiDAR's blind cone and the map's self filter hide it, and the
+/// map's window forgets what it saw there on the way in. The floor a metre
+/// or two around it is in view. nullopt when neither says.
+std::optional<double> mapped_ground_near(const ObstacleMap& map, const Vec3& p, double depth, double radius);
+
 /// p itself when its column is clear; else the nearest candidate (rings of
 /// `step`, each point's column clear and the horizontal line from p to it
 /// clear) at p's altitude; nullopt when none lies within search_radius.

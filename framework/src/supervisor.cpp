@@ -80,6 +80,7 @@ Supervisor::Supervisor(const Params& p)
   const auto& mx = p.get_vector("geofence_max");
   geofence_.min = Vec3(mn[0], mn[1], mn[2]);
   geofence_.max = Vec3(mx[0], mx[1], mx[2]);
+  degenerate_sd_ = p.get_double("degenerate_sd");
 }
 
 Box Supervisor::planning_bounds(const Vec3& from) const {
@@ -98,11 +99,21 @@ Box Supervisor::planning_bounds(const Vec3& from) const {
 void Supervisor::imu(double t, bool valid) {
   if (valid) last_imu_ = t;
 }
-void Supervisor::odometry(double t, bool valid, bool degenerate) {
+void Supervisor::odometry(double t, bool valid, bool degenerate, double position_sd) {
   if (!valid) return;
   last_odom_ = t;
-  if (!degenerate) degenerate_since_ = -1;
-  else if (degenerate_since_ < 0) degenerate_since_ = t;
+  if (!degenerate) {
+    degenerate_since_ = last_degenerate_ = -1;
+    unlocalized_ = 0.0;
+    return;
+  }
+  if (degenerate_since_ < 0) degenerate_since_ = t;
+  // The time since the run's previous sweep counts unless that sweep still
+  // localized the vehicle: its scans placed it, along the weak direction
+  // too, within degenerate_sd (a tunnel's pilasters and cabinets do).
+  if (last_degenerate_ >= 0 && !last_localized_) unlocalized_ += t - last_degenerate_;
+  last_degenerate_ = t;
+  last_localized_ = degenerate_sd_ > 0 && position_sd <= degenerate_sd_;
 }
 void Supervisor::estimator(double t, bool valid) {
   if (valid) last_est_ = t;
@@ -234,9 +245,15 @@ SafetyMode Supervisor::update(double t, const Vec3& position, bool landed) {
   // means the pose drifts along the direction the scans do not see.
   if (degenerate_timeout_ > 0) {
     const double spell = degenerate_since_ < 0 ? 0.0 : t - degenerate_since_;
+    const double unlocalized =
+        degenerate_since_ < 0 ? 0.0 : unlocalized_ + (last_localized_ ? 0.0 : t - last_degenerate_);
     std::ostringstream os;
-    os << "odometry degenerate for " << spell << " s (limit " << degenerate_timeout_ << " s)";
-    set_fault(t, Fault::OdometryDegenerate, spell > degenerate_timeout_, os.str());
+    if (degenerate_sd_ > 0)
+      os << "odometry degenerate and unlocalized (position sd above " << degenerate_sd_ << " m) for " << unlocalized
+         << " s of a " << spell << " s spell (limit " << degenerate_timeout_ << " s)";
+    else
+      os << "odometry degenerate for " << spell << " s (limit " << degenerate_timeout_ << " s)";
+    set_fault(t, Fault::OdometryDegenerate, unlocalized > degenerate_timeout_, os.str());
   }
   if (position.allFinite()) {
     if (std::isnan(start_alt_)) start_alt_ = position.z();

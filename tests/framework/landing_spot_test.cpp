@@ -2,6 +2,7 @@
 // ground, beside a roof it would land on, never through a wall to get there.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "landing_spot.hpp"
@@ -159,4 +160,32 @@ TEST(LandingSpot, TheGroundBelowIsTheTopOfTheFirstVoxelUnderTheVehicle) {
   // Nothing within the depth, or nothing mapped: none.
   EXPECT_FALSE(mapped_ground_below(*map, Vec3(0, 0, 5.0), 3.0).has_value());
   EXPECT_FALSE(mapped_ground_below(*make_empty_obstacle_map(0.25), Vec3(0, 0, 1.0), 3.0).has_value());
+}
+
+// Standing on the floor, the vehicle never maps the floor right under it
+// (the LiDAR's blind cone, the map's self filter): the ground is then the
+// floor around it, not a wall beside it, and nothing where little is mapped.
+TEST(LandingSpot, TheGroundNearIsTheFloorAroundAnUnmappedColumn) {
+  std::vector<Vec3f> c;
+  for (float x = -8; x <= 8; x += 0.25f)
+    for (float y = -8; y <= 8; y += 0.25f)
+      if (std::hypot(x, y) > 0.7f) c.emplace_back(x, y, -0.125f);  // the self filter's hole
+  // A wall 1.2 m to the side, up past the vehicle.
+  for (float y = -8; y <= 8; y += 0.25f)
+    for (float z = 0.125f; z <= 3.0f; z += 0.25f) c.emplace_back(1.25f, y, z);
+  const ObstacleMapPtr map = make_kdtree_obstacle_map(c, 0.25, 0.0);
+  const Vec3 standing(0, 0, 0.3);
+  EXPECT_FALSE(mapped_ground_below(*map, standing, 3.0).has_value()) << "the hole under it is unmapped";
+  const std::optional<double> g = mapped_ground_near(*map, standing, 3.0, 2.0);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(*g, 0.0, 1e-6) << "the floor around it, not the wall's voxels";
+  // Within 2 m only its own hole and a few floor voxels: too little to say.
+  std::vector<Vec3f> patch;
+  for (float x = 1.5f; x <= 2.0f; x += 0.25f) patch.emplace_back(x, 0.0f, -0.125f);
+  EXPECT_FALSE(mapped_ground_near(*make_kdtree_obstacle_map(patch, 0.25, 0.0), standing, 3.0, 2.0).has_value());
+  // A mapped column of its own comes first: the container's roof, not the floor around.
+  const ObstacleMapPtr container = floor_with({{Vec3(-0.5, -0.5, 0.125), Vec3(0.5, 0.5, 0.875)}});
+  const std::optional<double> roof = mapped_ground_near(*container, Vec3(0, 0, 2.0), 3.0, 2.0);
+  ASSERT_TRUE(roof.has_value());
+  EXPECT_NEAR(*roof, 1.0, 1e-6);
 }

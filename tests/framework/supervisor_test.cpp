@@ -119,6 +119,46 @@ TEST(Supervisor, SustainedDegenerateOdometryHoldsThenLandsButShortSpellsDoNot) {
   EXPECT_NEAR(s.events()[1].t, from + 63.0, 0.25);  // two 0.1 s steps past each bound
 }
 
+// supervisor.degenerate_sd: degenerate sweeps whose reported position sd
+// stays within it (a tunnel's pilasters place the vehicle along the axis)
+// do not count towards degenerate_timeout; the others do, and they add up
+// across the localized stretches between them. An odometry that reports no
+// covariance (NaN) counts in full, as does every sweep with the default 0.
+TEST(Supervisor, DegenerateSweepsThatStillLocalizeDoNotCountTowardsTheBound) {
+  Params p = Params::defaults(supervisor_schema());
+  p.set("degenerate_sd", 0.05);
+  Supervisor s(p);
+  s.arm(0.0);
+  double t = 0;
+  // Every stream fresh, the odometry degenerate with the given sd, at 10 Hz.
+  auto step = [](Supervisor& sup, double at, double sd) {
+    sup.imu(at, true);
+    sup.estimator(at, true);
+    sup.odometry(at, true, true, sd);
+    sup.update(at, Vec3(0, 0, 1), false);
+  };
+  auto fly = [&](double seconds, double sd) {
+    for (const double end = t + seconds; t < end - 1e-9; t += 0.1) step(s, t, sd);
+  };
+  fly(100.0, 0.02);  // degenerate for 100 s, localized all along
+  EXPECT_TRUE(s.events().empty()) << s.events()[0].cause;
+  fly(35.0, 0.14);   // 35 s unlocalized, 10 s localized, 35 s unlocalized again: 70 s
+  fly(10.0, 0.03);
+  EXPECT_TRUE(s.events().empty());
+  const double from = t;
+  fly(35.0, 0.14);
+  ASSERT_FALSE(s.events().empty());
+  EXPECT_EQ(s.events()[0].to, SafetyMode::Hold);
+  EXPECT_NEAR(s.events()[0].t, from + 25.0, 0.25) << "60 s of unlocalized sweeps in the one spell";
+  EXPECT_NE(s.events()[0].cause.find("unlocalized"), std::string::npos) << s.events()[0].cause;
+
+  Supervisor none(p);  // no covariance reported: every degenerate sweep counts
+  none.arm(0.0);
+  for (t = 0; t < 61; t += 0.1) step(none, t, std::numeric_limits<double>::quiet_NaN());
+  ASSERT_FALSE(none.events().empty());
+  EXPECT_NEAR(none.events()[0].t, 60.0, 0.25);
+}
+
 TEST(Supervisor, RepeatedPlannerFailuresHold) {
   Supervisor s = make();
   healthy(s, 0);

@@ -2,6 +2,7 @@
 // The safety supervisor (DESIGN.md, Safety): watchdogs on every input stream
 // (age and NaN/Inf) and the escalation hold -> land -> disarm. Every change of
 // mode is an event with its cause, for the log and the report.
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -50,7 +51,10 @@ class Supervisor {
   /// A valid IMU sample, for the IMU-response check (ImuResponseMonitor).
   void imu_motion(const ImuSample& s) { imu_response_.imu(s); }
   /// `degenerate`: the odometry says its scans leave a direction unconstrained.
-  void odometry(double t, bool valid, bool degenerate = false);
+  /// `position_sd`: the sd of its reported position along its weakest
+  /// direction (m; NaN when it reports none), which `degenerate_sd` judges.
+  void odometry(double t, bool valid, bool degenerate = false,
+                double position_sd = std::numeric_limits<double>::quiet_NaN());
   void estimator(double t, bool valid);
   void plan(double t, bool usable);
   /// The command of a control step and the estimate it came from: the
@@ -131,6 +135,10 @@ class Supervisor {
   double max_alt_, min_plan_alt_, fence_margin_;
   double last_imu_ = -1, last_odom_ = -1, last_est_ = -1;
   double degenerate_since_ = -1;  ///< start of the current run of degenerate odometry (-1: none)
+  double degenerate_sd_ = 0.0;    ///< m: a degenerate sweep within it still localizes (0: none does)
+  double unlocalized_ = 0.0;      ///< s of the run until its last sweep that were not localized
+  double last_degenerate_ = -1;   ///< time of the run's last sweep (-1: none)
+  bool last_localized_ = false;   ///< that sweep's position sd was within degenerate_sd
   int plan_failures_ = 0;
   double start_alt_ = std::numeric_limits<double>::quiet_NaN();
   std::map<Fault, std::string> active_;  ///< fault -> cause text

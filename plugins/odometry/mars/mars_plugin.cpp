@@ -76,6 +76,13 @@ kestrel::ParamSchema mars_schema() {
                 "prior of the solve in place of the constant-velocity prediction (only the pairs that constrain them strongly count there)")
       .add_double("degenerate_prior_sigma", d.degenerate_prior_sigma, "m", 1e-4, 10.0,
                   "standard deviation of that prior at the sweep's end")
+      .add_bool("held_axis_from_scans", d.held_axis_from_scans,
+                "along a direction held to the estimator's position, report where the sweep's own pairs place the "
+                "pose (one Gauss-Newton step of theirs from the held solution), not the held position: that is the "
+                "estimator's own prediction, and fused at the scans' covariance it would confirm its own drift")
+      .add_double("held_axis_max_step", d.held_axis_max_step, "m", 1e-3, 10.0,
+                  "the furthest that step moves the reported pose from the held one; it is taken only where the "
+                  "pairs' sd along the direction is within this too")
       .add_bool("drop_weak_terms", d.drop_weak_terms,
                 "along translation directions the last sweep left unlocalizable, count only the surfel pairs "
                 "that constrain them strongly (X-ICP's localizability), and of a line pair only its narrowest "
@@ -132,6 +139,8 @@ class MarsPlugin : public kestrel::Odometry {
     c.degeneracy_ratio = p.get_double("degeneracy_ratio");
     c.degenerate_prior = p.get_bool("degenerate_prior");
     c.degenerate_prior_sigma = p.get_double("degenerate_prior_sigma");
+    c.held_axis_from_scans = p.get_bool("held_axis_from_scans");
+    c.held_axis_max_step = p.get_double("held_axis_max_step");
     c.drop_weak_terms = p.get_bool("drop_weak_terms");
     c.threads = static_cast<int>(p.get_int("threads"));
     c.workers = static_cast<int>(p.get_int("workers"));

@@ -39,6 +39,7 @@ void MarsConfig::validate() const {
   require(std::isfinite(residual_correlation) && residual_correlation >= 1.0, "residual_correlation must be >= 1");
   require(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0, "degeneracy_ratio must be in (0, 1)");
   require(positive(degenerate_prior_sigma), "degenerate_prior_sigma must be > 0");
+  require(positive(held_axis_max_step), "held_axis_max_step must be > 0");
   require(threads >= 1, "threads must be >= 1");
   require(workers >= 1, "workers must be >= 1");
   require(stream_nice >= 0 && stream_nice <= 19, "stream_nice must be in [0, 19]");

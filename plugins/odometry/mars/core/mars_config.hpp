@@ -85,6 +85,18 @@ struct MarsConfig {
   /// constrain the direction strongly (a cabinet's end in a tunnel) still
   /// move the pose.
   double degenerate_prior_sigma = 0.01;
+  /// Along a direction held to the estimator's position, the reported pose
+  /// is where the sweep's own pairs place it (RegistrationResult::scan_step
+  /// from the held solution), beside their information. Off, the held
+  /// position itself goes out: it is the estimator's own prediction, and the
+  /// estimator, fusing it at the scans' covariance, confirms itself. It
+  /// stops correcting its drift along the axis: tunnel seeds 26 and 39 flew
+  /// 3-10 m past their goals on a 0.03 m/s^2 accelerometer bias error.
+  bool held_axis_from_scans = true;
+  /// m: no further than this from the held position (the surfel pairs'
+  /// basin: beyond it the linearisation says nothing), and only where the
+  /// pairs' sd along the direction is within it too.
+  double held_axis_max_step = 0.5;
   /// Along the translation directions the last sweep left unlocalizable,
   /// count only the pairs that constrain them strongly (X-ICP's
   /// localizability, Tuna et al., T-RO 2023), in the rounds and in the

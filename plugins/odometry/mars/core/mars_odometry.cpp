@@ -173,20 +173,51 @@ OdometryEstimate MarsOdometry::process(const Scan& raw) {
   last_reg_ = register_window(&spline_, win, map_, round_cfg, first_free, &pool_, weak_axes(last_reg_, prior), prior);
   spline_.drop_before(window_.front().stamp);
 
-  const Iso3 T_map_lidar = to_iso(spline_.sample(scan.end_time()));
-  last_prediction_error_ = {(T_map_lidar.translation() - predicted.p).norm(),
+  const Iso3 T_map_lidar_held = to_iso(spline_.sample(scan.end_time()));
+  // The map and the trajectory stay where the solve held them; only the
+  // reported pose moves to where the sweep places it along the held axis.
+  Iso3 T_map_lidar = T_map_lidar_held;
+  std::string held_note;
+  T_map_lidar.translation() += held_axis_step(prior, &held_note);
+  last_prediction_error_ = {(T_map_lidar_held.translation() - predicted.p).norm(),
                             Eigen::AngleAxisd(predicted.q.normalized().toRotationMatrix().transpose() *
                                               T_map_lidar.rotation())
                                 .angle()};
   est.pose = Pose::from_iso(T_start_map_ * T_map_lidar * T_base_lidar_.inverse());
   fill_covariance(last_reg_.information, T_map_lidar, &est);
   // The reported information is the scans' alone, as it is where the motion
-  // prior carries the pose: along a held direction the estimator's
-  // prediction outweighs the constant-velocity one; it is no measurement.
+  // prior carries the pose. Along a held direction the estimator's
+  // prediction outweighs the constant-velocity one, and the reported
+  // position there is where the sweep's pairs put it (held_axis_step), so
+  // the pair of them is the scans' measurement, not the estimator's echo.
   if (last_reg_.axis_prior_applied) est.note += "held to the estimator's prediction along the unlocalizable direction; ";
-  keep_sweep(raw, T_map_lidar);
-  maybe_keyframe(scan, T_map_lidar);
+  est.note += held_note;
+  keep_sweep(raw, T_map_lidar_held);
+  maybe_keyframe(scan, T_map_lidar_held);
   return est;
+}
+
+Vec3 MarsOdometry::held_axis_step(const AxisPrior& prior, std::string* note) const {
+  Vec3 step = Vec3::Zero();
+  if (!cfg_.held_axis_from_scans || !last_reg_.axis_prior_applied) return step;
+  // Held at sigma 0.01 m, the solution along the axis is the estimator's
+  // prediction whatever the scans say; a step of the sweep's pairs alone
+  // from there recovers what they say (they are near linear along the axis
+  // within their basin), and their information, reported with it, is what
+  // it is worth: the estimator weighs the two, as for any other direction.
+  const Mat3 cov = odom::covariance_from_information(last_reg_.information).topLeftCorner<3, 3>();
+  for (const Vec3& d : prior.axes) {
+    const double sd = std::sqrt(std::max(d.dot(cov * d), 0.0));
+    const double along = d.dot(last_reg_.scan_step.head<3>());
+    if (!(sd <= cfg_.held_axis_max_step) || !std::isfinite(along)) continue;
+    const double taken = std::clamp(along, -cfg_.held_axis_max_step, cfg_.held_axis_max_step);
+    step += taken * d;
+    std::ostringstream os;
+    os.precision(2);
+    os << "the sweep places it " << taken << " m from the held position (sd " << sd << " m); ";
+    *note += os.str();
+  }
+  return step;
 }
 
 double MarsOdometry::localizability_sigma(const RegistrationResult& r, int i) const {

@@ -109,6 +109,9 @@ class MarsOdometry {
   std::optional<Eigen::Matrix3d> initial_attitude() const;
   /// Sets the rotation of every control point whose knot is past t_from from the gyro.
   void predict_rotation(double t_from);
+  /// Where the sweep's own pairs move the reported pose along the axes the
+  /// prior held (MarsConfig::held_axis_from_scans); appends to note.
+  Vec3 held_axis_step(const AxisPrior& prior, std::string* note) const;
   void fill_covariance(const Mat6& info, const Iso3& T_map_lidar_end, OdometryEstimate* est) const;
   /// Standard deviation (m) the strong terms give along localizability direction i.
   double localizability_sigma(const RegistrationResult& r, int i) const;

@@ -363,6 +363,7 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
   };
   std::vector<Eigen::Matrix3d> translation_terms;
   translation_terms.reserve(found.size());
+  Vec6d gradient = Vec6d::Zero();
   for (size_t k = 0; k < found.size(); ++k) {  // ... summed in surfel order
     const Found& f = found[k];
     ++result.newest_surfels;
@@ -373,9 +374,16 @@ RegistrationResult register_window(UniformSpline* spline, const std::vector<Wind
     D.block<3, 3>(0, 0).setIdentity();
     D.block<3, 3>(0, 3) = -hat<double>(Eigen::Vector3d(f.a.q - end.p));
     result.information.noalias() += D.transpose() * (f.a.w * f.a.omega) * D;
+    gradient.noalias() += D.transpose() * (f.a.w * f.a.omega * f.a.e);
     translation_terms.push_back(f.a.w * f.a.omega);
   }
   localizability(translation_terms, &result);
+  {
+    // Regularised as the rounds' blocks are: a direction with no information takes no step.
+    Mat6 H = result.information;
+    H.diagonal().array() += 1e-6 * H.trace() / 6.0 + 1e-9;
+    result.scan_step = -H.ldlt().solve(gradient);
+  }
   // Nor are the residuals independent: a surfel's mean is off by where in
   // its cell the points fell, much the same way for its neighbours on one
   // structure. Measured over independent simulated pairs (NEES, test_pair_

@@ -121,6 +121,11 @@ struct RegistrationResult {
   Vec3 localizability = Vec3::Zero();
   int rounds = 0;
   bool axis_prior_applied = false;  ///< the AxisPrior was a term of the solve
+  /// The newest scan's own Gauss-Newton step from the solved end pose,
+  /// [position, rotation], map frame: where its surfel pairs alone (those
+  /// `information` counts) would move it. Along a direction the AxisPrior
+  /// held, that is what the scans say of it (MarsOdometry reports it there).
+  Eigen::Matrix<double, 6, 1> scan_step = Eigen::Matrix<double, 6, 1>::Zero();
   int associations = 0;             ///< newest scan, last round
   int newest_surfels = 0;
   double final_cost = 0.0;

@@ -47,6 +47,15 @@ VehicleState state_from_truth(const synth::Recorder& rec, const Iso3& T0, double
   return s;
 }
 
+// The realistic profile's odometry (configs/profiles/realistic.yaml).
+MarsConfig realistic_config() {
+  MarsConfig c;
+  c.extent_weight = 0.0;
+  c.drop_weak_terms = true;
+  c.degenerate_prior = true;
+  return c;
+}
+
 // The room flight at 1 m/s with 0.8 rad/s of yaw, LiDAR on the mount.
 synth::Flight fast_room_flight() {
   synth::Flight f = synth::lissajous(Vec3(0, 0, 2.0), 5.0, 3.0, 0.5, 1.0, 0.8);
@@ -266,7 +275,9 @@ TEST(MarsOdometry, CorridorAxisCountsOnlyItsStrongPairs) {
 // degenerate_prior: along the corridor's axis the pose is held to the
 // estimator's prediction (from the second sweep on: the first has no
 // unlocalizable direction before it); across it the scans still place it.
-// The reported covariance is the scans' own: weak along the axis.
+// The reported covariance is the scans' own: weak along the axis. This is
+// the solve's hold, so the position reported is the held one
+// (held_axis_from_scans off; HeldAxisReportsWhereTheScansPlaceIt below).
 TEST(MarsOdometry, CorridorAxisIsHeldToTheEstimatorsPrediction) {
   const synth::BoxWorld world = synth::corridor();
   synth::Recorder rec{&world, {}, synth::line(Vec3(-3, 0, 1.5), Vec3(1, 0, 0), 0.5, 0.0)};
@@ -274,6 +285,7 @@ TEST(MarsOdometry, CorridorAxisIsHeldToTheEstimatorsPrediction) {
   MarsConfig c;
   c.extent_weight = 0.0;  // as in flight: at 1 every wall pair constrains the axis through its extent
   c.degenerate_prior = true;
+  c.held_axis_from_scans = false;
   MarsOdometry odo(c, Iso3::Identity());
   const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
   double worst_axis = 0.0, worst_across = 0.0;
@@ -347,9 +359,7 @@ BrakingRun fly_braking(bool prior) {
   const synth::BoxWorld world = synth::corridor();
   synth::Recorder rec{&world, {}, f};
   rec.spec.max_range = 20.0;
-  MarsConfig c;
-  c.extent_weight = 0.0;  // the realistic profile's odometry
-  c.drop_weak_terms = true;
+  MarsConfig c = realistic_config();
   c.degenerate_prior = prior;
   MarsOdometry odo(c, f.T_base_lidar);
   const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
@@ -377,6 +387,103 @@ TEST(MarsOdometry, CorridorAxisFollowsTheEstimatorThroughABrake) {
   EXPECT_GT(free.worst_axis, 0.2) << "the corridor no longer hides its axis: the test shows nothing";
   EXPECT_LT(held.worst_axis, 0.05);
   EXPECT_LT(held.worst_across, 0.05);
+}
+
+// held_axis_from_scans: a corridor whose walls have a few narrow ribs
+// (pilasters) still leaves its axis unlocalizable, so it is held to the
+// estimator's position; but the ribs' faces say a little about it. With an
+// estimator that has drifted 0.3 m along the axis while the vehicle
+// hovers, the held solution is the drifted position, and the estimator,
+// fusing it at the scans' covariance, would confirm its own drift. The
+// reported position is where the ribs put it, and it is 0.3 m off only
+// with the option off.
+namespace {
+struct DriftedHover {
+  int held = 0;
+  double axis_error = 0.0;  ///< m, mean over the drifted sweeps
+  double axis_sd = 0.0;     ///< m, reported, mean over them
+  double across_sd = 0.0;
+};
+
+DriftedHover hover_with_drifted_prior(bool from_scans) {
+  synth::BoxWorld world = synth::corridor();
+  for (const double x : {-9.0, -3.5, 4.0, 11.0}) {
+    world.solids.push_back(Box{Vec3(x, 1.05, 0.0), Vec3(x + 0.3, 1.25, 3.0)});
+    world.solids.push_back(Box{Vec3(x + 1.5, -1.25, 0.0), Vec3(x + 1.8, -1.05, 3.0)});
+  }
+  synth::Flight f = synth::line(Vec3(-1, 0, 1.5), Vec3(1, 0, 0), 0.0, 0.0);
+  f.T_base_lidar = mount();
+  synth::Recorder rec{&world, {}, f};
+  rec.spec.max_range = 20.0;
+  MarsConfig c = realistic_config();
+  c.held_axis_from_scans = from_scans;
+  MarsOdometry odo(c, f.T_base_lidar);
+  const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
+  DriftedHover out;
+  int drifted = 0;
+  for (int k = 0; k < 24; ++k) {
+    const Scan s = rec.scan(k);
+    odo.add_imu(attitude_at(rec, s));
+    VehicleState prior = state_from_truth(rec, T0, s.stamp, Vec3::Zero());
+    // From sweep 12 on the estimator is 0.3 m off along the corridor (in
+    // the start frame: the corridor's x turned into it).
+    const Vec3 axis = T0.rotation().transpose() * Vec3::UnitX();
+    if (k >= 12) prior.position += 0.3 * axis;
+    odo.set_state_prior(prior);
+    const OdometryEstimate e = odo.process(s);
+    if (k < 14) continue;  // the first two drifted sweeps still carry the true prior in their window
+    const Vec3 truth = (T0.inverse() * rec.flight.base(e.t)).translation();
+    ++drifted;
+    out.held += e.note.find("held to the estimator's prediction") != std::string::npos ? 1 : 0;
+    out.axis_error += std::abs(axis.dot(e.pose.position - truth));
+    out.axis_sd += std::sqrt(axis.dot(e.covariance.topLeftCorner<3, 3>() * axis));
+    const Vec3 across = T0.rotation().transpose() * Vec3::UnitY();
+    out.across_sd += std::sqrt(across.dot(e.covariance.topLeftCorner<3, 3>() * across));
+    if (k == 23) std::printf("  %s\n", e.note.c_str());
+  }
+  out.axis_error /= drifted;
+  out.axis_sd /= drifted;
+  out.across_sd /= drifted;
+  return out;
+}
+}  // namespace
+
+TEST(MarsOdometry, HeldAxisReportsWhereTheScansPlaceIt) {
+  const DriftedHover echo = hover_with_drifted_prior(false), scans = hover_with_drifted_prior(true);
+  std::printf("ribbed corridor, estimator 0.3 m off along the axis: reported error %.3f m held, %.3f m from the "
+              "scans (axis sd %.3f m, across %.3f m; held %d / %d of 10 sweeps)\n",
+              echo.axis_error, scans.axis_error, scans.axis_sd, scans.across_sd, echo.held, scans.held);
+  EXPECT_GE(echo.held, 8) << "the ribs made the axis localizable: the test shows nothing";
+  EXPECT_GE(scans.held, 8);
+  EXPECT_GT(echo.axis_error, 0.08) << "held, the reported position is pulled to the estimator's";
+  EXPECT_LT(scans.axis_error, 0.3 * echo.axis_error) << "the ribs place it";
+  EXPECT_GT(scans.axis_sd, 2.0 * scans.across_sd) << "and say it is weak along the axis";
+}
+
+// The price of it: in the featureless corridor at 0.5 m/s, with the true
+// prior, the few pairs left along the axis (the beams' ring pattern) place
+// the pose behind the held one, towards "not moved": measured up to 0.11 m,
+// about 3 of their reported sd, where held it is within 0.05 m. Bounded
+// here so that it cannot grow unseen (docs/simulator.md, tunnel).
+TEST(MarsOdometry, FeaturelessCorridorPullsTheReportedAxisALittleBehind) {
+  const synth::BoxWorld world = synth::corridor();
+  synth::Recorder rec{&world, {}, synth::line(Vec3(-3, 0, 1.5), Vec3(1, 0, 0), 0.5, 0.0)};
+  rec.spec.max_range = 20.0;
+  MarsConfig c;
+  c.extent_weight = 0.0;
+  c.degenerate_prior = true;
+  MarsOdometry odo(c, Iso3::Identity());
+  const Iso3 T0 = rec.flight.base(rec.scan(0).stamp);
+  double worst = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    const Scan s = rec.scan(k);
+    odo.add_imu(attitude_at(rec, s));
+    odo.set_state_prior(state_from_truth(rec, T0, s.stamp, Vec3(0.5, 0, 0)));
+    const OdometryEstimate e = odo.process(s);
+    worst = std::max(worst, std::abs(e.pose.position.x() - (T0.inverse() * rec.flight.base(e.t)).translation().x()));
+  }
+  std::printf("featureless corridor, reported from the scans: worst axis error %.3f m\n", worst);
+  EXPECT_LT(worst, 0.15);
 }
 
 TEST(MarsOdometry, OpenFieldIsReportedDegenerate) {
