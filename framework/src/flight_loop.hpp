@@ -173,6 +173,10 @@ class FlightLoop : public SensorSink {
   Vec3 hold_p_ = Vec3::Zero();
   double hold_yaw_ = 0;
   LandDetector land_detector_;  ///< landed(): on the ground, as of the last mission step
+  /// m around the landing's column where its ground is looked for, and how
+  /// far the vehicle may drift from where it saw it.
+  static constexpr double kGroundRadius = 2.0;
+  LandingGround landing_ground_{kGroundRadius};  ///< the floor this descent had mapped under it (landing_spot.hpp)
   SensorRateCheck scan_rate_{"scan", 10.0}, imu_rate_{"imu", 50.0};  ///< rates.scan / rates.imu against the stamps delivered
   double brake_acceleration_ = 1.0;   ///< supervisor.brake_acceleration (the guard's stop)
   double imu_timeout_ = 0.2;          ///< supervisor.imu_timeout: IMU samples stamped further ahead are refused

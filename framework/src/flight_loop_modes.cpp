@@ -93,9 +93,11 @@ void FlightLoop::step_mission(double t) {
   if (descending && map_ && state_.valid) {
     constexpr double kGroundDepth = 3.0;  // m below the vehicle looked at: a landing's last metres
     constexpr double kFloorDrift = 1.0;   // m from the start height a mapped floor may lie
-    constexpr double kGroundRadius = 2.0; // m around the column, which the vehicle standing on it never maps
-    const std::optional<double> g = mapped_ground_near(*map_, state_.position, kGroundDepth, kGroundRadius);
+    const std::optional<double> g = landing_ground_.update(
+        mapped_ground_near(*map_, state_.position, kGroundDepth, kGroundRadius), state_.position.head<2>());
     if (g && std::abs(*g - initial_.position.z()) <= kFloorDrift) ground = *g;
+  } else {
+    landing_ground_.reset();
   }
   land_detector_.update(t, landing(), state_.position.z(), initial_.position.z(), state_.velocity.z(), ground);
   if (const int sig = pending_stop_signal(); sig != 0 && !stop_requested_) {

@@ -65,6 +65,12 @@ std::optional<double> mapped_ground_near(const ObstacleMap& map, const Vec3& p, 
   return found[found.size() / 2];
 }
 
+std::optional<double> LandingGround::update(const std::optional<double>& seen, const Eigen::Vector2d& xy) {
+  if (seen) held_ = Seen{*seen, xy};
+  else if (held_ && (xy - held_->xy).norm() > radius_) held_.reset();  // drifted off: what it saw was elsewhere
+  return held_ ? std::optional<double>(held_->z) : std::nullopt;
+}
+
 std::optional<Vec3> find_landing_spot(const ObstacleMap& map, const Vec3& p, double ground_z,
                                       const LandingSpotConfig& cfg) {
   if (column_clear(map, p, ground_z, cfg.clearance)) return p;

@@ -42,6 +42,28 @@ std::optional<double> mapped_ground_below(const ObstacleMap& map, const Vec3& p,
 /// or two around it is in view. nullopt when neither says.
 std::optional<double> mapped_ground_near(const ObstacleMap& map, const Vec3& p, double depth, double radius);
 
+/// The floor a descent last had mapped under it (mapped_ground_near), held
+/// while the vehicle stays within `radius` of where it was seen. Standing on
+/// the floor, the LiDAR's grazing beams trace free space through the floor's
+/// own voxels and carve them out of the map: tunnel seed 49 stood on it with
+/// nothing mapped within 2 m and waited out land_timeout. What it saw on the
+/// way down is still the floor.
+class LandingGround {
+ public:
+  explicit LandingGround(double radius) : radius_(radius) {}
+  /// The ground `seen` now at horizontal position xy, else the one held.
+  std::optional<double> update(const std::optional<double>& seen, const Eigen::Vector2d& xy);
+  void reset() { held_.reset(); }
+
+ private:
+  struct Seen {
+    double z;
+    Eigen::Vector2d xy;
+  };
+  double radius_;
+  std::optional<Seen> held_;
+};
+
 /// p itself when its column is clear; else the nearest candidate (rings of
 /// `step`, each point's column clear and the horizontal line from p to it
 /// clear) at p's altitude; nullopt when none lies within search_radius.

@@ -167,14 +167,18 @@ INSTANTIATE_TEST_SUITE_P(
 // source, and the loop, once back, lands after the hardware's failsafe.
 TEST(FaultScenarioHang, TheWatchdogNamesTheHungCallAndTheHardwareTakesOver) {
   const Flight f = fly("hung_control");
+  // Any of the watchdog's records: a slow machine (ThreadSanitizer) can
+  // add others after it, the loop's own return among them.
   bool named = false;
+  std::string said;
   for (const Json& r : f.records)
     if (r["ch"] == "log" && r.value("source", "") == "watchdog") {
       const std::string msg = r["msg"];
-      named = msg.find("in its control call") != std::string::npos &&
-              msg.find("the hardware's own failsafe flies the vehicle") != std::string::npos;
+      said += msg + "\n";
+      named = named || (msg.find("in its control call") != std::string::npos &&
+                        msg.find("the hardware's own failsafe flies the vehicle") != std::string::npos);
     }
-  EXPECT_TRUE(named) << "no watchdog record naming the control call";
+  EXPECT_TRUE(named) << "no watchdog record naming the control call; it said:\n" << said;
   EXPECT_EQ(f.summary["collisions"].get<int>(), 0);
 }
 

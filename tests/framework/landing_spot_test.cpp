@@ -189,3 +189,20 @@ TEST(LandingSpot, TheGroundNearIsTheFloorAroundAnUnmappedColumn) {
   ASSERT_TRUE(roof.has_value());
   EXPECT_NEAR(*roof, 1.0, 1e-6);
 }
+
+// Standing on the floor the grazing beams carve its voxels out of the map:
+// the floor the descent saw on its way down is held while the vehicle stays
+// near where it saw it, and given up once it has drifted off.
+TEST(LandingSpot, TheFloorSeenOnTheWayDownIsHeldWhileTheVehicleStaysNearIt) {
+  LandingGround ground(2.0);
+  EXPECT_FALSE(ground.update(std::nullopt, Eigen::Vector2d(0, 0)).has_value()) << "nothing seen yet";
+  EXPECT_NEAR(*ground.update(0.68, Eigen::Vector2d(0, 0)), 0.68, 1e-12);
+  const std::optional<double> standing = ground.update(std::nullopt, Eigen::Vector2d(0.3, 0.1));
+  ASSERT_TRUE(standing.has_value()) << "carved out now, still the floor";
+  EXPECT_NEAR(*standing, 0.68, 1e-12);
+  EXPECT_NEAR(*ground.update(0.5, Eigen::Vector2d(0.3, 0.1)), 0.5, 1e-12) << "a newer sighting replaces it";
+  EXPECT_FALSE(ground.update(std::nullopt, Eigen::Vector2d(2.5, 0.1)).has_value()) << "drifted 2.2 m off";
+  ground.update(0.5, Eigen::Vector2d(0, 0));
+  ground.reset();
+  EXPECT_FALSE(ground.update(std::nullopt, Eigen::Vector2d(0, 0)).has_value()) << "a new descent starts afresh";
+}
