@@ -42,7 +42,9 @@ supervisor:
   # sweep whose position sd stays within 5 cm along its weak axis still
   # localizes, and only the others count towards degenerate_timeout (tunnel
   # spells that stayed on track: 0.02 m median; one that drifted 48 m:
-  # 0.10-0.14 m; docs/faults.md).
+  # 0.10-0.14 m; docs/faults.md). The figure belongs to MARS: with an
+  # odometry whose covariance is not calibrated (gicp reports its last
+  # stage's information as it is) set it to 0, so every degenerate sweep counts.
   degenerate_sd: 0.05
 timing:
   charge: fixed        # bit-exact runs; `measured` charges real compute time
