@@ -36,10 +36,10 @@ std::optional<double> mapped_ground_below(const ObstacleMap& map, const Vec3& p,
 /// The ground under p: its own column's (mapped_ground_below), else the
 /// median of the columns' around it on rings out to `radius` (each at
 /// least a voxel below p: a wall beside it is no floor), when a quarter of
-/// the rings' columns have one. A vehicle standing on the floor never maps the floor right under
-/// it: the LiDAR's blind cone and the map's self filter hide it, and the
-/// map's window forgets what it saw there on the way in. The floor a metre
-/// or two around it is in view. nullopt when neither says.
+/// the rings' columns have one: the LiDAR's blind cone and the map's self
+/// filter hide the column of a vehicle low over the floor, not the floor a
+/// metre or two around it. nullopt when neither says. (Once it stands on
+/// the floor the grazing beams carve that out too: LandingGround.)
 std::optional<double> mapped_ground_near(const ObstacleMap& map, const Vec3& p, double depth, double radius);
 
 /// The floor a descent last had mapped under it (mapped_ground_near), held

@@ -90,8 +90,8 @@ struct MarsConfig {
   /// from the held solution), beside their information. Off, the held
   /// position itself goes out: it is the estimator's own prediction, and the
   /// estimator, fusing it at the scans' covariance, confirms itself. It
-  /// stops correcting its drift along the axis: tunnel seeds 26 and 39 flew
-  /// 3-10 m past their goals on a 0.03 m/s^2 accelerometer bias error.
+  /// stops correcting its drift along the axis: tunnel seeds 20 and 77 flew
+  /// 7.6 and 9.8 m past their goals on a 0.03 m/s^2 accelerometer bias error.
   bool held_axis_from_scans = true;
   /// m: no further than this from the held position (the surfel pairs'
   /// basin: beyond it the linearisation says nothing), and only where the
